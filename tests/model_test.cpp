@@ -1,6 +1,7 @@
 // Closed-form checks of the equations of motion, energies and contact forces.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -116,6 +117,50 @@ TEST(Dynamics, EnergyRateEqualsInputPower) {
       EXPECT_NEAR(dE, power, 1e-6 * (1 + std::abs(power))) << "case " << k;
     }
   }
+}
+
+// The power of an external force equals F . v of its point, with v from finite differences of
+// the point's inertial position (independent of CalcGeneralizedForces).
+TEST(Dynamics, EnergyRateEqualsAppliedForcePower) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const Params& p = Table5();
+  for (int k = 0; k < 200; ++k) {
+    const State x = MakeState(std::numbers::pi * U(rng), 3 * U(rng), 2 * U(rng), 2 * U(rng),
+                              std::numbers::pi * U(rng));
+    const AppliedForce f{5 * U(rng), 5 * U(rng), 5 * U(rng), 0.5 * (1 + U(rng))};
+    const State xd = CalcTimeDerivatives(p, Variant::kModified, x, Input{},
+                                         CalcGeneralizedForces(x, f));
+    const auto point = [&](const State& z) {
+      const double s = std::sin(z.gamma()), c = std::cos(z.gamma());
+      return Eigen::Vector3d(z.x() + f.d * s * std::cos(z.theta()),
+                             z.y() + f.d * s * std::sin(z.theta()), p.r_w + f.d * c);
+    };
+    const double e = 1e-6;
+    const Eigen::Vector3d v = (point(State(x + e * xd)) - point(State(x - e * xd))) / (2 * e);
+    const double ct = std::cos(x.theta()), st = std::sin(x.theta());
+    const Eigen::Vector3d F0(f.Fx * ct - f.Fy * st, f.Fx * st + f.Fy * ct, f.Fz);
+    const double dE = (CalcEnergy(p, State(x + e * xd)).total() -
+                       CalcEnergy(p, State(x - e * xd)).total()) /
+                      (2 * e);
+    EXPECT_NEAR(dE, F0.dot(v), 1e-6 * (1 + std::abs(dE))) << "case " << k;
+  }
+}
+
+// Upright at rest, a lateral push at height r_w + d is balanced statically: the floor takes -Fy
+// and the normal forces differ by (r_w + d) Fy / l; a downward force at the axle adds to their sum.
+TEST(ContactForces, StaticLateralAndVerticalLoads) {
+  const Params& p = Table5();
+  const State x = MakeState(0, 0, 0, 0);
+  const AppliedForce push{0, 3.0, 0, 0.4};
+  const AppliedForce press{0, 0, -10.0, 0};
+  const std::array<AppliedForce, 2> loads{push, press};
+  const ContactForces f = CalcContactForces(p, Variant::kModified, x, Input{}, loads);
+  const double weight = (p.m_ch + 2 * p.m_w) * p.g;
+  EXPECT_NEAR(f.N1 + f.N2, weight + 10.0, 1e-12 * weight);
+  EXPECT_NEAR(f.N1 - f.N2, (p.r_w + 0.4) * 3.0 / p.l, 1e-12 * weight);
+  EXPECT_NEAR(f.Fy1 + f.Fy2, -3.0, 1e-12);
+  EXPECT_NEAR(f.Fx1 + f.Fx2, 0.0, 1e-12);
 }
 
 TEST(Dynamics, VariantsAgreeWithoutTurning) {

@@ -16,8 +16,17 @@ std::optional<Variant> ParseVariant(std::string_view name) {
 }
 
 ContactForces CalcContactForces(const Params& p, Variant variant, const State& x,
-                                const Input& in) {
-  const AccelerationsT<double> a = CalcAccelerations(p, variant, x, in);
+                                const Input& in, std::span<const AppliedForce> loads) {
+  GeneralizedForces q_ext;
+  double load_fy = 0, load_fz = 0, load_roll = 0;  // sums over the loads, frame 1
+  for (const AppliedForce& f : loads) {
+    q_ext += CalcGeneralizedForces(x, f);
+    load_fy += f.Fy;
+    load_fz += f.Fz;
+    // Roll moment about the floor point under the axle of a force at height r + d cos(gamma).
+    load_roll -= (p.r_w + f.d * std::cos(x.gamma())) * f.Fy;
+  }
+  const AccelerationsT<double> a = CalcAccelerations(p, variant, x, in, q_ext);
   const WheelRatesT<double> w = CalcWheelRates(p, x);
   const InputT<double> t = CalcAxleTorques(p, x, in);
   const double s = std::sin(x.gamma()), c = std::cos(x.gamma());
@@ -41,8 +50,8 @@ ContactForces CalcContactForces(const Params& p, Variant variant, const State& x
   // gravity on the wheels cancels; the wheels add their centripetal and gyroscopic terms.
   const double roll = -(r + h * c) * p.m_ch * a_G.y() - 2 * r * p.m_w * u * td + Hd1_x -
                       p.I1w * td * (w.phi1_dot + w.phi2_dot);
-  const double n_sum = (p.m_ch + 2 * p.m_w) * p.g + p.m_ch * a_G.z();
-  const double n_diff = roll / p.l;
+  const double n_sum = (p.m_ch + 2 * p.m_w) * p.g + p.m_ch * a_G.z() - load_fz;
+  const double n_diff = (roll - load_roll) / p.l;
 
   ContactForces f{};
   f.N1 = 0.5 * (n_sum + n_diff);
@@ -53,7 +62,7 @@ ContactForces CalcContactForces(const Params& p, Variant variant, const State& x
   const double phi2_dd = (a.u_dot + p.l * a.theta_ddot) / r;
   f.Fx1 = (t.tau1 - p.J_rotor * (phi1_dd - a.gamma_ddot) - p.I1w * phi1_dd) / r;
   f.Fx2 = (t.tau2 - p.J_rotor * (phi2_dd - a.gamma_ddot) - p.I1w * phi2_dd) / r;
-  const double fy_sum = p.m_ch * a_G.y() + 2 * p.m_w * u * td;
+  const double fy_sum = p.m_ch * a_G.y() + 2 * p.m_w * u * td - load_fy;
   const double split = n_sum != 0 ? f.N1 / n_sum : 0.5;
   f.Fy1 = fy_sum * split;
   f.Fy2 = fy_sum - f.Fy1;

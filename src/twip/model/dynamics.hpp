@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <optional>
+#include <span>
 #include <string_view>
 
 #include "twip/model/params.hpp"
@@ -51,6 +52,41 @@ InputT<S> CalcAxleTorques(const Params& p, const StateT<S>& x, const InputT<S>& 
           in.tau2 - p.b_axle * (w.phi2_dot - x.gamma_dot())};
 }
 
+/// Generalized forces of external loads (pushes, slopes), conjugate to the generalized speeds
+/// (u, theta_dot, gamma_dot): they add to the right-hand sides of (14a)-(14c).
+template <class S>
+struct GeneralizedForcesT {
+  S Q_u = S(0);      ///< along the forward speed [N]
+  S Q_theta = S(0);  ///< about the heading axis Z1 [N m]
+  S Q_gamma = S(0);  ///< about the pitch axis Y1 [N m]
+  GeneralizedForcesT& operator+=(const GeneralizedForcesT& o) {
+    Q_u += o.Q_u;
+    Q_theta += o.Q_theta;
+    Q_gamma += o.Q_gamma;
+    return *this;
+  }
+};
+using GeneralizedForces = GeneralizedForcesT<double>;
+
+/// An external force on the robot, given in frame 1 (X1 forward, Y1 left, Z1 up) [N], applied at
+/// the point of the chassis axis at distance d [m] from the axle midpoint (d = 0: at the axle,
+/// d = h: at the chassis centre of mass). A force at the axle acts on the wheel centres.
+struct AppliedForce {
+  double Fx = 0, Fy = 0, Fz = 0;  ///< [N], frame 1
+  double d = 0;                   ///< [m] along the chassis axis from the axle
+};
+
+/// Generalized forces of f: the velocity of its point is (u + d c gamma', d s theta', -d s gamma')
+/// in frame 1 (s, c of gamma), so Q_u = Fx, Q_theta = d s Fy, Q_gamma = d (c Fx - s Fz).
+template <class S>
+GeneralizedForcesT<S> CalcGeneralizedForces(const StateT<S>& x, const AppliedForce& f) {
+  using std::cos;
+  using std::sin;
+  const S s = sin(x.gamma());
+  const S c = cos(x.gamma());
+  return {S(f.Fx), f.d * s * f.Fy, f.d * (c * f.Fx - s * f.Fz)};
+}
+
 /// Solves the equations of motion for the accelerations.
 ///
 /// With s = sin(gamma), c = cos(gamma), tau = tau1 + tau2 (after axle friction):
@@ -64,9 +100,11 @@ InputT<S> CalcAxleTorques(const Params& p, const StateT<S>& x, const InputT<S>& 
 /// A reflected rotor inertia J_r = J_rotor adds the kinetic energy 1/2 J_r sum_i (phi_i' - gamma')^2,
 /// i.e. 2 J_r/r_w^2 to the u' coefficient, 2 J_r to gamma'', -2 J_r/r_w to both couplings and
 /// 2 J_r l^2/r_w^2 to the heading inertia (constant terms, so no velocity terms).
+/// External generalized forces q_ext (CalcGeneralizedForces) add to the three right-hand sides.
 template <class S>
 AccelerationsT<S> CalcAccelerations(const Params& p, Variant variant, const StateT<S>& x,
-                                    const InputT<S>& in) {
+                                    const InputT<S>& in,
+                                    const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
   using std::cos;
   using std::sin;
   const S s = sin(x.gamma());
@@ -86,14 +124,14 @@ AccelerationsT<S> CalcAccelerations(const Params& p, Variant variant, const Stat
 
   // Longitudinal/pitch block: [m_u b; b j_g] [u'; gamma''] = [f_u; f_g], det > 0 for any gamma.
   const S b = mh * c - 2 * jr / r;
-  const S f_u = tau / r + mh * s * (gd * gd + td * td);
-  const S f_g = -tau + d_xz * s * c * td * td + mh * p.g * s;
+  const S f_u = tau / r + mh * s * (gd * gd + td * td) + q_ext.Q_u;
+  const S f_g = -tau + d_xz * s * c * td * td + mh * p.g * s + q_ext.Q_gamma;
   const S det = m_u * j_g - b * b;
 
   // Heading: decoupled from the block above in the mass matrix.
   const double j_t0 = 2 * (p.I2w + p.m_w * p.l * p.l + (p.I1w + jr) * p.l * p.l / (r * r));
   const S j_t = j_t0 + (p.I_xx + mh * p.h) * s * s + p.I_zz * c * c;
-  S f_t = (p.l / r) * (t.tau2 - t.tau1) - 2 * d_xz * s * c * td * gd;
+  S f_t = (p.l / r) * (t.tau2 - t.tau1) - 2 * d_xz * s * c * td * gd + q_ext.Q_theta;
   if (variant == Variant::kModified) f_t -= mh * s * td * u;
 
   return {(j_g * f_u - b * f_g) / det, f_t / j_t, (m_u * f_g - b * f_u) / det};
@@ -103,10 +141,11 @@ AccelerationsT<S> CalcAccelerations(const Params& p, Variant variant, const Stat
 /// rolling constraints (8)) and the accelerations of CalcAccelerations.
 template <class S>
 StateT<S> CalcTimeDerivatives(const Params& p, Variant variant, const StateT<S>& x,
-                              const InputT<S>& in) {
+                              const InputT<S>& in,
+                              const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
   using std::cos;
   using std::sin;
-  const AccelerationsT<S> a = CalcAccelerations(p, variant, x, in);
+  const AccelerationsT<S> a = CalcAccelerations(p, variant, x, in, q_ext);
   const WheelRatesT<S> w = CalcWheelRates(p, x);
   StateT<S> xd;
   xd[kX] = x.u() * cos(x.theta());
@@ -165,9 +204,10 @@ struct ContactForces {
   double mu1, mu2;
 };
 
-/// Contact forces from the Newton-Euler equations of the whole robot, given its state, inputs
-/// and the accelerations of `variant`.
-ContactForces CalcContactForces(const Params& p, Variant variant, const State& x, const Input& in);
+/// Contact forces from the Newton-Euler equations of the whole robot, given its state, inputs,
+/// external forces `loads` and the accelerations of `variant`.
+ContactForces CalcContactForces(const Params& p, Variant variant, const State& x, const Input& in,
+                                std::span<const AppliedForce> loads = {});
 
 /// Contact point of each wheel on the floor, inertial frame [m].
 struct ContactPoints {
