@@ -34,6 +34,14 @@ add_library(twip_lib
   src/twip/linear/minimal.cpp
   src/twip/drive/dc_motor.cpp
   src/twip/linear/linearize.cpp
+  src/twip/control/reference.cpp
+  src/twip/control/controller.cpp
+  src/twip/control/smc.cpp
+  src/twip/control/pid.cpp
+  src/twip/control/linear_feedback.cpp
+  src/twip/control/lqr.cpp
+  src/twip/control/estimation.cpp
+  src/twip/sim/closed_loop.cpp
 )
 target_include_directories(twip_lib PUBLIC src)
 target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -173,16 +173,30 @@ InputT<S> CalcMotorTorques(const MotorParams& m, const ArmatureT<S>& a) {
 template <class S, int N>
 Eigen::Matrix<S, N, 1> CalcDrivenTimeDerivatives(const Params& p, const MotorParams& m,
                                                  Variant variant, const Eigen::Matrix<S, N, 1>& x,
-                                                 const VoltageInputT<S>& v) {
+                                                 const VoltageInputT<S>& v,
+                                                 const GeneralizedForcesT<S>& q_ext = {}) {
   const ArmatureT<S> a = CalcArmature(p, m, x, v);
   const StateT<S> q = x.template head<kStateSize>();
   Eigen::Matrix<S, N, 1> xd;
-  xd.template head<kStateSize>() = CalcTimeDerivatives(p, variant, q, CalcMotorTorques(m, a));
+  xd.template head<kStateSize>() =
+      CalcTimeDerivatives(p, variant, q, CalcMotorTorques(m, a), q_ext);
   if constexpr (N == kDrivenStateSize) {
     xd[kI1] = (a.v.V1 - m.R * a.i1 - a.emf1) / m.L;
     xd[kI2] = (a.v.V2 - m.R * a.i2 - a.emf2) / m.L;
   }
   return xd;
+}
+
+/// Voltages that make the motors deliver wheel torques `tau` [N m] at state x in steady current
+/// (the inductance ignored): V_i = R tau_i / (n1 K_t) + emf_i(x), before clamping [V]. The static
+/// inverse of (A1)-(A2) with which torque-designed controllers drive a voltage-driven robot.
+inline VoltageInput CalcVoltageForTorque(const Params& p, const MotorParams& m, const State& x,
+                                         const Input& tau) {
+  MotorParams no_l = m;
+  no_l.L = 0;
+  const ArmatureT<double> a =
+      CalcArmature<double, kStateSize>(p, no_l, x, VoltageInput{});  // for the back-EMF only
+  return {m.R * tau.tau1 / (m.n1 * m.K_t) + a.emf1, m.R * tau.tau2 / (m.n1 * m.K_t) + a.emf2};
 }
 
 /// What each motor does at one instant (index 1 = left motor / wheel 1, 2 = right / wheel 2).

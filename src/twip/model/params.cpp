@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 namespace twip {
 namespace {
@@ -126,6 +127,19 @@ const Preset* FindPreset(std::string_view name) {
     if (p.name == name) return &p;
   }
   return nullptr;
+}
+
+Params WithPayload(const Params& p, double mass, double d) {
+  Params q = p;
+  q.m_ch = p.m_ch + mass;
+  if (!(q.m_ch > 0)) throw std::invalid_argument("payload: the chassis mass would be <= 0");
+  q.h = (p.m_ch * p.h + mass * d) / q.m_ch;
+  const double shift = p.m_ch * (p.h - q.h) * (p.h - q.h) + mass * (d - q.h) * (d - q.h);
+  q.I_xx = p.I_xx + shift;
+  q.I_yy = p.I_yy + shift;
+  if (const auto errors = Validate(q); !errors.empty())
+    throw std::invalid_argument("payload: " + errors.front().field + " " + errors.front().message);
+  return q;
 }
 
 }  // namespace twip

@@ -60,6 +60,13 @@ struct ParamError {
 /// Returns an empty list for a physically valid set.
 std::vector<ParamError> Validate(const Params& p);
 
+/// The robot with a point mass `mass` [kg] added on the chassis axis at distance d [m] above the
+/// axle (negative mass removes one): m_ch' = m_ch + mass, h' = (m_ch h + mass d) / m_ch', and
+/// I_xx, I_yy about the new centre of mass by the parallel-axis theorem,
+/// I' = I + m_ch (h - h')^2 + mass (d - h')^2; I_zz is unchanged (the mass is on the axis).
+/// Throws std::invalid_argument if the result is not Validate()-clean (e.g. m_ch' <= 0).
+Params WithPayload(const Params& p, double mass, double d);
+
 /// A named parameter set with its provenance.
 struct Preset {
   std::string_view name;

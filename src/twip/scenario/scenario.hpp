@@ -33,6 +33,7 @@
 #include <string>
 #include <string_view>
 
+#include "twip/control/loop_spec.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/model/dynamics.hpp"
 #include "twip/model/params.hpp"
@@ -73,6 +74,9 @@ struct Scenario {
   std::optional<double> pitch_limit;  ///< [events] |pitch| limit [rad] in (0, pi]; absent: none
   bool floor_contact = true;   ///< [events] stop when the chassis touches the floor
   double friction_coefficient = 1.0;  ///< [checks] mu > 0 for the no-slip warning
+  /// [controller], [sensors], [estimator], [disturbance], [reference]: present when the scenario
+  /// has a [controller] table (then input_quantity is the controller's output and `input` is 0).
+  std::optional<control::ClosedLoopSpec> closed_loop;
 };
 
 /// A scenario that cannot be used: one message naming where and what.

@@ -1,5 +1,8 @@
 #include "twip/sim/simulate.hpp"
 
+#include "twip/sim/closed_loop.hpp"
+#include "twip/sim/run_common.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -16,9 +19,12 @@ const drive::MotorOutputs& MotorOf(const Sample& s) {
   return s.motor ? *s.motor : kNone;
 }
 
-constexpr std::size_t kMechanicalSignals = 32;
+const LoopSample& LoopOf(const Sample& s) {
+  static const LoopSample kNone{};
+  return s.loop ? *s.loop : kNone;
+}
 
-const std::array<Signal, kMechanicalSignals + 7> kSignals{{
+const std::array<Signal, 39> kSignals{{
     {"t", "s", "time", [](const Sample& s) { return s.t; }},
     {"x", "m", "axle midpoint, inertial X0", [](const Sample& s) { return s.x.x(); }},
     {"y", "m", "axle midpoint, inertial Y0", [](const Sample& s) { return s.x.y(); }},
@@ -66,22 +72,48 @@ const std::array<Signal, kMechanicalSignals + 7> kSignals{{
     {"P_el", "W", "electrical input power V1 i1 + V2 i2",
      [](const Sample& s) { return MotorOf(s).P1 + MotorOf(s).P2; }},
 }};
+constexpr std::size_t kMechanicalSignals = 32;
 
-std::vector<double> OutputGrid(double duration, double step) {
-  std::vector<double> grid;
-  const auto n = static_cast<long>(std::floor(duration / step * (1 + 1e-12)));
-  grid.reserve(static_cast<std::size_t>(n) + 2);
-  for (long k = 0; k <= n; ++k) grid.push_back(std::min(duration, static_cast<double>(k) * step));
-  if (duration - grid.back() > 1e-9 * step) grid.push_back(duration);
-  return grid;
-}
-
-std::string FormatTime(double t) {
-  std::ostringstream os;
-  os.precision(6);
-  os << t << " s";
-  return os.str();
-}
+// Closed-loop runs only, after the mechanical (and motor) columns.
+const std::array<Signal, 25> kLoopSignals{{
+    {"xi", "m", "travelled distance r_w (phi1 + phi2)/2", [](const Sample& s) { return LoopOf(s).xi; }},
+    {"gamma_ref", "rad", "pitch reference", [](const Sample& s) { return LoopOf(s).ref.gamma; }},
+    {"xi_ref", "m", "travelled-distance reference", [](const Sample& s) { return LoopOf(s).ref.xi; }},
+    {"u_ref", "m/s", "speed reference", [](const Sample& s) { return LoopOf(s).ref.u; }},
+    {"theta_ref", "rad", "heading reference", [](const Sample& s) { return LoopOf(s).ref.theta; }},
+    {"theta_dot_ref", "rad/s", "heading-rate reference",
+     [](const Sample& s) { return LoopOf(s).ref.theta_dot; }},
+    {"cross_track", "m", "distance from the reference path",
+     [](const Sample& s) { return LoopOf(s).ref.cross_track; }},
+    {"x_est", "m", "estimated x", [](const Sample& s) { return LoopOf(s).estimate.x(); }},
+    {"y_est", "m", "estimated y", [](const Sample& s) { return LoopOf(s).estimate.y(); }},
+    {"theta_est", "rad", "estimated heading", [](const Sample& s) { return LoopOf(s).estimate.theta(); }},
+    {"gamma_est", "rad", "estimated pitch", [](const Sample& s) { return LoopOf(s).estimate.gamma(); }},
+    {"u_est", "m/s", "estimated speed", [](const Sample& s) { return LoopOf(s).estimate.u(); }},
+    {"theta_dot_est", "rad/s", "estimated heading rate",
+     [](const Sample& s) { return LoopOf(s).estimate.theta_dot(); }},
+    {"gamma_dot_est", "rad/s", "estimated pitch rate",
+     [](const Sample& s) { return LoopOf(s).estimate.gamma_dot(); }},
+    {"cmd1", "N*m|V", "command to wheel 1 before limits", [](const Sample& s) { return LoopOf(s).command.ch1; }},
+    {"cmd2", "N*m|V", "command to wheel 2 before limits", [](const Sample& s) { return LoopOf(s).command.ch2; }},
+    {"applied1", "N*m|V", "command held on wheel 1 after limits",
+     [](const Sample& s) { return LoopOf(s).applied.ch1; }},
+    {"applied2", "N*m|V", "command held on wheel 2 after limits",
+     [](const Sample& s) { return LoopOf(s).applied.ch2; }},
+    {"gyro_y_meas", "rad/s", "last gyro reading, chassis y axis",
+     [](const Sample& s) { return LoopOf(s).gyro_pitch_rate; }},
+    {"accel_pitch_meas", "rad", "pitch from the last accelerometer reading",
+     [](const Sample& s) { return LoopOf(s).accel_pitch; }},
+    {"enc1_meas", "rad", "last encoder angle, wheel 1 relative to the chassis",
+     [](const Sample& s) { return LoopOf(s).encoder1; }},
+    {"enc2_meas", "rad", "last encoder angle, wheel 2 relative to the chassis",
+     [](const Sample& s) { return LoopOf(s).encoder2; }},
+    {"gamma_err", "rad", "pitch error gamma - gamma_ref",
+     [](const Sample& s) { return s.x.gamma() - LoopOf(s).ref.gamma; }},
+    {"theta_dot_err", "rad/s", "heading-rate error",
+     [](const Sample& s) { return s.x.theta_dot() - LoopOf(s).ref.theta_dot; }},
+    {"E_drawn", "J", "actuator energy drawn so far", [](const Sample& s) { return LoopOf(s).energy_drawn; }},
+}};
 
 // What the one integration loop (Run) needs of a plant: its state size N, the initial state, the
 // right-hand side and the sample at an output time.
@@ -145,25 +177,10 @@ SimulationResult Run(const Scenario& sc, const Plant& plant) {
   opt.atol = sc.atol;
   opt.max_step = sc.max_step;
 
-  std::vector<sim::OdeEvent<N>> events;
-  if (sc.pitch_limit) {
-    const double lim = *sc.pitch_limit;
-    events.push_back({"pitch_limit",
-                      [lim](double, const V& x) {
-                        return lim - std::abs(std::atan2(std::sin(x[kGamma]), std::cos(x[kGamma])));
-                      },
-                      -1, true});
-  }
-  if (sc.floor_contact && p.chassis_extent > p.r_w) {
-    events.push_back({"floor_contact",
-                      [&p](double, const V& x) {
-                        return CalcChassisClearance(p, State(x.template head<kStateSize>()));
-                      },
-                      -1, true});
-  }
+  const std::vector<sim::OdeEvent<N>> events = sim_detail::TerminalEvents<N>(sc, p);
 
   SimulationResult res;
-  const std::vector<double> grid = OutputGrid(sc.duration, sc.output_step);
+  const std::vector<double> grid = sim_detail::OutputGrid(sc.duration, sc.output_step);
   res.samples.reserve(grid.size());
   auto observer = [&](double t, const V& x) { res.samples.push_back(plant.At(t, x)); };
   const std::vector<double> breaks = sc.input.Breakpoints(0.0, sc.duration);
@@ -173,24 +190,62 @@ SimulationResult Run(const Scenario& sc, const Plant& plant) {
   res.status = ode.status;
   res.message = ode.message;
   res.stats = ode.stats;
-  for (const auto& e : ode.events) {
-    if (e.name == "pitch_limit") {
-      res.events.push_back({e.name, e.t,
-                            "the chassis fell past the pitch limit of " +
-                                std::to_string(*sc.pitch_limit) + " rad at t = " +
-                                FormatTime(e.t)});
-    } else {
-      res.events.push_back(
-          {e.name, e.t, "the chassis touched the floor at t = " + FormatTime(e.t)});
-    }
-  }
+  for (const auto& e : ode.events) res.events.push_back(sim_detail::DescribeEvent(sc, e.name, e.t));
   // The event time itself is the run's last sample, so its final state is recorded.
   if (ode.status == sim::OdeStatus::kTerminalEvent &&
       (res.samples.empty() || res.samples.back().t < ode.t_final)) {
     res.samples.push_back(plant.At(ode.t_final, ode.x_final));
   }
 
-  // Energy change and the no-slip / contact checks over the recorded samples.
+  sim_detail::CheckSamples(sc, res);
+  res.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return res;
+}
+
+MotorSummary SummariseMotors(const Scenario& sc, const SimulationResult& r) {
+  MotorSummary m;
+  for (const Sample& s : r.samples) {
+    const drive::MotorOutputs& o = *s.motor;
+    m.peak_current = std::max({m.peak_current, std::abs(o.i1), std::abs(o.i2)});
+    m.peak_voltage = std::max({m.peak_voltage, std::abs(o.V1), std::abs(o.V2)});
+    m.peak_power = std::max(m.peak_power, std::abs(o.P1 + o.P2));
+  }
+  const double t_end = r.samples.empty() ? 0.0 : r.samples.back().t;
+  m.saturation_time = sc.input.TimeBeyond(sc.motor->V_max, 0.0, t_end);
+  return m;
+}
+
+}  // namespace
+
+namespace sim_detail {
+
+std::vector<double> OutputGrid(double duration, double step) {
+  std::vector<double> grid;
+  const auto n = static_cast<long>(std::floor(duration / step * (1 + 1e-12)));
+  grid.reserve(static_cast<std::size_t>(n) + 2);
+  for (long k = 0; k <= n; ++k) grid.push_back(std::min(duration, static_cast<double>(k) * step));
+  if (duration - grid.back() > 1e-9 * step) grid.push_back(duration);
+  return grid;
+}
+
+std::string FormatTime(double t) {
+  std::ostringstream os;
+  os.precision(6);
+  os << t << " s";
+  return os.str();
+}
+
+SimulationEvent DescribeEvent(const Scenario& sc, const std::string& name, double t) {
+  if (name == "pitch_limit") {
+    return {name, t,
+            "the chassis fell past the pitch limit of " + std::to_string(*sc.pitch_limit) +
+                " rad at t = " + FormatTime(t)};
+  }
+  return {name, t, "the chassis touched the floor at t = " + FormatTime(t)};
+}
+
+void CheckSamples(const Scenario& sc, SimulationResult& res) {
   res.min_normal_force = std::numeric_limits<double>::infinity();
   double first_slip = -1, first_lift = -1;
   if (!res.samples.empty()) {
@@ -230,58 +285,57 @@ SimulationResult Run(const Scenario& sc, const Plant& plant) {
        << " N, first at t = " << FormatTime(first_lift) << "): the model keeps it on the floor";
     res.warnings.push_back(os.str());
   }
-  res.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return res;
 }
 
-MotorSummary SummariseMotors(const Scenario& sc, const SimulationResult& r) {
-  MotorSummary m;
-  for (const Sample& s : r.samples) {
-    const drive::MotorOutputs& o = *s.motor;
-    m.peak_current = std::max({m.peak_current, std::abs(o.i1), std::abs(o.i2)});
-    m.peak_voltage = std::max({m.peak_voltage, std::abs(o.V1), std::abs(o.V2)});
-    m.peak_power = std::max(m.peak_power, std::abs(o.P1 + o.P2));
-  }
-  const double t_end = r.samples.empty() ? 0.0 : r.samples.back().t;
-  m.saturation_time = sc.input.TimeBeyond(sc.motor->V_max, 0.0, t_end);
-  return m;
+}  // namespace sim_detail
+
+std::span<const Signal> Signals(bool with_motor, bool with_loop) {
+  static const std::array<std::vector<Signal>, 4> lists = [] {
+    std::array<std::vector<Signal>, 4> l;
+    for (int k = 0; k < 4; ++k) {
+      const bool motor = k & 1, loop = k & 2;
+      l[k].assign(kSignals.begin(), kSignals.begin() + (motor ? kSignals.size() : kMechanicalSignals));
+      if (loop) l[k].insert(l[k].end(), kLoopSignals.begin(), kLoopSignals.end());
+    }
+    return l;
+  }();
+  return lists[(with_motor ? 1 : 0) + (with_loop ? 2 : 0)];
 }
 
-}  // namespace
-
-std::span<const Signal> Signals(bool with_motor) {
-  return std::span<const Signal>(kSignals).first(with_motor ? kSignals.size() : kMechanicalSignals);
-}
-
-Sample MakeSample(const Params& p, Variant variant, double t, const State& x, const Input& in) {
+Sample MakeSample(const Params& p, Variant variant, double t, const State& x, const Input& in,
+                  std::span<const AppliedForce> loads) {
   Sample s;
   s.t = t;
   s.x = x;
   s.input = in;
   s.wheel_rates = CalcWheelRates(p, x);
   s.energy = CalcEnergy(p, x);
-  s.forces = CalcContactForces(p, variant, x, in);
+  s.forces = CalcContactForces(p, variant, x, in, loads);
   s.contacts = CalcContactPoints(p, x);
   return s;
 }
 
 template <int N>
 Sample MakeDrivenSample(const Params& p, const drive::MotorParams& m, Variant variant, double t,
-                        const Eigen::Matrix<double, N, 1>& x, const drive::VoltageInput& v) {
+                        const Eigen::Matrix<double, N, 1>& x, const drive::VoltageInput& v,
+                        std::span<const AppliedForce> loads) {
   const drive::MotorOutputs out = drive::CalcMotorOutputs<N>(p, m, x, v);
-  Sample s = MakeSample(p, variant, t, State(x.template head<kStateSize>()), {out.tau1, out.tau2});
+  Sample s = MakeSample(p, variant, t, State(x.template head<kStateSize>()), {out.tau1, out.tau2},
+                        loads);
   s.motor = out;
   return s;
 }
 template Sample MakeDrivenSample<kStateSize>(const Params&, const drive::MotorParams&, Variant,
                                              double, const Eigen::Matrix<double, kStateSize, 1>&,
-                                             const drive::VoltageInput&);
+                                             const drive::VoltageInput&,
+                                             std::span<const AppliedForce>);
 template Sample MakeDrivenSample<drive::kDrivenStateSize>(
     const Params&, const drive::MotorParams&, Variant, double,
-    const Eigen::Matrix<double, drive::kDrivenStateSize, 1>&, const drive::VoltageInput&);
+    const Eigen::Matrix<double, drive::kDrivenStateSize, 1>&, const drive::VoltageInput&,
+    std::span<const AppliedForce>);
 
 SimulationResult Simulate(const Scenario& sc) {
+  if (sc.closed_loop) return SimulateClosedLoop(sc);
   if (sc.input_quantity == InputQuantity::kTorque) return Run(sc, TorquePlant{sc});
   if (!sc.motor) throw std::invalid_argument("Simulate: voltage inputs need Scenario::motor");
   const drive::MotorParams& m = *sc.motor;

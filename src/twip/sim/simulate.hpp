@@ -4,18 +4,34 @@
 // L = 0), driven by one integration loop for both.
 #pragma once
 
+#include <complex>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "twip/control/reference.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/model/dynamics.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/ode.hpp"
 
 namespace twip {
+
+/// What a closed loop adds to a sample: the controller's view and action, held since its last
+/// tick (zero-order hold), and the last sensor readings.
+struct LoopSample {
+  control::ReferenceValues ref;  ///< references of the last tick
+  State estimate;                ///< the controller's state estimate at its last tick
+  InputValues command;           ///< last command before limits [N m or V]
+  InputValues applied;           ///< the command held on the plant, after limits [N m or V]
+  double xi = 0;                 ///< true travelled distance r_w (phi1 + phi2)/2 [m]
+  double gyro_pitch_rate = 0;    ///< last gyro reading about the chassis y axis [rad/s]
+  double accel_pitch = 0;        ///< pitch from the last accelerometer reading [rad]
+  double encoder1 = 0, encoder2 = 0;  ///< last quantised encoder angles phi_i - gamma [rad]
+  double energy_drawn = 0;       ///< integral of the actuator power so far [J]
+};
 
 /// Everything recorded at one output time.
 struct Sample {
@@ -27,6 +43,7 @@ struct Sample {
   EnergyT<double> energy;
   ContactForces forces;
   ContactPoints contacts;
+  std::optional<LoopSample> loop;  ///< closed-loop runs only
 };
 
 /// A named, unit-carrying column of the output; the one list the CSV writer and reports use.
@@ -40,10 +57,14 @@ struct Signal {
 /// (clamped) voltages V1, V2 [V], currents i1, i2 [A], motor shaft speeds omega_m1, omega_m2
 /// [rad/s] and the electrical input power P_el = V1 i1 + V2 i2 [W] (they read 0 on a sample
 /// without motor outputs). Torque-driven runs have no motor columns.
-std::span<const Signal> Signals(bool with_motor = false);
+/// `with_loop` appends the closed-loop columns (references, estimates, commands, measurements,
+/// tracking errors; they read 0 on a sample without loop data).
+std::span<const Signal> Signals(bool with_motor = false, bool with_loop = false);
 
-/// Builds the sample at time t from the state (derived signals evaluated for `variant`).
-Sample MakeSample(const Params& p, Variant variant, double t, const State& x, const Input& in);
+/// Builds the sample at time t from the state (derived signals evaluated for `variant`; contact
+/// forces under the external `loads`).
+Sample MakeSample(const Params& p, Variant variant, double t, const State& x, const Input& in,
+                  std::span<const AppliedForce> loads = {});
 
 /// The sample of a voltage-driven run at driven state x (N = drive::DrivenStateSize(m): 11 with
 /// the currents [A] when m.L > 0, 9 when L = 0) under commanded voltages v [V]: the motor outputs
@@ -51,7 +72,8 @@ Sample MakeSample(const Params& p, Variant variant, double t, const State& x, co
 /// N = 9 and N = 11; throws std::invalid_argument if N does not match L.
 template <int N>
 Sample MakeDrivenSample(const Params& p, const drive::MotorParams& m, Variant variant, double t,
-                        const Eigen::Matrix<double, N, 1>& x, const drive::VoltageInput& v);
+                        const Eigen::Matrix<double, N, 1>& x, const drive::VoltageInput& v,
+                        std::span<const AppliedForce> loads = {});
 
 struct SimulationEvent {
   std::string name;         ///< "pitch_limit" or "floor_contact"
@@ -67,6 +89,43 @@ struct MotorSummary {
   /// Time in [0, final time] during which a command exceeds V_max, so at least one motor gets
   /// the clamped voltage [s]; exact, from the input signal (InputSignal::TimeBeyond).
   double saturation_time = 0;
+};
+
+/// Error statistics of one tracked quantity over a closed-loop run (error = value - reference).
+struct TrackingMetric {
+  std::string name;   ///< "pitch", "speed", "position", "heading", "yaw_rate", "cross_track"
+  std::string unit;
+  double rms = 0;     ///< root mean square over the samples from the reference's start
+  double peak = 0;    ///< max |error| over the same samples
+  double final = 0;   ///< error at the last sample
+  /// Last time the error was outside its band max(2% of peak, floor) [s]; 0 if never, NaN if
+  /// still outside at the end. Floors: 5e-3 rad, 1e-2 m/s, 1e-2 m, 1e-2 rad, 1e-2 rad/s, 1e-2 m.
+  double settling_time = 0;
+  /// How far the error swings past zero, opposite to its initial sign, relative to its initial
+  /// magnitude [%]; 0 when the initial error is 0.
+  double overshoot = 0;
+};
+
+/// The figures of merit of a closed-loop run.
+struct ClosedLoopSummary {
+  std::string controller;           ///< kind name
+  bool fell = false;                ///< the run ended on a pitch-limit or floor-contact event
+  double fall_time = 0;             ///< [s] when it fell
+  double peak_pitch = 0;            ///< max |gamma| [rad]
+  std::vector<TrackingMetric> tracking;
+  double peak_torque = 0;           ///< max |wheel torque| over the samples [N m]
+  double peak_voltage = 0;          ///< voltage-driven: max |applied voltage| [V]
+  double peak_current = 0;          ///< voltage-driven: max |armature current| [A]
+  /// Time during which the held command exceeded its limit (torque_limit or V_max) on at least
+  /// one wheel [s]; exact for the zero-order hold.
+  double saturation_time = 0;
+  /// Integral of the actuator power [J]: the motors' mechanical power sum tau_i (phi_i' - gamma')
+  /// for torque commands, the electrical V1 i1 + V2 i2 for voltage commands; integrated as a
+  /// state of the ODE.
+  double energy_drawn = 0;
+  long ticks = 0;                   ///< controller ticks computed
+  std::vector<std::complex<double>> design_poles;  ///< linear designs: closed-loop poles
+  Eigen::MatrixXd gain;             ///< linear designs: the state-feedback gain
 };
 
 struct SimulationResult {
@@ -85,6 +144,7 @@ struct SimulationResult {
   double min_normal_force = 0;   ///< min over samples and wheels [N]
   double wall_time = 0;          ///< [s]
   std::optional<MotorSummary> motor;  ///< voltage-driven runs only
+  std::optional<ClosedLoopSummary> closed_loop;  ///< closed-loop runs only
   bool ok() const {
     return status == sim::OdeStatus::kCompleted || status == sim::OdeStatus::kTerminalEvent;
   }

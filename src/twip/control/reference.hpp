@@ -1,0 +1,69 @@
+// What a closed loop is asked to do: pitch, speed, position, heading, yaw-rate references or a
+// path of waypoints, as functions of time (and, for a path, of where the robot thinks it is).
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "twip/model/params.hpp"
+#include "twip/model/state.hpp"
+
+namespace twip::control {
+
+/// The scenario's [reference] table. Absent entries keep the robot still and upright: u = 0,
+/// theta_dot = 0, gamma = 0, position and heading held at their initial values.
+struct ReferenceSpec {
+  double t_step = 0;                ///< [s] the references below apply from t_step on (before: 0)
+  double gamma = 0;                 ///< desired pitch [rad]
+  double u = 0;                     ///< desired forward speed [m/s]
+  std::optional<double> position;   ///< desired travelled distance xi [m] (then u_ref = 0)
+  double theta_dot = 0;             ///< desired heading rate [rad/s]
+  std::optional<double> theta;      ///< desired heading [rad] (then theta_dot_ref = 0)
+  /// Path to follow (inertial X0, Y0 [m]); followed by pure pursuit at `speed` with `lookahead`.
+  std::vector<std::pair<double, double>> waypoints;
+  double speed = 0.5;               ///< [m/s] cruise speed along the waypoints
+  double lookahead = 0.5;           ///< [m] pure-pursuit look-ahead distance
+  double arrive_radius = 0.1;       ///< [m] the last waypoint counts as reached within this
+};
+
+/// Travelled distance along the heading, xi = r_w (phi1 + phi2) / 2 [m] (xi' = u exactly, by the
+/// rolling constraints (8)), the longitudinal coordinate of the paper's e3 = xi - xi_d (33).
+inline double Xi(const Params& p, const State& x) { return 0.5 * p.r_w * (x.phi1() + x.phi2()); }
+
+/// The references at one controller tick: every channel defined, consistent with each other
+/// (xi_ref' = u_ref, theta_ref' = theta_dot_ref).
+struct ReferenceValues {
+  double gamma = 0;      ///< [rad]
+  double gamma_dot = 0;  ///< [rad/s]
+  double xi = 0;         ///< [m]
+  double u = 0;          ///< [m/s]
+  double u_dot = 0;      ///< [m/s^2]
+  double theta = 0;      ///< [rad]
+  double theta_dot = 0;  ///< [rad/s]
+  double cross_track = 0;  ///< distance of the estimated position from the path [m] (waypoints)
+};
+
+/// Generates ReferenceValues over a run. Deterministic; the only state is the path follower's
+/// current segment and whether (and where) it arrived.
+class Reference {
+ public:
+  /// `x0` is the initial state (the references start from its xi and heading).
+  Reference(const ReferenceSpec& spec, const Params& p, const State& x0);
+
+  /// References at tick time t [s] (non-decreasing between calls) given the controller's state
+  /// estimate (used by the path follower only).
+  ReferenceValues At(double t, const State& x_hat);
+
+  const ReferenceSpec& spec() const { return spec_; }
+
+ private:
+  ReferenceSpec spec_;
+  Params p_;
+  double xi0_, theta0_;
+  double xi_ = 0, theta_ = 0;  // where the path follower arrived
+  std::size_t segment_ = 0;
+  bool arrived_ = false;
+};
+
+}  // namespace twip::control

@@ -1,0 +1,33 @@
+// The sampled-data closed loop: a controller at its own rate with zero-order hold, computation
+// delay and actuator limits; sensors at their own rates with seeded noise; an estimator; pushes,
+// payload changes and a slope; the plant integrated between the instants where anything changes.
+#pragma once
+
+#include "twip/scenario/scenario.hpp"
+#include "twip/sim/simulate.hpp"
+
+namespace twip {
+
+/// Runs a scenario with `closed_loop` set (Simulate() calls this for such scenarios).
+///
+/// Time line: every instant at which something happens — a controller tick k/rate, a sensor
+/// sample, a delayed command taking effect, a push starting or ending, the payload change — ends
+/// an integration segment; within a segment the command and the loads are constant, so the
+/// integrator never steps over a discontinuity. At an instant, in this order: loads change,
+/// delayed commands take effect, sensors sample the true state, the estimator updates, the
+/// controller ticks (its command takes effect at once without delay). Samples on the output grid
+/// show the plant after the instant's updates. The true state and the controller's view are both
+/// recorded (Sample::loop). Bit-for-bit repeatable for a given scenario and seed.
+/// Throws std::invalid_argument for an inconsistent set-up (the parser prevents those).
+SimulationResult SimulateClosedLoop(const Scenario& scenario);
+
+/// Plant parameters on a slope: the floor-normal gravity g cos(slope) (the along-floor part acts
+/// as the loads of SlopeLoads).
+Params ParamsOnSlope(const Params& p, double slope);
+
+/// Along-floor gravity on a slope rising by `slope` [rad] towards azimuth `direction` [rad]:
+/// on the chassis at its centre of mass and on the wheels at the axle, frame 1 [N].
+std::array<AppliedForce, 2> SlopeLoads(const Params& p, const State& x, double slope,
+                                       double direction, double g);
+
+}  // namespace twip
