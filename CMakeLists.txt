@@ -17,6 +17,31 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# The report front end (report/src: uPlot, three.js), bundled by esbuild into one JS and one CSS
+# file and embedded in the library, so `twip report` needs no files at run time. The npm packages
+# come from `npm ci` in report/ (scripts/setup.sh).
+set(TWIP_REPORT_DIR ${PROJECT_SOURCE_DIR}/report)
+set(TWIP_ESBUILD ${TWIP_REPORT_DIR}/node_modules/.bin/esbuild)
+if(NOT EXISTS ${TWIP_ESBUILD})
+  message(FATAL_ERROR "${TWIP_ESBUILD} is missing: run scripts/setup.sh (it runs npm ci in report/)")
+endif()
+file(GLOB_RECURSE TWIP_REPORT_SOURCES CONFIGURE_DEPENDS ${TWIP_REPORT_DIR}/src/*)
+set(TWIP_BUNDLE_DIR ${CMAKE_CURRENT_BINARY_DIR}/report)
+add_custom_command(
+  OUTPUT ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css
+  COMMAND ${TWIP_ESBUILD} ${TWIP_REPORT_DIR}/src/main.js --bundle --minify --format=iife
+          --target=es2020 --legal-comments=none --log-level=warning
+          --outfile=${TWIP_BUNDLE_DIR}/bundle.js
+  DEPENDS ${TWIP_REPORT_SOURCES} ${TWIP_REPORT_DIR}/package-lock.json
+  WORKING_DIRECTORY ${TWIP_REPORT_DIR}
+  COMMENT "Bundling the report front end (esbuild)")
+add_custom_command(
+  OUTPUT ${TWIP_BUNDLE_DIR}/report_bundle.cpp
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_report.py
+          ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css ${TWIP_BUNDLE_DIR}/report_bundle.cpp
+  DEPENDS ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css ${PROJECT_SOURCE_DIR}/cmake/embed_report.py
+  COMMENT "Embedding the report front end")
+
 # The library: one folder per concern under src/twip.
 add_library(twip_lib
   src/twip/model/params.cpp
@@ -34,6 +59,8 @@ add_library(twip_lib
   src/twip/linear/minimal.cpp
   src/twip/drive/dc_motor.cpp
   src/twip/linear/linearize.cpp
+  src/twip/report/report.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp
 )
 target_include_directories(twip_lib PUBLIC src)
 target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

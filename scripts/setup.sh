@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
-# Installs every Debian package twip needs to build and test (idempotent; quiet when all present).
+# Installs every Debian package twip needs to build and test, and the report front end's npm
+# packages (report/node_modules, from the committed package-lock.json). Idempotent; quiet when
+# everything is present.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 packages=(
   g++ cmake make
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-sympy python3-numpy
+  nodejs chromium
 )
+# npm: Debian's package, unless an npm is already on the PATH (e.g. one that came with Node.js).
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -16,4 +22,12 @@ if ((${#missing[@]})); then
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# The report front end: npm ci when node_modules is missing or older than the lock file.
+stamp=report/node_modules/.package-lock.json
+if [ ! -f "$stamp" ] || [ report/package-lock.json -nt "$stamp" ] || [ ! -x report/node_modules/.bin/esbuild ]; then
+  echo "setup: npm ci in report/"
+  (cd report && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  touch "$stamp"
 fi

@@ -35,3 +35,14 @@ twip_test(test_linear linear_test.cpp)
 twip_test(test_drive drive_test.cpp)
 twip_test(test_minimal minimal_test.cpp)
 add_test(NAME cli_linear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_linear_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR})
+
+# The HTML report: runs and reports built with twip, bad input at the command line, then every
+# page opened in Debian's headless Chromium (playwright-core from report/node_modules). Runs,
+# reports, screenshots and the measured load times stay in build/tests/report_out.
+add_test(NAME report
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/report_out)
+set_tests_properties(report PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_executable(test_report report_unit_test.cpp)
+target_link_libraries(test_report PRIVATE twip_lib GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_report TEST_PREFIX "report." DISCOVERY_TIMEOUT 60)

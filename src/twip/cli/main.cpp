@@ -13,6 +13,7 @@
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/responses.hpp"
 #include "twip/io/output.hpp"
+#include "twip/report/report.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 
@@ -64,13 +65,24 @@ std::string FormatComparison(const twip::RunComparison& c) {
   return os.str();
 }
 
-int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool error_estimate) {
+int RunReport(const std::vector<std::string>& dirs, const std::string& out, const std::string& title,
+              bool quiet) {
+  const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
+  const std::filesystem::path file = out.empty() ? twip::report::DefaultReportPath(paths) : std::filesystem::path(out);
+  twip::report::WriteReport(paths, file, {.title = title});
+  if (!quiet) std::cout << "report written to " << file.string() << "\n";
+  return 0;
+}
+
+int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool error_estimate,
+                bool report) {
   const Scenario sc = Load(a);
   const twip::SimulationResult r = twip::Simulate(sc);
   std::optional<twip::IntegrationError> err;
   if (error_estimate) err = twip::EstimateIntegrationError(sc, r);
   const auto dir = OutDir(out, sc);
   twip::WriteRun(dir, sc, r, err ? &*err : nullptr);
+  if (report) twip::report::WriteReport({dir}, dir / "report.html", {});
   if (!quiet) {
     std::cout << twip::FormatSummaryText(sc, r);
     if (err) {
@@ -78,12 +90,12 @@ int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool 
                 << " m, angles " << err->max_angle << " rad, speed " << err->max_speed
                 << " m/s, rates " << err->max_rate << " rad/s\n";
     }
-    std::cout << "  written to " << dir.string() << "/\n";
+    std::cout << "  written to " << dir.string() << "/" << (report ? " (with report.html)" : "") << "\n";
   }
   return r.ok() ? 0 : kExitFailed;
 }
 
-int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet) {
+int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet, bool report) {
   Scenario mm = Load(a);
   Scenario cm = mm;
   mm.variant = twip::Variant::kModified;
@@ -95,9 +107,11 @@ int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet) {
   twip::WriteRun(dir / "modified", mm, rm);
   twip::WriteRun(dir / "conventional", cm, rc);
   twip::WriteFileAtomically(dir / "comparison.json", twip::ComparisonJson(c).dump(2) + "\n");
+  if (report) twip::report::WriteReport({dir / "modified", dir / "conventional"}, dir / "report.html", {});
   if (!quiet) {
     std::cout << twip::FormatSummaryText(mm, rm) << twip::FormatSummaryText(cm, rc)
-              << FormatComparison(c) << "  written to " << dir.string() << "/\n";
+              << FormatComparison(c) << "  written to " << dir.string() << "/"
+              << (report ? " (with report.html)" : "") << "\n";
   }
   return rm.ok() && rc.ok() ? 0 : kExitFailed;
 }
@@ -319,7 +333,9 @@ int main(int argc, char** argv) {
 
   ScenarioArgs sim_args, cmp_args, show_args;
   std::string sim_out, cmp_out, preset_name;
-  bool quiet = false, error_estimate = false;
+  bool quiet = false, error_estimate = false, sim_report = false, cmp_report = false;
+  std::vector<std::string> report_dirs;
+  std::string report_out, report_title;
 
   auto* sim = app.add_subcommand("simulate", "simulate a scenario; write timeseries.csv and summary.json");
   AddScenarioArgs(sim, sim_args);
@@ -327,11 +343,20 @@ int main(int argc, char** argv) {
   sim->add_flag("-q,--quiet", quiet, "print nothing on success");
   sim->add_flag("--error-estimate", error_estimate,
                 "also run a tighter reference and report the global integration error");
+  sim->add_flag("--report", sim_report, "also write DIR/report.html (see `twip report`)");
 
   auto* cmp = app.add_subcommand("compare", "run the modified and the conventional model side by side");
   AddScenarioArgs(cmp, cmp_args);
   cmp->add_option("-o,--output", cmp_out, "output folder (default: results/NAME)");
   cmp->add_flag("-q,--quiet", quiet, "print nothing on success");
+  cmp->add_flag("--report", cmp_report, "also write DIR/report.html with both runs overlaid");
+
+  auto* rep = app.add_subcommand("report", "write one self-contained HTML report of one or more run folders");
+  rep->add_option("runs", report_dirs, "run folders (written by simulate or compare)")->required();
+  rep->add_option("-o,--output", report_out,
+                  "HTML file (default: RUN_DIR/report.html for one run, else report.html beside the first)");
+  rep->add_option("--title", report_title, "page title");
+  rep->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   auto* pre = app.add_subcommand("presets", "list the parameter presets, or print one as TOML");
   pre->add_option("name", preset_name, "preset to print");
@@ -365,8 +390,9 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
   try {
-    if (*sim) return RunSimulate(sim_args, sim_out, quiet, error_estimate);
-    if (*cmp) return RunCompare(cmp_args, cmp_out, quiet);
+    if (*sim) return RunSimulate(sim_args, sim_out, quiet, error_estimate, sim_report);
+    if (*cmp) return RunCompare(cmp_args, cmp_out, quiet, cmp_report);
+    if (*rep) return RunReport(report_dirs, report_out, report_title, quiet);
     if (*pre) return RunPresets(preset_name);
     if (*lin) return RunLinear("linearize", lin_args);
     if (*tf) return RunLinear("tf", tf_args);
@@ -377,6 +403,9 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const BadInput& e) {
+    std::cerr << "twip: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const twip::report::ReportError& e) {
     std::cerr << "twip: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const twip::ScenarioError& e) {
