@@ -69,6 +69,8 @@ add_library(twip_lib
   src/twip/sim/closed_loop.cpp
   src/twip/report/report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp
+  src/twip/control/sensors.cpp
+  src/twip/control/estimators.cpp
 )
 target_include_directories(twip_lib PUBLIC src)
 target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
