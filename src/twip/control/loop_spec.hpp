@@ -8,34 +8,19 @@
 #include <string_view>
 
 #include "twip/control/controller.hpp"
+#include "twip/control/estimators.hpp"
 #include "twip/control/reference.hpp"
+#include "twip/control/sensors.hpp"
 
 namespace twip::control {
-
-/// IMU on the chassis: a rate gyro and an accelerometer, body (chassis) frame.
-struct ImuSpec {
-  double rate = 500;            ///< sample rate [Hz]
-  double height = 0.2;          ///< position on the chassis axis above the axle [m]
-  double gyro_noise = 0;        ///< white-noise standard deviation per sample [rad/s]
-  double gyro_bias = 0;         ///< initial bias, all three axes [rad/s]
-  double gyro_bias_drift = 0;   ///< bias random walk [rad/s/sqrt(s)]
-  double accel_noise = 0;       ///< white-noise standard deviation per sample [m/s^2]
-  double accel_bias = 0;        ///< bias, all three axes [m/s^2]
-};
-
-/// Incremental encoders on the motors, counting the wheel angle relative to the chassis.
-struct EncoderSpec {
-  double rate = 500;          ///< sample rate [Hz]
-  int counts_per_rev = 2048;  ///< counts per wheel revolution (after the gearbox)
-};
 
 /// The scenario's [sensors] table. Without it (or with enabled = false) the estimator kind must
 /// be "true_state".
 struct SensorSpec {
   bool enabled = false;
   std::uint64_t seed = 1;  ///< seeds every noise source (each sensor derives its own stream)
-  ImuSpec imu;
-  EncoderSpec encoders;
+  ImuParams imu;
+  EncoderParams encoders;
 };
 
 enum class EstimatorKind {
@@ -49,7 +34,9 @@ std::optional<EstimatorKind> ParseEstimatorKind(std::string_view name);
 /// The scenario's [estimator] table.
 struct EstimatorSpec {
   EstimatorKind kind = EstimatorKind::kTrueState;
-  double time_constant = 0.5;  ///< complementary filter time constant tau [s]
+  /// Filter settings (the pitch filter kind follows `kind`): complementary time constant,
+  /// heading-rate source, encoder rate window.
+  StateEstimatorParams params;
 };
 
 /// A force on the chassis over [t, t + duration), frame 1 (it turns with the robot) [N].

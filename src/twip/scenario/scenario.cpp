@@ -1,5 +1,7 @@
 #include "twip/scenario/scenario.hpp"
 
+#include "twip/control/estimation.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -164,14 +166,53 @@ constexpr std::string_view kInputKeys[] = {
     "tau1_before", "tau2_before", "V1_before", "V2_before", "file", "interpolation"};
 constexpr std::string_view kEventsKeys[] = {"pitch_limit", "floor_contact"};
 constexpr std::string_view kChecksKeys[] = {"friction_coefficient"};
-constexpr std::string_view kTableNames[] = {"scenario",   "robot", "motor",  "model", "initial",
-                                            "simulation", "input", "events", "checks"};
+constexpr std::string_view kTableNames[] = {
+    "scenario", "robot",  "motor",      "model",   "initial",   "simulation",  "input",
+    "events",   "checks", "controller", "sensors", "estimator", "disturbance", "reference"};
 constexpr std::string_view kVariantNames[] = {"modified", "conventional"};
 constexpr std::string_view kIntegratorNames[] = {"rk4", "dopri5"};
 constexpr std::string_view kInputTypes[] = {"constant", "step", "series"};
 constexpr std::string_view kInterpolations[] = {"linear", "hold"};
 constexpr std::string_view kInputQuantities[] = {"torque", "voltage"};
 constexpr std::string_view kBackEmfSides[] = {"motor_shaft", "wheel_side"};
+
+// The closed-loop tables. [controller] lists the union over controller types; ReadController
+// checks which of them a type uses.
+constexpr std::string_view kControllerCommonKeys[] = {"type", "rate", "delay", "output", "torque_limit"};
+constexpr std::string_view kSmcKeys[] = {"model", "c1", "c2", "c3", "k1", "k2", "k3",
+                                         "k4",    "k5", "k6", "boundary_layer"};
+constexpr std::string_view kLqrKeys[] = {"q", "r", "integral"};
+constexpr std::string_view kPlaceKeys[] = {"poles", "integral"};
+constexpr std::string_view kPidKeys[] = {"balance_kp",  "balance_ki",  "balance_kd", "velocity_kp",
+                                         "velocity_ki", "position_kp", "steering_kp", "steering_ki",
+                                         "heading_kp",  "max_pitch_ref"};
+constexpr std::string_view kSensorsKeys[] = {
+    "enabled",     "seed",         "imu_rate",     "imu_height",   "gyro_noise",    "gyro_bias",
+    "gyro_bias_drift", "accel_noise", "accel_bias", "encoder_rate", "encoder_counts"};
+constexpr std::string_view kEstimatorKeys[] = {"type", "time_constant", "heading_rate", "rate_window"};
+constexpr std::string_view kDisturbanceKeys[] = {
+    "push_time",    "push_duration", "push_force_x",   "push_force_y", "push_height",
+    "payload_time", "payload_mass",  "payload_height", "slope",        "slope_direction"};
+constexpr std::string_view kReferenceKeys[] = {"t_step", "gamma", "u", "position", "theta_dot", "theta",
+                                               "waypoints", "speed", "lookahead", "arrive_radius"};
+constexpr std::string_view kControllerTypes[] = {"smc", "lqr", "dlqr", "place", "pid"};
+constexpr std::string_view kEstimatorTypes[] = {"true_state", "complementary", "kalman"};
+constexpr std::string_view kIntegralActions[] = {"none", "position", "speed"};
+constexpr std::string_view kHeadingRateSources[] = {"encoders", "gyro"};
+constexpr std::string_view kLoopTables[] = {"sensors", "estimator", "disturbance", "reference"};
+
+std::span<const std::string_view> ControllerKeys() {
+  static const std::vector<std::string_view> keys = [] {
+    std::vector<std::string_view> k(std::begin(kControllerCommonKeys), std::end(kControllerCommonKeys));
+    for (auto list : {std::span<const std::string_view>(kSmcKeys), std::span<const std::string_view>(kLqrKeys),
+                      std::span<const std::string_view>(kPlaceKeys), std::span<const std::string_view>(kPidKeys)}) {
+      for (std::string_view n : list)
+        if (std::find(k.begin(), k.end(), n) == k.end()) k.push_back(n);
+    }
+    return k;
+  }();
+  return keys;
+}
 
 // "preset", every numeric field of the parameter table, then `extra`: the keys of [robot] and
 // [motor].
@@ -224,6 +265,11 @@ std::span<const std::string_view> KeysOf(std::string_view table) {
   if (table == "input") return kInputKeys;
   if (table == "events") return kEventsKeys;
   if (table == "checks") return kChecksKeys;
+  if (table == "controller") return ControllerKeys();
+  if (table == "sensors") return kSensorsKeys;
+  if (table == "estimator") return kEstimatorKeys;
+  if (table == "disturbance") return kDisturbanceKeys;
+  if (table == "reference") return kReferenceKeys;
   return {};
 }
 
@@ -791,6 +837,311 @@ void ReadChecks(const Section& sec, Scenario& s) {
   s.friction_coefficient = sec.Positive("friction_coefficient", 1.0);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The closed-loop tables
+
+// An array of numbers (integers or floats), each finite.
+std::optional<std::vector<double>> Numbers(const Section& sec, std::string_view key) {
+  const toml::node* n = sec.Node(key);
+  if (!n) return std::nullopt;
+  const toml::array* a = n->as_array();
+  if (!a) sec.Fail(key, "wrong type: expected an array of numbers, found " + Describe(*n));
+  std::vector<double> v;
+  for (const toml::node& e : *a) {
+    if (const auto* i = e.as_integer()) v.push_back(static_cast<double>(i->get()));
+    else if (const auto* f = e.as_floating_point()) v.push_back(f->get());
+    else sec.Fail(key, "entry " + std::to_string(v.size()) + ": expected a number, found " + Describe(e));
+    if (!std::isfinite(v.back())) sec.Fail(key, "entry " + std::to_string(v.size() - 1) + " is not finite");
+  }
+  return v;
+}
+
+// "a", "a+bj", "a-bj", "bj" (also with i) -> complex; nullopt for other text.
+std::optional<std::complex<double>> ParseComplex(std::string_view text) {
+  std::string t;
+  for (char c : text) if (c != ' ') t += c;
+  if (t.empty()) return std::nullopt;
+  if (t.back() != 'j' && t.back() != 'i') {
+    const auto v = ParseDouble(t);
+    return v ? std::optional<std::complex<double>>(*v) : std::nullopt;
+  }
+  t.pop_back();
+  std::size_t split = std::string::npos;
+  for (std::size_t k = t.size(); k-- > 1;) {
+    if ((t[k] == '+' || t[k] == '-') && t[k - 1] != 'e' && t[k - 1] != 'E') { split = k; break; }
+  }
+  const std::string re = split == std::string::npos ? "0" : t.substr(0, split);
+  std::string im = split == std::string::npos ? t : t.substr(split);
+  if (im == "+" || im == "-" || im.empty()) im += "1";
+  const auto r = ParseDouble(re), i = ParseDouble(im);
+  if (!r || !i) return std::nullopt;
+  return std::complex<double>(*r, *i);
+}
+
+std::vector<std::complex<double>> Poles(const Section& sec) {
+  const toml::node* n = sec.Node("poles");
+  const toml::array* a = n ? n->as_array() : nullptr;
+  if (!a) sec.Fail("poles", "expected an array of poles [1/s], numbers or strings like \"-3+2j\"");
+  std::vector<std::complex<double>> poles;
+  for (const toml::node& e : *a) {
+    std::optional<std::complex<double>> p;
+    if (const auto* i = e.as_integer()) p = static_cast<double>(i->get());
+    else if (const auto* f = e.as_floating_point()) p = f->get();
+    else if (const auto* str = e.as_string()) p = ParseComplex(str->get());
+    if (!p || !std::isfinite(p->real()) || !std::isfinite(p->imag()))
+      sec.Fail("poles", "entry " + std::to_string(poles.size()) + ": cannot read " + Describe(e) +
+                            " as a pole (a number or a string like \"-3+2j\")");
+    poles.push_back(*p);
+  }
+  return poles;
+}
+
+std::vector<std::pair<double, double>> Waypoints(const Section& sec) {
+  const toml::node* n = sec.Node("waypoints");
+  const toml::array* a = n ? n->as_array() : nullptr;
+  if (!a) sec.Fail("waypoints", "expected an array of [x, y] points [m]");
+  std::vector<std::pair<double, double>> w;
+  for (const toml::node& e : *a) {
+    const toml::array* xy = e.as_array();
+    std::optional<double> x, y;
+    const auto num = [](const toml::node& v) -> std::optional<double> {
+      if (const auto* i = v.as_integer()) return static_cast<double>(i->get());
+      if (const auto* f = v.as_floating_point()) return f->get();
+      return std::nullopt;
+    };
+    if (xy && xy->size() == 2) x = num(*xy->get(0)), y = num(*xy->get(1));
+    if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y))
+      sec.Fail("waypoints", "point " + std::to_string(w.size()) + ": expected [x, y] with two finite numbers, found " +
+                                Describe(e));
+    w.push_back({*x, *y});
+  }
+  if (w.empty()) sec.Fail("waypoints", "needs at least one point");
+  return w;
+}
+
+double NonNegative(const Section& sec, std::string_view key, double fallback) {
+  const double v = sec.Finite(key, fallback);
+  if (v < 0) sec.Fail(key, "must be >= 0 (got " + FormatNumber(v) + ")");
+  return v;
+}
+
+// An exception from a library constructor ("c2 must be > 0: ...") at the key its message starts
+// with when that is a key of the table, else at the table's `fallback` key.
+[[noreturn]] void FailAtMessageKey(const Section& sec, std::string_view fallback, const std::string& what,
+                                   std::span<const std::pair<std::string_view, std::string_view>> aliases = {}) {
+  std::string first = what.substr(0, what.find_first_of(" [:"));
+  for (const auto& [lib, key] : aliases) {
+    if (first == lib) first = std::string(key);
+  }
+  const std::string_view key = sec.Node(first) ? std::string_view(first) : fallback;
+  if (sec.Node(key)) sec.Fail(key, what);
+  sec.FailMissing(key, what);
+}
+
+void ReadController(const Section& sec, const Context& ctx, Scenario& s, control::ClosedLoopSpec& cl) {
+  if (!sec.Node("type"))
+    sec.FailMissing("type", "missing: the controller type (" + Join(kControllerTypes, " or ") + ")");
+  const std::string type = sec.Choice("type", "", "controller type", kControllerTypes);
+  control::ControllerSpec& c = cl.controller;
+  c = control::ControllerSpec{};
+  c.kind = *control::ParseControllerKind(type);
+  std::vector<std::string_view> keys(std::begin(kControllerCommonKeys), std::end(kControllerCommonKeys));
+  std::span<const std::string_view> own;
+  if (type == "smc") own = kSmcKeys;
+  if (type == "lqr" || type == "dlqr") own = kLqrKeys;
+  if (type == "place") own = kPlaceKeys;
+  if (type == "pid") own = kPidKeys;
+  keys.insert(keys.end(), own.begin(), own.end());
+  if (const toml::key* k = sec.FirstKeyWhere([&](std::string_view n) { return !Contains(keys, n); }))
+    sec.Fail(k->str(), "not used by controller type '" + type + "' (its keys: " + Join(keys) + ")");
+  (void)ctx;
+
+  c.rate = sec.Positive("rate", c.rate);
+  c.delay = NonNegative(sec, "delay", 0);
+  if (c.delay > 10) sec.Fail("delay", "must be at most 10 s (got " + FormatNumber(c.delay) + ")");
+  c.output = *ParseInputQuantity(sec.Choice("output", "torque", "controller output", kInputQuantities));
+  if (c.output == InputQuantity::kVoltage && !s.motor)
+    sec.Fail("output", "output 'voltage' needs a [motor] table (preset = one of: " + Join(MotorPresetNames()) + ")");
+  if (sec.Node("torque_limit")) {
+    if (c.output == InputQuantity::kVoltage)
+      sec.Fail("torque_limit", "applies to output 'torque'; a voltage command is limited by [motor] V_max");
+    c.torque_limit = sec.Positive("torque_limit", c.torque_limit);
+  }
+  if (type == "smc") {
+    control::SlidingModeSpec& g = c.smc;
+    g.model = *ParseVariant(sec.Choice("model", "modified", "model variant", kVariantNames));
+    const std::pair<std::string_view, double*> gains[] = {
+        {"c1", &g.c1}, {"c2", &g.c2}, {"c3", &g.c3}, {"k1", &g.k1}, {"k2", &g.k2}, {"k3", &g.k3},
+        {"k4", &g.k4}, {"k5", &g.k5}, {"k6", &g.k6}, {"boundary_layer", &g.boundary_layer}};
+    for (const auto& [k, v] : gains) *v = NonNegative(sec, k, *v);
+  } else if (type == "lqr" || type == "dlqr" || type == "place") {
+    control::LinearFeedbackSpec& l = c.linear;
+    l.integral = *control::ParseIntegralAction(sec.Choice("integral", "none", "integral action", kIntegralActions));
+    if (type == "place") {
+      if (!sec.Node("poles")) sec.FailMissing("poles", "missing: pole placement needs the closed-loop poles [1/s]");
+      l.poles = Poles(sec);
+    } else {
+      if (auto q = Numbers(sec, "q")) l.q = *q;
+      else if (l.integral != control::IntegralAction::kNone) l.q.push_back(1.0);
+      if (auto r = Numbers(sec, "r")) l.r = *r;
+    }
+  } else {
+    control::CascadePidSpec& g = c.pid;
+    const std::pair<std::string_view, double*> gains[] = {
+        {"balance_kp", &g.balance_kp},   {"balance_ki", &g.balance_ki},   {"balance_kd", &g.balance_kd},
+        {"velocity_kp", &g.velocity_kp}, {"velocity_ki", &g.velocity_ki}, {"position_kp", &g.position_kp},
+        {"steering_kp", &g.steering_kp}, {"steering_ki", &g.steering_ki}, {"heading_kp", &g.heading_kp},
+        {"max_pitch_ref", &g.max_pitch_ref}};
+    for (const auto& [k, v] : gains) *v = NonNegative(sec, k, *v);
+  }
+  // The design itself (Riccati, placement, gain checks, rate against bandwidth) validates the rest.
+  try {
+    (void)control::MakeController(c, s.params, c.output == InputQuantity::kVoltage ? s.motor : std::nullopt);
+  } catch (const std::invalid_argument& e) {
+    FailAtMessageKey(sec, "type", e.what());
+  }
+}
+
+void ReadSensors(const Section& sec, control::SensorSpec& ss) {
+  ss = control::SensorSpec{};
+  ss.enabled = sec.table() != nullptr && sec.Bool("enabled").value_or(true);
+  if (const toml::node* n = sec.Node("seed")) {
+    const auto* i = n->as_integer();
+    if (!i || i->get() < 0) sec.Fail("seed", "must be an integer >= 0, found " + Describe(*n));
+    ss.seed = static_cast<std::uint64_t>(i->get());
+  }
+  control::ImuParams& imu = ss.imu;
+  imu.rate = sec.Positive("imu_rate", 500);
+  imu.height = sec.Finite("imu_height", 0.1);
+  imu.gyro_noise = NonNegative(sec, "gyro_noise", 0);
+  imu.gyro_bias = Eigen::Vector3d::Constant(sec.Finite("gyro_bias", 0));
+  imu.gyro_bias_drift = NonNegative(sec, "gyro_bias_drift", 0);
+  imu.accel_noise = NonNegative(sec, "accel_noise", 0);
+  imu.accel_bias = Eigen::Vector3d::Constant(sec.Finite("accel_bias", 0));
+  ss.encoders.rate = sec.Positive("encoder_rate", 500);
+  if (const toml::node* n = sec.Node("encoder_counts")) {
+    const auto* i = n->as_integer();
+    if (!i || i->get() <= 0 || i->get() > (1 << 30))
+      sec.Fail("encoder_counts", "must be a positive integer (counts per wheel revolution), found " + Describe(*n));
+    ss.encoders.counts_per_rev = static_cast<int>(i->get());
+  }
+}
+
+void ReadEstimator(const Section& sec, const control::SensorSpec& sensors, control::EstimatorSpec& es) {
+  es = control::EstimatorSpec{};
+  es.kind = *control::ParseEstimatorKind(sec.Choice("type", "true_state", "estimator type", kEstimatorTypes));
+  if (es.kind != control::EstimatorKind::kTrueState && !sensors.enabled)
+    sec.Fail("type", "estimator '" + std::string(control::EstimatorKindName(es.kind)) +
+                         "' needs sensors: add a [sensors] table (or enabled = true)");
+  es.params.time_constant = sec.Positive("time_constant", es.params.time_constant);
+  es.params.heading_rate = sec.Choice("heading_rate", "encoders", "heading-rate source", kHeadingRateSources) == "gyro"
+                               ? control::HeadingRateSource::kGyro
+                               : control::HeadingRateSource::kEncoders;
+  if (const toml::node* n = sec.Node("rate_window")) {
+    const auto* i = n->as_integer();
+    if (!i || i->get() < 1 || i->get() > 1000)
+      sec.Fail("rate_window", "must be an integer in [1, 1000] (encoder periods), found " + Describe(*n));
+    es.params.rate_window = static_cast<int>(i->get());
+  }
+}
+
+void ReadDisturbance(const Section& sec, const Scenario& s, control::DisturbanceSpec& d) {
+  d = control::DisturbanceSpec{};
+  const auto any = [&](std::initializer_list<std::string_view> keys) {
+    for (std::string_view k : keys) if (sec.Node(k)) return true;
+    return false;
+  };
+  if (any({"push_time", "push_duration", "push_force_x", "push_force_y", "push_height"})) {
+    control::PushSpec p;
+    if (!sec.Node("push_time")) sec.FailMissing("push_time", "missing: a push needs its start time [s]");
+    p.t = NonNegative(sec, "push_time", 0);
+    p.duration = sec.Positive("push_duration", p.duration);
+    p.force_x = sec.Finite("push_force_x", 0);
+    p.force_y = sec.Finite("push_force_y", 0);
+    p.height = sec.Finite("push_height", s.params.h);
+    d.push = p;
+  }
+  if (any({"payload_time", "payload_mass", "payload_height"})) {
+    control::PayloadSpec p;
+    if (!sec.Node("payload_mass")) sec.FailMissing("payload_mass", "missing: the payload's mass [kg]");
+    p.t = NonNegative(sec, "payload_time", 0);
+    p.mass = sec.Finite("payload_mass", 0);
+    p.height = sec.Finite("payload_height", s.params.h);
+    try {
+      (void)WithPayload(s.params, p.mass, p.height);
+    } catch (const std::invalid_argument& e) {
+      sec.Fail("payload_mass", e.what());
+    }
+    d.payload = p;
+  }
+  d.slope = sec.Finite("slope", 0, /*angle=*/true);
+  if (!(std::abs(d.slope) < std::numbers::pi / 2)) sec.Fail("slope", "must be in (-pi/2, pi/2) rad");
+  d.slope_direction = sec.Finite("slope_direction", 0, /*angle=*/true);
+}
+
+void ReadReference(const Section& sec, control::ReferenceSpec& r) {
+  r = control::ReferenceSpec{};
+  r.t_step = NonNegative(sec, "t_step", 0);
+  r.gamma = sec.Finite("gamma", 0, /*angle=*/true);
+  r.u = sec.Finite("u", 0);
+  if (sec.Node("position")) {
+    if (sec.Node("u")) sec.Fail("position", "give either position or u, not both");
+    r.position = sec.Finite("position", 0);
+  }
+  r.theta_dot = sec.Finite("theta_dot", 0, /*angle=*/true);
+  if (sec.Node("theta")) {
+    if (sec.Node("theta_dot")) sec.Fail("theta", "give either theta or theta_dot, not both");
+    r.theta = sec.Finite("theta", 0, /*angle=*/true);
+  }
+  if (sec.Node("waypoints")) {
+    for (std::string_view k : {"u", "position", "theta", "theta_dot"})
+      if (sec.Node(k)) sec.Fail(k, "a waypoint path sets the speed and heading itself (use speed)");
+    r.waypoints = Waypoints(sec);
+  }
+  r.speed = sec.Finite("speed", r.speed);
+  r.lookahead = sec.Positive("lookahead", r.lookahead);
+  r.arrive_radius = sec.Positive("arrive_radius", r.arrive_radius);
+}
+
+void ReadClosedLoop(const toml::table& root, const Context& ctx, Scenario& s) {
+  const Section controller(ctx, root, "controller");
+  if (!controller.table()) {
+    for (std::string_view t : kLoopTables) {
+      const Section sec(ctx, root, t);
+      if (sec.table())
+        ctx.Fail(std::string(t), sec.table(), "[" + std::string(t) + "] needs a [controller] table (the closed loop)");
+    }
+    s.closed_loop.reset();
+    return;
+  }
+  if (const Section in(ctx, root, "input"); in.table())
+    ctx.Fail("input", in.table(), "[input] cannot be combined with [controller]: the controller drives the wheels");
+  control::ClosedLoopSpec cl;
+  ReadController(controller, ctx, s, cl);
+  const Section sensors(ctx, root, "sensors");
+  ReadSensors(sensors, cl.sensors);
+  ReadEstimator(Section(ctx, root, "estimator"), cl.sensors, cl.estimator);
+  ReadDisturbance(Section(ctx, root, "disturbance"), s, cl.disturbance);
+  ReadReference(Section(ctx, root, "reference"), cl.reference);
+  if (cl.sensors.enabled) {
+    static constexpr std::pair<std::string_view, std::string_view> kAliases[] = {
+        {"imu.rate", "imu_rate"},           {"imu.height", "imu_height"},
+        {"imu.gyro_noise", "gyro_noise"},   {"imu.gyro_bias", "gyro_bias"},
+        {"imu.gyro_bias_drift", "gyro_bias_drift"}, {"imu.accel_noise", "accel_noise"},
+        {"imu.accel_bias", "accel_bias"},   {"encoders.rate", "encoder_rate"},
+        {"encoders.counts_per_rev", "encoder_counts"}};
+    try {
+      control::Estimation check(cl.sensors, cl.estimator, s.params, s.initial);
+    } catch (const std::invalid_argument& e) {
+      FailAtMessageKey(sensors, "enabled", e.what(), kAliases);
+    }
+  }
+  s.input_quantity = cl.controller.output;
+  s.input = InputSignal{};
+  s.input_file.clear();
+  s.closed_loop = std::move(cl);
+}
+
 // The table and key a TOML syntax error is on, read from the text (best effort; "" if unclear).
 std::string KeyAtLine(std::string_view text, int line) {
   const auto bare = [](std::string_view k) {
@@ -968,6 +1319,7 @@ Scenario ParseScenario(std::string_view toml_text, std::string_view source_name,
   ReadInput(Section(ctx, root, "input"), ctx, base_dir, s);
   ReadEvents(Section(ctx, root, "events"), s);
   ReadChecks(Section(ctx, root, "checks"), s);
+  ReadClosedLoop(root, ctx, s);
   return s;
 }
 
