@@ -34,6 +34,7 @@ add_library(twip_lib
   src/twip/linear/minimal.cpp
   src/twip/drive/dc_motor.cpp
   src/twip/linear/linearize.cpp
+  src/twip/control/lqr.cpp
 )
 target_include_directories(twip_lib PUBLIC src)
 target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
