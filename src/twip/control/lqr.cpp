@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "twip/linear/state_space.hpp"
@@ -158,7 +159,10 @@ std::vector<Complex> UncontrollableModes(MatrixXd A, MatrixXd B) {
 void CheckStabilisable(const char* who, const MatrixXd& A, const MatrixXd& B, bool discrete) {
   const double tol = 1e-9;
   const double a = A.norm();
-  for (const Complex z : UncontrollableModes(A, B)) {
+  for (Complex z : UncontrollableModes(A, B)) {
+    // Report round-off-sized parts as 0 (a mode at exactly 0 comes out as +-1e-19 or so).
+    const double zero = tol * (a > 0 ? a : 1.0);
+    z = {std::abs(z.real()) <= zero ? 0.0 : z.real(), std::abs(z.imag()) <= zero ? 0.0 : z.imag()};
     const bool bad = discrete ? std::abs(z) >= 1 - tol : z.real() >= -tol * a;
     if (bad) {
       Fail(std::string(who) + ": (A, B) is not stabilisable: the uncontrollable mode at " +
@@ -309,7 +313,6 @@ Reduced Reduce(const Problem& p) {
 }
 
 void CheckClosedLoop(const char* who, const Solution& s, bool discrete) {
-  if (!s.X.allFinite() || !s.e.K.allFinite()) FailNoSolution(who, "the iteration diverged");
   for (const Complex z : s.poles) {
     if (discrete ? !(std::abs(z) < 1) : !(z.real() < 0)) {
       FailNoSolution(who, std::string("A - B K keeps a pole at ") + (discrete ? "z = " : "s = ") +
@@ -361,6 +364,7 @@ Solution Care(const char* who, const Problem& p) {
   if (qr.rank() < n) FailNoSolution(who, "the stable invariant subspace is not a graph [I; X]");
   Solution s;
   s.X = Refine(p, Sym(qr.solve(rhs)), false, s.e);
+  if (!s.X.allFinite() || !s.e.K.allFinite()) FailNoSolution(who, "the iteration diverged");
   s.poles = linear::Eigenvalues(p.A - p.B * s.e.K);
   CheckClosedLoop(who, s, false);
   return s;
@@ -416,9 +420,10 @@ Solution Dare(const char* who, const Problem& p) {
   bool ok = Sda(r, X0);
   if (ok) {
     s.X = Refine(p, X0, true, s.e);
-    s.poles = linear::Eigenvalues(p.A - p.B * s.e.K);
-    ok = s.X.allFinite() &&
-         std::all_of(s.poles.begin(), s.poles.end(), [](Complex z) { return std::abs(z) < 1; });
+    ok = s.X.allFinite() && s.e.K.allFinite();
+    if (ok) s.poles = linear::Eigenvalues(p.A - p.B * s.e.K);
+    ok = ok && std::all_of(s.poles.begin(), s.poles.end(),
+                           [](Complex z) { return std::abs(z) < 1; });
   }
   if (!ok) {
     // SDA converges to the stabilising solution only when Q - N R^-1 N' detects every unstable
@@ -430,7 +435,12 @@ Solution Dare(const char* who, const Problem& p) {
     if (!Sda(Reduce(pd), Xd)) FailNoSolution(who, "the doubling iteration broke down");
     Evaluated ed;
     Xd = Refine(pd, Xd, true, ed);
-    s.X = Refine(p, Hewer(p, ed.K), true, s.e);
+    s.X = Hewer(p, ed.K);
+    if (!s.X.allFinite()) {
+      FailNoSolution(who, "Hewer's iteration from a stabilising gain diverged (a mode on the unit "
+                          "circle that Q - N R^-1 N' does not weight?)");
+    }
+    s.X = Refine(p, s.X, true, s.e);
     s.poles = linear::Eigenvalues(p.A - p.B * s.e.K);
   }
   CheckClosedLoop(who, s, true);
@@ -621,7 +631,8 @@ Eigen::MatrixXd PlacePoles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     if (attempt % 8 == 7 && best.size() != 0) return best;
   }
   Fail("PlacePoles: could not place the poles to 1e-6 relative (best miss " + Num(best_miss) +
-       "); poles repeated more often than there are inputs are this sensitive");
+       "): the requested closed loop is too ill-conditioned (many poles per input, or poles "
+       "repeated more often than there are inputs)");
 }
 
 Augmented AugmentWithIntegrators(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
