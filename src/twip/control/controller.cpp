@@ -54,7 +54,7 @@ std::unique_ptr<Controller> MakeController(const ControllerSpec& spec, const Par
     throw std::invalid_argument("output = \"voltage\" needs a [motor] table");
   switch (spec.kind) {
     case ControllerKind::kSlidingMode:
-      return std::make_unique<SlidingModeController>(spec.smc, p, m);
+      return std::make_unique<SlidingModeController>(spec.smc, spec.rate, p, m);
     case ControllerKind::kCascadePid:
       return std::make_unique<CascadePidController>(spec.pid, spec.rate, p);
     case ControllerKind::kLqr:

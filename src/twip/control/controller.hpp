@@ -39,6 +39,10 @@ struct SlidingModeSpec {
   double k5 = 1.0, k6 = 3.0;            ///< [rad/s^2], [1/s]
   /// Boundary layer phi of sat(s / phi) in each surface's unit; 0 gives the discontinuous sgn().
   double boundary_layer = 0.05;
+  /// Outer speed loop (not in the paper; 0 = off): gamma_d = gamma_ref + speed_kp (u_ref - u)
+  /// [rad per m/s], clamped to +-max_pitch_ref [rad].
+  double speed_kp = 0;
+  double max_pitch_ref = 0.2;
   /// The model the controller is built on: kModified, or kConventional (no
   /// -(Lambda_theta/X_theta) theta' u in tau_w (46)).
   Variant model = Variant::kModified;

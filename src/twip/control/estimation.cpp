@@ -52,6 +52,11 @@ Estimation::Estimation(const SensorSpec& sensors, const EstimatorSpec& estimator
     StateEstimatorParams sp = estimator.params;
     sp.pitch_filter = estimator.kind == EstimatorKind::kKalman ? PitchFilterKind::kKalman
                                                                : PitchFilterKind::kComplementary;
+    PitchKalmanParams k = PitchKalmanParams::FromImu(sensors.imu, p.g);
+    k.accel_noise = estimator.accel_pitch_std * p.g;
+    k.initial_bias_std = estimator.initial_bias_std;
+    k.accel_inflation = estimator.accel_inflation;
+    sp.kalman = k;
     impl_->estimator.emplace(p, sensors.imu, sensors.encoders, sp);
     impl_->estimator->Reset(x0);  // the robot knows where it starts
   }

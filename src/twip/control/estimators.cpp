@@ -55,7 +55,7 @@ const PitchEstimate& ComplementaryFilter::Update(const ImuReading& r) {
   const double rate = r.gyro.y() - bias_;
   if (!initialized_) {
     initialized_ = true;
-    est_.gamma = gamma_acc;
+    est_.gamma = gamma0_.value_or(gamma_acc);
   } else {
     const double alpha = tau_ / (tau_ + dt);
     // Blend on the wrapped difference so that a pitch near +-pi does not average to 0.
@@ -108,9 +108,10 @@ const PitchEstimate& PitchKalmanFilter::Update(const ImuReading& r) {
 
   if (!initialized_) {
     initialized_ = true;
-    est_.gamma = z;
+    est_.gamma = gamma0_.value_or(z);
     est_.gyro_bias = k.initial_bias;
-    P_ << R, 0, 0, k.initial_bias_std * k.initial_bias_std;
+    // A known start is exact up to round-off; an accelerometer start is one measurement.
+    P_ << (gamma0_ ? 1e-12 : R), 0, 0, k.initial_bias_std * k.initial_bias_std;
   } else {
     // Predict with the bias of the previous step (see the header for Q).
     est_.gamma += (r.gyro.y() - est_.gyro_bias) * dt;
@@ -187,7 +188,7 @@ void StateEstimator::Reset(const State& x0) {
   rel_rate1_ = w.phi1_dot - x0.gamma_dot();
   rel_rate2_ = w.phi2_dot - x0.gamma_dot();
   last_imu_.reset();
-  std::visit([](auto& f) { f.Reset(); }, filter_);
+  std::visit([&x0](auto& f) { f.Reset(x0.gamma()); }, filter_);
 }
 
 PitchEstimate StateEstimator::Pitch() const {

@@ -39,13 +39,19 @@ class ComplementaryFilter {
   const PitchEstimate& estimate() const { return est_; }
   bool initialized() const { return initialized_; }
   double time_constant() const { return tau_; }
-  void Reset() { initialized_ = false; }  ///< the next reading initialises again
+  /// The next reading initialises again: the pitch from gamma0 [rad] when given (a known start),
+  /// else from the accelerometer.
+  void Reset(std::optional<double> gamma0 = std::nullopt) {
+    initialized_ = false;
+    gamma0_ = gamma0;
+  }
 
  private:
   double tau_;
   double bias_;
   PitchEstimate est_;
   bool initialized_ = false;
+  std::optional<double> gamma0_;
   double t_prev_ = 0;
 };
 
@@ -90,13 +96,19 @@ class PitchKalmanFilter {
   const Eigen::Matrix2d& covariance() const { return P_; }
   bool initialized() const { return initialized_; }
   const PitchKalmanParams& params() const { return params_; }
-  void Reset() { initialized_ = false; }  ///< the next reading initialises again
+  /// The next reading initialises again: the pitch from gamma0 [rad] when given (a known start),
+  /// else from the accelerometer.
+  void Reset(std::optional<double> gamma0 = std::nullopt) {
+    initialized_ = false;
+    gamma0_ = gamma0;
+  }
 
  private:
   PitchKalmanParams params_;
   PitchEstimate est_;
   Eigen::Matrix2d P_ = Eigen::Matrix2d::Zero();
   bool initialized_ = false;
+  std::optional<double> gamma0_;
   double t_prev_ = 0;
 };
 

@@ -37,6 +37,14 @@ struct EstimatorSpec {
   /// Filter settings (the pitch filter kind follows `kind`): complementary time constant,
   /// heading-rate source, encoder rate window.
   StateEstimatorParams params;
+  /// Kalman filter tuning: the accelerometer pitch's standard deviation [rad] (its measurement
+  /// noise R = accel_pitch_std^2; motion accelerations make it far larger than the sensor noise
+  /// alone), the prior standard deviation of the gyro bias [rad/s], and the inflation gain of R
+  /// under acceleration (PitchKalmanParams::accel_inflation). The process noise comes from
+  /// [sensors] (gyro_noise, gyro_bias_drift).
+  double accel_pitch_std = 0.05;
+  double initial_bias_std = 0.02;
+  double accel_inflation = 0;
 };
 
 /// A force on the chassis over [t, t + duration), frame 1 (it turns with the robot) [N].

@@ -1,5 +1,6 @@
 #include "twip/control/smc.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -75,13 +76,15 @@ double SwitchingFunction(double s, double phi) {
   return static_cast<double>((s > 0) - (s < 0));
 }
 
-SlidingModeController::SlidingModeController(const SlidingModeSpec& spec, const Params& p,
+SlidingModeController::SlidingModeController(const SlidingModeSpec& spec, double rate,
+                                             const Params& p,
                                              const std::optional<drive::MotorParams>& voltage_motor)
-    : spec_(spec), p_(p), motor_(voltage_motor) {
+    : spec_(spec), dt_(1.0 / rate), p_(p), motor_(voltage_motor) {
   const std::pair<const char*, double> gains[] = {
       {"c1", spec.c1}, {"c2", spec.c2}, {"c3", spec.c3}, {"k1", spec.k1}, {"k2", spec.k2},
       {"k3", spec.k3}, {"k4", spec.k4}, {"k5", spec.k5}, {"k6", spec.k6},
-      {"boundary_layer", spec.boundary_layer}};
+      {"boundary_layer", spec.boundary_layer}, {"speed_kp", spec.speed_kp},
+      {"max_pitch_ref", spec.max_pitch_ref}};
   for (const auto& [name, v] : gains) {
     if (!std::isfinite(v) || v < 0)
       throw std::invalid_argument(std::string(name) + " must be a finite number >= 0 (got " +
@@ -93,26 +96,30 @@ SlidingModeController::SlidingModeController(const SlidingModeSpec& spec, const 
 InputValues SlidingModeController::Compute(double, const State& x, const ReferenceValues& ref) {
   const ControlAffineForm f = CalcControlAffineForm(p_, spec_.model, x);
   const SlidingModeSpec& g = spec_;
+  if (!started_) xi_d_ = Xi(p_, x), u_d_ = x.u(), started_ = true;
+  const double gamma_d = std::clamp(ref.gamma + g.speed_kp * (ref.u - x.u()), -g.max_pitch_ref, g.max_pitch_ref);
   // Error states (33).
   const double e1 = x.theta() - ref.theta, e1d = x.theta_dot() - ref.theta_dot;
-  const double e3 = Xi(p_, x) - ref.xi, e3d = x.u() - ref.u;
-  const double e5 = x.gamma() - ref.gamma, e5d = x.gamma_dot() - ref.gamma_dot;
+  const double e3 = Xi(p_, x) - xi_d_, e3d = x.u() - u_d_;
+  const double e5 = x.gamma() - gamma_d, e5d = x.gamma_dot() - ref.gamma_dot;
   s1_ = e3d + g.c1 * e3;  // (36)
   s2_ = e5d + g.c2 * e5;  // (41)
   s3_ = e1d + g.c3 * e1;  // (44)
   const double phi = g.boundary_layer;
   // (43), with the zero dynamics (40) written from the affine form: the acceleration u'_d that
-  // drives s2 to zero when tau_v of (39) realises it (gamma''_d = 0 for constant references).
+  // drives s2 to zero once (38) realises it (gamma''_d = 0 for constant references).
   const double u_dot_d =
       f.a_u + (f.b_u / f.b_gamma) *
                   (-g.c2 * e5d - g.k3 * SwitchingFunction(s2_, phi) - g.k4 * s2_ - f.a_gamma);
-  // (38) with its missing -c1 e3' term restored, u'_d from (43) (plus the reference's own u').
-  const double tau_v = (u_dot_d + ref.u_dot - f.a_u - g.c1 * e3d -
-                        g.k1 * SwitchingFunction(s1_, phi) - g.k2 * s1_) /
-                       f.b_u;
+  // (38) with its missing -c1 e3' term restored (docs/control.md).
+  const double tau_v =
+      (u_dot_d - f.a_u - g.c1 * e3d - g.k1 * SwitchingFunction(s1_, phi) - g.k2 * s1_) / f.b_u;
   // (46); theta''_d = 0 for a constant yaw-rate reference.
   const double tau_w =
       (-f.a_theta - g.c3 * e1d - g.k5 * SwitchingFunction(s3_, phi) - g.k6 * s3_) / f.b_theta;
+  // The internal longitudinal reference moves on with u'_d (forward Euler at the tick rate).
+  xi_d_ += u_d_ * dt_;
+  u_d_ += u_dot_d * dt_;
   const Input tau{0.5 * (tau_v + tau_w), 0.5 * (tau_v - tau_w)};
   if (motor_) {
     const drive::VoltageInput v = drive::CalcVoltageForTorque(p_, *motor_, x, tau);

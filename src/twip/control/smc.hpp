@@ -37,11 +37,17 @@ double SwitchingFunction(double s, double phi);
 
 /// Section 3 with the corrections of docs/control.md: rotational control (44)-(46), longitudinal
 /// control (36)-(38) and the zero-dynamics controller (39)-(43), on the affine form of
-/// `spec.model`. Commands torques; with voltage output they become motor voltages through
+/// `spec.model`. As in Yue et al. [8], whom the paper follows, u'_d of (43) is the desired
+/// acceleration of the longitudinal loop: u_d and xi_d of e3 = xi - xi_d, e4 = u - u_d are its
+/// integrals (from the initial u, xi), so (38) makes s1 -> 0 and the pitch follows (40). The
+/// design regulates pitch and heading; speed and position settle wherever the transient leaves
+/// them (two zero closed-loop eigenvalues, docs/control.md). Our addition, off by default: an outer
+/// speed loop gamma_d = ref.gamma + speed_kp (u_ref - u), clamped to +-max_pitch_ref.
+/// Commands torques; with voltage output they become motor voltages through
 /// drive::CalcVoltageForTorque.
 class SlidingModeController : public Controller {
  public:
-  SlidingModeController(const SlidingModeSpec& spec, const Params& p,
+  SlidingModeController(const SlidingModeSpec& spec, double rate, const Params& p,
                         const std::optional<drive::MotorParams>& voltage_motor);
   InputValues Compute(double t, const State& x_hat, const ReferenceValues& ref) override;
 
@@ -52,7 +58,10 @@ class SlidingModeController : public Controller {
 
  private:
   SlidingModeSpec spec_;
+  double dt_;
   Params p_;
+  bool started_ = false;
+  double xi_d_ = 0, u_d_ = 0;  // the longitudinal loop's internal reference [m], [m/s]
   std::optional<drive::MotorParams> motor_;
   double s1_ = 0, s2_ = 0, s3_ = 0;
 };

@@ -74,13 +74,15 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 
 std::string FormatCsv(const SimulationResult& result) {
   std::string out;
-  const auto signals = Signals(result.motor.has_value());
+  const bool with_motor = !result.samples.empty() && result.samples.front().motor.has_value();
+  const auto signals = Signals(with_motor, result.closed_loop.has_value());
   out.reserve((result.samples.size() + 1) * signals.size() * 20);
   for (std::size_t i = 0; i < signals.size(); ++i) {
     if (i) out += ',';
     out += signals[i].name;
     out += '[';
-    out += signals[i].unit;
+    // Closed-loop command columns carry the output's unit.
+    out += signals[i].unit == "N*m|V" ? std::string_view(with_motor ? "V" : "N*m") : signals[i].unit;
     out += ']';
   }
   out += '\n';
@@ -93,6 +95,51 @@ std::string FormatCsv(const SimulationResult& result) {
   }
   return out;
 }
+
+namespace {
+nlohmann::json ClosedLoopJson(const Scenario& sc, const ClosedLoopSummary& c) {
+  const control::ClosedLoopSpec& cl = *sc.closed_loop;
+  nlohmann::json j;
+  j["controller"] = {{"type", c.controller},
+                     {"rate", cl.controller.rate},
+                     {"delay", cl.controller.delay},
+                     {"output", InputQuantityName(cl.controller.output)},
+                     {"torque_limit", MaybeFinite(cl.controller.torque_limit)}};
+  j["estimator"] = control::EstimatorKindName(cl.estimator.kind);
+  j["sensors"] = cl.sensors.enabled;
+  j["seed"] = cl.sensors.seed;
+  j["fell"] = c.fell;
+  j["fall_time"] = c.fell ? nlohmann::json(c.fall_time) : nlohmann::json(nullptr);
+  j["peak_pitch"] = c.peak_pitch;
+  j["peak_torque"] = c.peak_torque;
+  if (cl.controller.output == InputQuantity::kVoltage) {
+    j["peak_voltage"] = c.peak_voltage;
+    j["peak_current"] = c.peak_current;
+  }
+  j["saturation_time"] = c.saturation_time;
+  j["energy_drawn"] = c.energy_drawn;
+  j["ticks"] = c.ticks;
+  j["tracking"] = nlohmann::json::array();
+  for (const TrackingMetric& m : c.tracking) {
+    j["tracking"].push_back({{"name", m.name},
+                             {"unit", m.unit},
+                             {"rms", m.rms},
+                             {"peak", m.peak},
+                             {"final", m.final},
+                             {"settling_time", MaybeFinite(m.settling_time)},
+                             {"overshoot_percent", m.overshoot}});
+  }
+  j["design_poles"] = nlohmann::json::array();
+  for (const auto& p : c.design_poles) j["design_poles"].push_back({p.real(), p.imag()});
+  j["gain"] = nlohmann::json::array();
+  for (int i = 0; i < c.gain.rows(); ++i) {
+    std::vector<double> row;
+    for (int k = 0; k < c.gain.cols(); ++k) row.push_back(c.gain(i, k));
+    j["gain"].push_back(row);
+  }
+  return j;
+}
+}  // namespace
 
 nlohmann::json SummaryJson(const Scenario& sc, const SimulationResult& r,
                            const IntegrationError* error) {
@@ -151,6 +198,7 @@ nlohmann::json SummaryJson(const Scenario& sc, const SimulationResult& r,
                           {"peak_electrical_power", r.motor->peak_power},
                           {"time_in_voltage_saturation", r.motor->saturation_time}};
   }
+  if (r.closed_loop) j["closed_loop"] = ClosedLoopJson(sc, *r.closed_loop);
   j["events"] = nlohmann::json::array();
   for (const auto& e : r.events) j["events"].push_back({{"name", e.name}, {"t", e.t}, {"description", e.description}});
   j["warnings"] = r.warnings;
@@ -210,6 +258,21 @@ std::string FormatSummaryText(const Scenario& sc, const SimulationResult& r) {
        << " A, peak voltage " << r.motor->peak_voltage << " V, peak electrical power "
        << r.motor->peak_power << " W, " << r.motor->saturation_time
        << " s in voltage saturation\n";
+  }
+  if (r.closed_loop) {
+    const ClosedLoopSummary& c = *r.closed_loop;
+    os << "  closed loop [" << c.controller << ", " << sc.closed_loop->controller.rate << " Hz, "
+       << control::EstimatorKindName(sc.closed_loop->estimator.kind) << "]: "
+       << (c.fell ? "fell at t = " + std::to_string(c.fall_time) + " s" : std::string("balanced"))
+       << "; peak pitch " << c.peak_pitch << " rad, peak torque " << c.peak_torque << " N m";
+    if (sc.closed_loop->controller.output == InputQuantity::kVoltage)
+      os << ", peak voltage " << c.peak_voltage << " V, peak current " << c.peak_current << " A";
+    os << ", " << c.saturation_time << " s saturated, " << c.energy_drawn << " J drawn\n";
+    for (const TrackingMetric& m : c.tracking) {
+      os << "    " << m.name << " error [" << m.unit << "]: rms " << m.rms << ", peak " << m.peak
+         << ", final " << m.final << ", settled at " << m.settling_time << " s, overshoot "
+         << m.overshoot << " %\n";
+    }
   }
   for (const auto& e : r.events) os << "  event: " << e.description << "\n";
   for (const auto& w : r.warnings) os << "  warning: " << w << "\n";

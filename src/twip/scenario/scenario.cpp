@@ -179,8 +179,8 @@ constexpr std::string_view kBackEmfSides[] = {"motor_shaft", "wheel_side"};
 // The closed-loop tables. [controller] lists the union over controller types; ReadController
 // checks which of them a type uses.
 constexpr std::string_view kControllerCommonKeys[] = {"type", "rate", "delay", "output", "torque_limit"};
-constexpr std::string_view kSmcKeys[] = {"model", "c1", "c2", "c3", "k1", "k2", "k3",
-                                         "k4",    "k5", "k6", "boundary_layer"};
+constexpr std::string_view kSmcKeys[] = {"model", "c1", "c2", "c3", "k1", "k2", "k3", "k4",
+                                         "k5", "k6", "boundary_layer", "speed_kp", "max_pitch_ref"};
 constexpr std::string_view kLqrKeys[] = {"q", "r", "integral"};
 constexpr std::string_view kPlaceKeys[] = {"poles", "integral"};
 constexpr std::string_view kPidKeys[] = {"balance_kp",  "balance_ki",  "balance_kd", "velocity_kp",
@@ -189,7 +189,8 @@ constexpr std::string_view kPidKeys[] = {"balance_kp",  "balance_ki",  "balance_
 constexpr std::string_view kSensorsKeys[] = {
     "enabled",     "seed",         "imu_rate",     "imu_height",   "gyro_noise",    "gyro_bias",
     "gyro_bias_drift", "accel_noise", "accel_bias", "encoder_rate", "encoder_counts"};
-constexpr std::string_view kEstimatorKeys[] = {"type", "time_constant", "heading_rate", "rate_window"};
+constexpr std::string_view kEstimatorKeys[] = {"type", "time_constant", "heading_rate", "rate_window",
+                                               "accel_pitch_std", "initial_bias_std", "accel_inflation"};
 constexpr std::string_view kDisturbanceKeys[] = {
     "push_time",    "push_duration", "push_force_x",   "push_force_y", "push_height",
     "payload_time", "payload_mass",  "payload_height", "slope",        "slope_direction"};
@@ -972,7 +973,8 @@ void ReadController(const Section& sec, const Context& ctx, Scenario& s, control
     g.model = *ParseVariant(sec.Choice("model", "modified", "model variant", kVariantNames));
     const std::pair<std::string_view, double*> gains[] = {
         {"c1", &g.c1}, {"c2", &g.c2}, {"c3", &g.c3}, {"k1", &g.k1}, {"k2", &g.k2}, {"k3", &g.k3},
-        {"k4", &g.k4}, {"k5", &g.k5}, {"k6", &g.k6}, {"boundary_layer", &g.boundary_layer}};
+        {"k4", &g.k4}, {"k5", &g.k5}, {"k6", &g.k6}, {"boundary_layer", &g.boundary_layer},
+        {"speed_kp", &g.speed_kp}, {"max_pitch_ref", &g.max_pitch_ref}};
     for (const auto& [k, v] : gains) *v = NonNegative(sec, k, *v);
   } else if (type == "lqr" || type == "dlqr" || type == "place") {
     control::LinearFeedbackSpec& l = c.linear;
@@ -1034,6 +1036,9 @@ void ReadEstimator(const Section& sec, const control::SensorSpec& sensors, contr
     sec.Fail("type", "estimator '" + std::string(control::EstimatorKindName(es.kind)) +
                          "' needs sensors: add a [sensors] table (or enabled = true)");
   es.params.time_constant = sec.Positive("time_constant", es.params.time_constant);
+  es.accel_pitch_std = sec.Positive("accel_pitch_std", es.accel_pitch_std);
+  es.initial_bias_std = sec.Positive("initial_bias_std", es.initial_bias_std);
+  es.accel_inflation = NonNegative(sec, "accel_inflation", es.accel_inflation);
   es.params.heading_rate = sec.Choice("heading_rate", "encoders", "heading-rate source", kHeadingRateSources) == "gyro"
                                ? control::HeadingRateSource::kGyro
                                : control::HeadingRateSource::kEncoders;
@@ -1336,6 +1341,155 @@ Scenario LoadScenario(const std::filesystem::path& path, std::span<const std::st
   return ParseScenario(text.str(), path.string(), overrides, path.parent_path());
 }
 
+namespace {
+void WriteInput(std::ostream& o, const Scenario& s) {
+  o << "[input]\n";
+  const InputSignal& in = s.input;
+  const InputChannelNames ch = InputChannels(s.input_quantity);
+  const std::string quantity = "quantity = " + QuoteToml(InputQuantityName(s.input_quantity)) + "\n";
+  switch (in.kind) {
+    case InputSignal::Kind::kConstant:
+      o << "type = \"constant\"\n"
+        << quantity
+        << ch.ch1 << " = " << FormatTomlFloat(in.value1) << "\n"
+        << ch.ch2 << " = " << FormatTomlFloat(in.value2) << "\n";
+      break;
+    case InputSignal::Kind::kStep:
+      o << "type = \"step\"\n"
+        << quantity
+        << "t_step = " << FormatTomlFloat(in.t_step) << "\n"
+        << ch.ch1 << "_before = " << FormatTomlFloat(in.before1) << "\n"
+        << ch.ch2 << "_before = " << FormatTomlFloat(in.before2) << "\n"
+        << ch.ch1 << " = " << FormatTomlFloat(in.value1) << "\n"
+        << ch.ch2 << " = " << FormatTomlFloat(in.value2) << "\n";
+      break;
+    case InputSignal::Kind::kSeries:
+      o << "type = \"series\"\n"
+        << quantity
+        << "file = " << QuoteToml(s.input_file.string()) << "\n"
+        << "interpolation = " << (in.hold ? "\"hold\"" : "\"linear\"") << "\n";
+      break;
+  }
+}
+
+std::string TomlArray(const std::vector<double>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatTomlFloat(v[i]);
+  return out + "]";
+}
+
+void WriteClosedLoop(std::ostream& o, const control::ClosedLoopSpec& cl) {
+  const control::ControllerSpec& c = cl.controller;
+  o << "\n[controller]\n"
+    << "type = " << QuoteToml(control::ControllerKindName(c.kind)) << "\n"
+    << "rate = " << FormatTomlFloat(c.rate) << "\n"
+    << "delay = " << FormatTomlFloat(c.delay) << "\n"
+    << "output = " << QuoteToml(InputQuantityName(c.output)) << "\n";
+  if (c.output == InputQuantity::kTorque && std::isfinite(c.torque_limit))
+    o << "torque_limit = " << FormatTomlFloat(c.torque_limit) << "\n";
+  switch (c.kind) {
+    case control::ControllerKind::kSlidingMode: {
+      const control::SlidingModeSpec& g = c.smc;
+      o << "model = " << QuoteToml(VariantName(g.model)) << "\n";
+      const std::pair<const char*, double> v[] = {
+          {"c1", g.c1}, {"c2", g.c2}, {"c3", g.c3}, {"k1", g.k1}, {"k2", g.k2}, {"k3", g.k3},
+          {"k4", g.k4}, {"k5", g.k5}, {"k6", g.k6}, {"boundary_layer", g.boundary_layer},
+          {"speed_kp", g.speed_kp}, {"max_pitch_ref", g.max_pitch_ref}};
+      for (const auto& [k, x] : v) o << k << " = " << FormatTomlFloat(x) << "\n";
+      break;
+    }
+    case control::ControllerKind::kLqr:
+    case control::ControllerKind::kDiscreteLqr:
+      o << "q = " << TomlArray(c.linear.q) << "\n"
+        << "r = " << TomlArray(c.linear.r) << "\n"
+        << "integral = " << QuoteToml(control::IntegralActionName(c.linear.integral)) << "\n";
+      break;
+    case control::ControllerKind::kPolePlacement: {
+      o << "poles = [";
+      for (std::size_t i = 0; i < c.linear.poles.size(); ++i) {
+        const auto& p = c.linear.poles[i];
+        std::string t = FormatNumber(p.real());
+        if (p.imag() != 0) t += (p.imag() > 0 ? "+" : "") + FormatNumber(p.imag()) + "j";
+        o << (i ? ", " : "") << QuoteToml(t);
+      }
+      o << "]\n"
+        << "integral = " << QuoteToml(control::IntegralActionName(c.linear.integral)) << "\n";
+      break;
+    }
+    case control::ControllerKind::kCascadePid: {
+      const control::CascadePidSpec& g = c.pid;
+      const std::pair<const char*, double> v[] = {
+          {"balance_kp", g.balance_kp},   {"balance_ki", g.balance_ki},   {"balance_kd", g.balance_kd},
+          {"velocity_kp", g.velocity_kp}, {"velocity_ki", g.velocity_ki}, {"position_kp", g.position_kp},
+          {"steering_kp", g.steering_kp}, {"steering_ki", g.steering_ki}, {"heading_kp", g.heading_kp},
+          {"max_pitch_ref", g.max_pitch_ref}};
+      for (const auto& [k, x] : v) o << k << " = " << FormatTomlFloat(x) << "\n";
+      break;
+    }
+  }
+  if (cl.sensors.enabled) {
+    const control::SensorSpec& ss = cl.sensors;
+    o << "\n[sensors]\n"
+      << "seed = " << ss.seed << "\n"
+      << "imu_rate = " << FormatTomlFloat(ss.imu.rate) << "\n"
+      << "imu_height = " << FormatTomlFloat(ss.imu.height) << "\n"
+      << "gyro_noise = " << FormatTomlFloat(ss.imu.gyro_noise) << "\n"
+      << "gyro_bias = " << FormatTomlFloat(ss.imu.gyro_bias.x()) << "\n"
+      << "gyro_bias_drift = " << FormatTomlFloat(ss.imu.gyro_bias_drift) << "\n"
+      << "accel_noise = " << FormatTomlFloat(ss.imu.accel_noise) << "\n"
+      << "accel_bias = " << FormatTomlFloat(ss.imu.accel_bias.x()) << "\n"
+      << "encoder_rate = " << FormatTomlFloat(ss.encoders.rate) << "\n"
+      << "encoder_counts = " << ss.encoders.counts_per_rev << "\n";
+  }
+  o << "\n[estimator]\n"
+    << "type = " << QuoteToml(control::EstimatorKindName(cl.estimator.kind)) << "\n"
+    << "time_constant = " << FormatTomlFloat(cl.estimator.params.time_constant) << "\n"
+    << "heading_rate = "
+    << (cl.estimator.params.heading_rate == control::HeadingRateSource::kGyro ? "\"gyro\"" : "\"encoders\"")
+    << "\n"
+    << "rate_window = " << cl.estimator.params.rate_window << "\n"
+    << "accel_pitch_std = " << FormatTomlFloat(cl.estimator.accel_pitch_std) << "\n"
+    << "initial_bias_std = " << FormatTomlFloat(cl.estimator.initial_bias_std) << "\n"
+    << "accel_inflation = " << FormatTomlFloat(cl.estimator.accel_inflation) << "\n";
+  const control::DisturbanceSpec& d = cl.disturbance;
+  o << "\n[disturbance]\n";
+  if (d.push) {
+    o << "push_time = " << FormatTomlFloat(d.push->t) << "\n"
+      << "push_duration = " << FormatTomlFloat(d.push->duration) << "\n"
+      << "push_force_x = " << FormatTomlFloat(d.push->force_x) << "\n"
+      << "push_force_y = " << FormatTomlFloat(d.push->force_y) << "\n"
+      << "push_height = " << FormatTomlFloat(d.push->height) << "\n";
+  }
+  if (d.payload) {
+    o << "payload_time = " << FormatTomlFloat(d.payload->t) << "\n"
+      << "payload_mass = " << FormatTomlFloat(d.payload->mass) << "\n"
+      << "payload_height = " << FormatTomlFloat(d.payload->height) << "\n";
+  }
+  o << "slope = " << FormatTomlFloat(d.slope) << "\n"
+    << "slope_direction = " << FormatTomlFloat(d.slope_direction) << "\n";
+  const control::ReferenceSpec& r = cl.reference;
+  o << "\n[reference]\n"
+    << "t_step = " << FormatTomlFloat(r.t_step) << "\n"
+    << "gamma = " << FormatTomlFloat(r.gamma) << "\n";
+  if (!r.waypoints.empty()) {
+    o << "waypoints = [";
+    for (std::size_t i = 0; i < r.waypoints.size(); ++i)
+      o << (i ? ", " : "") << "[" << FormatTomlFloat(r.waypoints[i].first) << ", "
+        << FormatTomlFloat(r.waypoints[i].second) << "]";
+    o << "]\n";
+  } else {
+    if (r.position) o << "position = " << FormatTomlFloat(*r.position) << "\n";
+    else o << "u = " << FormatTomlFloat(r.u) << "\n";
+    if (r.theta) o << "theta = " << FormatTomlFloat(*r.theta) << "\n";
+    else o << "theta_dot = " << FormatTomlFloat(r.theta_dot) << "\n";
+  }
+  o << "speed = " << FormatTomlFloat(r.speed) << "\n"
+    << "lookahead = " << FormatTomlFloat(r.lookahead) << "\n"
+    << "arrive_radius = " << FormatTomlFloat(r.arrive_radius) << "\n";
+}
+
+}  // namespace
+
 std::string ToToml(const Scenario& s) {
   std::ostringstream o;
   std::string source = s.source;
@@ -1369,38 +1523,13 @@ std::string ToToml(const Scenario& s) {
     << "rtol = " << FormatTomlFloat(s.rtol) << "\n"
     << "atol = " << FormatTomlFloat(s.atol) << "\n"
     << "max_step = " << FormatTomlFloat(s.max_step) << "\n\n";
-  o << "[input]\n";
-  const InputSignal& in = s.input;
-  const InputChannelNames ch = InputChannels(s.input_quantity);
-  const std::string quantity = "quantity = " + QuoteToml(InputQuantityName(s.input_quantity)) + "\n";
-  switch (in.kind) {
-    case InputSignal::Kind::kConstant:
-      o << "type = \"constant\"\n"
-        << quantity
-        << ch.ch1 << " = " << FormatTomlFloat(in.value1) << "\n"
-        << ch.ch2 << " = " << FormatTomlFloat(in.value2) << "\n";
-      break;
-    case InputSignal::Kind::kStep:
-      o << "type = \"step\"\n"
-        << quantity
-        << "t_step = " << FormatTomlFloat(in.t_step) << "\n"
-        << ch.ch1 << "_before = " << FormatTomlFloat(in.before1) << "\n"
-        << ch.ch2 << "_before = " << FormatTomlFloat(in.before2) << "\n"
-        << ch.ch1 << " = " << FormatTomlFloat(in.value1) << "\n"
-        << ch.ch2 << " = " << FormatTomlFloat(in.value2) << "\n";
-      break;
-    case InputSignal::Kind::kSeries:
-      o << "type = \"series\"\n"
-        << quantity
-        << "file = " << QuoteToml(s.input_file.string()) << "\n"
-        << "interpolation = " << (in.hold ? "\"hold\"" : "\"linear\"") << "\n";
-      break;
-  }
+  if (!s.closed_loop) WriteInput(o, s);
   o << "\n[events]\n";
   if (s.pitch_limit) o << "pitch_limit = " << FormatTomlFloat(*s.pitch_limit) << "\n";
   o << "floor_contact = " << (s.floor_contact ? "true" : "false") << "\n\n";
   o << "[checks]\n"
     << "friction_coefficient = " << FormatTomlFloat(s.friction_coefficient) << "\n";
+  if (s.closed_loop) WriteClosedLoop(o, *s.closed_loop);
   return o.str();
 }
 
