@@ -138,22 +138,22 @@ std::vector<TrackingMetric> TrackingMetrics(const ClosedLoopSpec& cl, const std:
   const control::ReferenceSpec& r = cl.reference;
   const auto ref = [](const Sample& x) -> const control::ReferenceValues& { return x.loop->ref; };
   std::vector<TrackingMetric> out;
-  out.push_back(Track("pitch", "rad", 5e-3, s, 0, [&](const Sample& x) { return x.x.gamma() - ref(x).gamma; }));
+  out.push_back(Track("pitch", "rad", 1e-2, s, 0, [&](const Sample& x) { return x.x.gamma() - ref(x).gamma; }));
   const double t0 = r.t_step;
   if (!r.waypoints.empty()) {
     out.push_back(Track("cross_track", "m", 1e-2, s, t0, [&](const Sample& x) { return ref(x).cross_track; }));
-    out.push_back(Track("speed", "m/s", 1e-2, s, t0, [&](const Sample& x) { return x.x.u() - ref(x).u; }));
+    out.push_back(Track("speed", "m/s", 2e-2, s, t0, [&](const Sample& x) { return x.x.u() - ref(x).u; }));
     return out;
   }
   if (r.position) {
     out.push_back(Track("position", "m", 1e-2, s, t0, [&](const Sample& x) { return x.loop->xi - ref(x).xi; }));
   } else {
-    out.push_back(Track("speed", "m/s", 1e-2, s, t0, [&](const Sample& x) { return x.x.u() - ref(x).u; }));
+    out.push_back(Track("speed", "m/s", 2e-2, s, t0, [&](const Sample& x) { return x.x.u() - ref(x).u; }));
   }
   if (r.theta) {
     out.push_back(Track("heading", "rad", 1e-2, s, t0, [&](const Sample& x) { return x.x.theta() - ref(x).theta; }));
   } else {
-    out.push_back(Track("yaw_rate", "rad/s", 1e-2, s, t0,
+    out.push_back(Track("yaw_rate", "rad/s", 2e-2, s, t0,
                         [&](const Sample& x) { return x.x.theta_dot() - ref(x).theta_dot; }));
   }
   return out;

@@ -99,7 +99,8 @@ struct TrackingMetric {
   double peak = 0;    ///< max |error| over the same samples
   double final = 0;   ///< error at the last sample
   /// Last time the error was outside its band max(2% of peak, floor) [s]; 0 if never, NaN if
-  /// still outside at the end. Floors: 5e-3 rad, 1e-2 m/s, 1e-2 m, 1e-2 rad, 1e-2 rad/s, 1e-2 m.
+  /// still outside at the end. Floors (above sensor noise and bias): pitch 1e-2 rad, speed
+  /// 2e-2 m/s, position 1e-2 m, heading 1e-2 rad, yaw rate 2e-2 rad/s, cross-track 1e-2 m.
   double settling_time = 0;
   /// How far the error swings past zero, opposite to its initial sign, relative to its initial
   /// magnitude [%]; 0 when the initial error is 0.
