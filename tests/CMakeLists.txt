@@ -48,3 +48,4 @@ target_link_libraries(test_report PRIVATE twip_lib GTest::gtest GTest::gtest_mai
 gtest_discover_tests(test_report TEST_PREFIX "report." DISCOVERY_TIMEOUT 60)
 twip_test(test_sensors sensors_test.cpp)
 twip_test(test_lqr lqr_test.cpp)
+twip_test(test_closed_loop closed_loop_test.cpp)

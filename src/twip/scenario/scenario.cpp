@@ -1000,7 +1000,9 @@ void ReadController(const Section& sec, const Context& ctx, Scenario& s, control
   try {
     (void)control::MakeController(c, s.params, c.output == InputQuantity::kVoltage ? s.motor : std::nullopt);
   } catch (const std::invalid_argument& e) {
-    FailAtMessageKey(sec, "type", e.what());
+    static constexpr std::pair<std::string_view, std::string_view> kAliases[] = {
+        {"PlacePoles", "poles"}, {"Lqr", "q"}, {"Dlqr", "q"}, {"AugmentWithIntegrators", "integral"}};
+    FailAtMessageKey(sec, "type", e.what(), kAliases);
   }
 }
 

@@ -1,0 +1,296 @@
+// The closed loop: every example balances with sensors and limits on; the sliding-mode
+// controller's coefficients against Appendix 2 and its surfaces' closed-form decay; LQR on the
+// nonlinear plant against the linear closed loop; a slope's closed-form lean; the power balance
+// of the actuators; bit-for-bit repeatability; and the errors of bad closed-loop tables.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <random>
+#include <string>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
+
+#include "twip/control/linear_feedback.hpp"
+#include "twip/control/smc.hpp"
+#include "twip/scenario/scenario.hpp"
+#include "twip/sim/closed_loop.hpp"
+
+namespace twip {
+namespace {
+
+const std::filesystem::path kExamples = std::filesystem::path(TWIP_SOURCE_DIR) / "examples";
+
+#define EXPECT_CONTAINS(text, part)                                          \
+  EXPECT_NE(std::string(text).find(part), std::string::npos)                 \
+      << "expected to find [" << (part) << "] in [" << (text) << "]"
+
+const TrackingMetric& Metric(const SimulationResult& r, const std::string& name) {
+  for (const TrackingMetric& m : r.closed_loop->tracking)
+    if (m.name == name) return m;
+  throw std::runtime_error("no metric " + name);
+}
+
+// ---- every controller balances the robot (the "done when") ----
+
+class Examples : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Examples, BalancesFromPointTwoRadWithSensorsAndLimits) {
+  const Scenario sc = LoadScenario(kExamples / GetParam());
+  ASSERT_TRUE(sc.closed_loop);
+  EXPECT_TRUE(sc.closed_loop->sensors.enabled);
+  EXPECT_NE(sc.closed_loop->estimator.kind, control::EstimatorKind::kTrueState);
+  EXPECT_DOUBLE_EQ(sc.initial.gamma(), 0.2);
+  const SimulationResult r = Simulate(sc);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_TRUE(r.closed_loop);
+  EXPECT_FALSE(r.closed_loop->fell);
+  EXPECT_DOUBLE_EQ(r.samples.back().t, sc.duration);
+  // Upright within sensor bias and noise over the last second.
+  for (const Sample& s : r.samples)
+    if (s.t > sc.duration - 1) EXPECT_LT(std::abs(s.x.gamma()), 0.03) << "t = " << s.t;
+  // The limits are on; the torque-commanding examples are tuned so that they engage.
+  if (sc.closed_loop->controller.output == InputQuantity::kTorque) {
+    EXPECT_GT(r.closed_loop->saturation_time, 0);
+    EXPECT_LE(r.closed_loop->peak_torque, sc.closed_loop->controller.torque_limit * (1 + 1e-12));
+  } else {
+    EXPECT_LE(r.closed_loop->peak_voltage, sc.motor->V_max);
+  }
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, Examples,
+                         ::testing::Values("balance_lqr.toml", "balance_dlqr.toml",
+                                           "balance_place.toml", "balance_pid.toml",
+                                           "balance_smc.toml", "balance_pid_voltage.toml",
+                                           "balance_lqr_voltage.toml"));
+
+TEST(ClosedLoop, SeededRunsAreBitForBitRepeatable) {
+  const Scenario sc = LoadScenario(kExamples / "balance_lqr.toml",
+                                   std::vector<std::string>{"simulation.duration=2"});
+  const SimulationResult a = Simulate(sc), b = Simulate(sc);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    ASSERT_EQ(std::memcmp(a.samples[i].x.data(), b.samples[i].x.data(), sizeof(double) * kStateSize), 0);
+    ASSERT_EQ(std::memcmp(a.samples[i].loop->estimate.data(), b.samples[i].loop->estimate.data(),
+                          sizeof(double) * kStateSize), 0);
+  }
+  const Scenario other = LoadScenario(kExamples / "balance_lqr.toml",
+                                      std::vector<std::string>{"simulation.duration=2", "sensors.seed=8"});
+  EXPECT_NE(Simulate(other).samples.back().x.gamma(), a.samples.back().x.gamma());
+}
+
+// ---- the sliding-mode controller ----
+
+// Appendix 2 derived from (14) by hand, with the corrections of docs/control.md: A_u the full
+// longitudinal mass, Lambda_u's +B_u C_gamma, D_theta = -l/r (tau_w = tau1 - tau2).
+control::Appendix2Coefficients CorrectedAppendix2(const Params& p, double gamma) {
+  const double s = std::sin(gamma), c = std::cos(gamma), m = p.m_ch, h = p.h, r = p.r_w;
+  const double A_u = m + 2 * p.m_w + 2 * p.I1w / (r * r), B_u = h * m * c, C_u = -h * m * s;
+  const double A_g = p.I_yy + m * h * h, B_g = h * m * c;
+  const double C_g = -0.5 * (p.I_xx + m * h * h - p.I_zz) * std::sin(2 * gamma), D_g = -h * m * s;
+  const double A_t = 2 * (p.m_w * p.l * p.l + p.I2w + p.I1w * p.l * p.l / (r * r)) +
+                     (p.I_xx + m * h * h) * s * s + p.I_zz * c * c;
+  const double det = A_u * A_g - B_u * B_g;
+  return {(B_u * C_g - A_g * C_u) / det, -C_u * A_g / det, (A_g / r + B_u) / det, B_u * D_g / det,
+          (-C_g * A_u + B_u * C_u) / det, B_g * C_u / det, (-B_g / r - A_u) / det, -A_u * D_g / det,
+          -m * h * s / A_t, -(m * h * h + p.I_xx - p.I_zz) * std::sin(2 * gamma) / A_t,
+          -(p.l / r) / A_t};
+}
+
+std::vector<double> Values(const control::Appendix2Coefficients& k) {
+  return {k.Lambda_u, k.Psi_u, k.X_u, k.Phi_u, k.Lambda_g, k.Psi_g,
+          k.X_g,      k.Phi_g, k.Lambda_t, k.Psi_t, k.X_t};
+}
+
+TEST(SlidingMode, Appendix2FromTheModelMatchesTheCorrectedClosedForms) {
+  const Params& p = FindPreset("ghaffari2015")->params;
+  for (double gamma : {-1.2, -0.3, 0.0, 0.4, std::numbers::pi / 4, 1.3}) {
+    const auto model = Values(control::CalcAppendix2Coefficients(p, Variant::kModified, gamma));
+    const auto closed = Values(CorrectedAppendix2(p, gamma));
+    for (std::size_t i = 0; i < model.size(); ++i)
+      EXPECT_NEAR(model[i], closed[i], 1e-12 * (1 + std::abs(closed[i]))) << "coefficient " << i << " at " << gamma;
+  }
+  EXPECT_EQ(control::CalcAppendix2Coefficients(p, Variant::kConventional, 0.5).Lambda_t, 0.0);
+}
+
+// With I1w = m_w r^2/2 (the printed equations' assumption) the printed Appendix 2 agrees with the
+// model except Lambda_u (sign of B_u C_gamma) and X_theta (D_theta = 1/r instead of -l/r).
+TEST(SlidingMode, PrintedAppendix2DiffersInLambdaUAndXTheta) {
+  const Params& p = FindPreset("ghaffari2015-eq14")->params;
+  const double gamma = std::numbers::pi / 4;
+  const control::Appendix2Coefficients model = control::CalcAppendix2Coefficients(p, Variant::kModified, gamma);
+  const control::Appendix2Coefficients printed = control::PrintedAppendix2Coefficients(p, gamma);
+  const auto m = Values(model), q = Values(printed);
+  for (std::size_t i : {1, 2, 3, 4, 5, 6, 7, 8, 9}) EXPECT_NEAR(m[i], q[i], 1e-12 * (1 + std::abs(m[i]))) << i;
+  EXPECT_GT(std::abs(model.Lambda_u - printed.Lambda_u), 0.01);
+  EXPECT_NEAR(model.X_t / printed.X_t, -p.l, 1e-12);
+}
+
+TEST(SlidingMode, AffineFormReproducesTheAccelerations) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> U(-1, 1);
+  Params p = FindPreset("ghaffari2015")->params;
+  p.b_axle = 0.02;  // friction stays in the drift terms
+  for (int k = 0; k < 100; ++k) {
+    State x;
+    x.gamma() = 1.5 * U(rng), x.u() = U(rng), x.theta_dot() = U(rng), x.gamma_dot() = U(rng);
+    const Input tau{3 * U(rng), 3 * U(rng)};
+    const control::ControlAffineForm f = control::CalcControlAffineForm(p, Variant::kModified, x);
+    const AccelerationsT<double> a = CalcAccelerations(p, Variant::kModified, x, tau);
+    const double tv = tau.tau1 + tau.tau2, tw = tau.tau1 - tau.tau2;
+    EXPECT_NEAR(f.a_u + f.b_u * tv, a.u_dot, 1e-12);
+    EXPECT_NEAR(f.a_gamma + f.b_gamma * tv, a.gamma_ddot, 1e-12);
+    EXPECT_NEAR(f.a_theta + f.b_theta * tw, a.theta_ddot, 1e-12);
+  }
+}
+
+// Section 3.4 on the true state: once on the surfaces, s2 = e5' + c2 e5 = 0 makes the pitch decay
+// as exp(-c2 t) and s3 = 0 the yaw-rate error as exp(-c3 t) (the law cancels the model exactly).
+// The longitudinal surface is switched off (c1 = k1 = k2 = 0): its term in tau_v is not cancelled
+// in gamma'' and would add its own slow modes to the pitch.
+TEST(SlidingMode, OnTheSurfacesPitchAndYawRateErrorsDecayAtC2AndC3) {
+  const Scenario sc = LoadScenario(
+      kExamples / "ghaffari2015_smc.toml",
+      std::vector<std::string>{"simulation.duration=4", "controller.c1=0", "controller.k1=0", "controller.k2=0"});
+  const SimulationResult r = Simulate(sc);
+  ASSERT_FALSE(r.closed_loop->fell);
+  const auto at = [&](double t) -> const Sample& {
+    return r.samples[static_cast<std::size_t>(std::lround(t / sc.output_step))];
+  };
+  const double c2 = sc.closed_loop->controller.smc.c2, c3 = sc.closed_loop->controller.smc.c3;
+  const double pitch_rate = std::log(std::abs(at(2.0).x.gamma() / at(1.5).x.gamma())) / 0.5;
+  const double yaw_rate = std::log(std::abs((at(3.5).x.theta_dot() - 1) / (at(3.0).x.theta_dot() - 1))) / 0.5;
+  EXPECT_NEAR(pitch_rate, -c2, 0.02 * c2);  // 2%: the 1 kHz hold and the surface residue
+  EXPECT_NEAR(yaw_rate, -c3, 0.02 * c3);
+}
+
+// ---- linear feedback on the nonlinear plant ----
+
+// Small initial pitch, true state, 2 kHz without delay: the nonlinear closed loop follows
+// z(t) = exp((A - B K) t) z0 of the design model to O(amplitude^2) + O(sample period).
+TEST(Lqr, NonlinearClosedLoopFollowsTheLinearPrediction) {
+  const double gamma0 = 0.01;
+  const std::string text = std::string("[robot]\npreset = \"ghaffari2015\"\n[initial]\ngamma = ") +
+                           std::to_string(gamma0) +
+                           "\n[simulation]\nduration = 3.0\noutput_step = 0.01\nintegrator = \"rk4\"\nstep = 2.5e-4\n"
+                           "[controller]\ntype = \"lqr\"\nrate = 2000\nq = [1, 1, 10, 1, 0.1, 0.1]\nr = [1, 1]\n";
+  const Scenario sc = ParseScenario(text, "<lqr>");
+  const SimulationResult r = Simulate(sc);
+  const control::DesignModel d = control::UprightDesignModel(sc.params, std::nullopt);
+  const Eigen::MatrixXd Acl = d.A - d.B * r.closed_loop->gain;
+  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(6);
+  z0[2] = gamma0;
+  double worst = 0;
+  for (const Sample& s : r.samples) {
+    const Eigen::VectorXd z = (Acl * s.t).exp() * z0;
+    worst = std::max(worst, std::abs(s.x.gamma() - z[2]));
+  }
+  EXPECT_LT(worst, 0.01 * gamma0);
+  for (const auto& pole : r.closed_loop->design_poles) EXPECT_LT(pole.real(), 0);
+}
+
+// On a slope alpha with position integral action the robot comes to rest leaning into the slope:
+// u' = 0 needs tau1 + tau2 = r_w M g sin(alpha) (M the whole mass), and gamma'' = 0 then gives
+// m_ch h sin(gamma - alpha) = r_w M sin(alpha).
+TEST(Disturbance, SlopeLeanMatchesTheStaticClosedForm) {
+  const std::string text =
+      "[robot]\npreset = \"ghaffari2015\"\n[simulation]\nduration = 25.0\noutput_step = 0.01\n"
+      "integrator = \"rk4\"\nstep = 1e-3\n[controller]\ntype = \"lqr\"\nrate = 500\nintegral = \"position\"\n"
+      "q = [1, 1, 10, 1, 0.1, 0.1, 1]\nr = [1, 1]\n[disturbance]\nslope = 0.08\n[reference]\nposition = 0.0\n";
+  const Scenario sc = ParseScenario(text, "<slope>");
+  const SimulationResult r = Simulate(sc);
+  ASSERT_FALSE(r.closed_loop->fell);
+  const Params& p = sc.params;
+  const double alpha = 0.08, M = p.m_ch + 2 * p.m_w;
+  const double lean = alpha + std::asin(p.r_w * M * std::sin(alpha) / (p.m_ch * p.h));
+  const Sample& last = r.samples.back();
+  EXPECT_NEAR(last.x.gamma(), lean, 1e-4);
+  EXPECT_NEAR(last.input.tau1 + last.input.tau2, p.r_w * M * p.g * std::sin(alpha), 1e-3);
+  EXPECT_NEAR(last.loop->xi, 0.0, 1e-3);
+}
+
+// Without friction or loads the motors' work is the only work: E_drawn(t) = E(t) - E(0).
+TEST(ClosedLoop, ActuatorEnergyEqualsTheMechanicalEnergyChange) {
+  const Scenario sc = LoadScenario(kExamples / "balance_pid.toml", std::vector<std::string>{"simulation.duration=3"});
+  ASSERT_EQ(sc.params.b_axle, 0);
+  const SimulationResult r = Simulate(sc);
+  const double e0 = r.samples.front().energy.total();
+  for (const Sample& s : r.samples)
+    EXPECT_NEAR(s.loop->energy_drawn, s.energy.total() - e0, 1e-7 * std::max(1.0, std::abs(e0))) << s.t;
+}
+
+// A push at the centre of mass moves the robot forward; it recovers and returns (integral
+// action on position).
+TEST(Disturbance, PushIsRejected) {
+  const Scenario sc = LoadScenario(kExamples / "disturbances.toml");
+  const SimulationResult r = Simulate(sc);
+  ASSERT_FALSE(r.closed_loop->fell);
+  double before = 0, peak = 0;
+  for (const Sample& s : r.samples) {
+    if (s.t < 3.0) before = s.loop->xi;
+    if (s.t > 3.0 && s.t < 6.0) peak = std::max(peak, s.loop->xi - before);
+  }
+  EXPECT_GT(peak, 0.05);
+  EXPECT_LT(std::abs(r.samples.back().loop->xi), 0.05);
+}
+
+// ---- errors of the closed-loop tables ----
+
+const std::string kLoopBase =
+    "[robot]\npreset = \"ghaffari2015\"\n[simulation]\nduration = 1.0\noutput_step = 0.01\n";  // lines 1-5
+
+ScenarioError ErrorOf(const std::string& text) {
+  try {
+    (void)ParseScenario(text, "bad.toml");
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return ScenarioError("", 0, "", "");
+}
+
+TEST(ClosedLoopErrors, NamesTheKeyAndLine) {
+  struct Case {
+    std::string tables, key, message;
+    int line;
+  };
+  const std::vector<Case> cases = {
+      {"[controller]\ntype = \"lqr\"\nq = [1, 1, -10, 1, 0.1, 0.1]\n", "controller.q", "q[2]", 8},
+      {"[controller]\ntype = \"lqr\"\nr = [1, 0]\n", "controller.r", "positive definite", 8},
+      {"[controller]\ntype = \"lqr\"\nrate = 1\n", "controller.rate", "bandwidth", 8},
+      {"[controller]\ntype = \"place\"\npoles = [-1, -2]\n", "controller.poles", "6 entries", 8},
+      {"[controller]\ntype = \"place\"\npoles = [-1, -2, \"-3+1j\", -4, -5, -6]\n", "controller.poles", "", 8},
+      {"[controller]\ntype = \"pid\"\nbalance_kp = -1\n", "controller.balance_kp", ">= 0", 8},
+      {"[controller]\ntype = \"smc\"\nq = [1]\n", "controller.q", "not used by controller type 'smc'", 8},
+      {"[controller]\ntype = \"lqr\"\nrate = -5\n", "controller.rate", "> 0", 8},
+      {"[controller]\ntype = \"lqr\"\noutput = \"voltage\"\n", "controller.output", "[motor]", 8},
+      {"[controller]\ntype = \"lqr\"\n[estimator]\ntype = \"kalman\"\n", "estimator.type", "needs sensors", 9},
+      {"[controller]\ntype = \"lqr\"\n[sensors]\nimu_rate = 0\n", "sensors.imu_rate", "> 0", 9},
+      {"[controller]\ntype = \"lqr\"\n[input]\ntau1 = 1\n", "input", "cannot be combined", 8},
+      {"[sensors]\nseed = 3\n", "sensors", "needs a [controller]", 6},
+      {"[controller]\ntype = \"mpc\"\n", "controller.type", "unknown controller type", 7},
+  };
+  for (const Case& c : cases) {
+    const ScenarioError e = ErrorOf(kLoopBase + c.tables);
+    EXPECT_EQ(e.key, c.key) << e.what();
+    EXPECT_EQ(e.line, c.line) << e.what();
+    EXPECT_CONTAINS(e.what(), c.message);
+    EXPECT_CONTAINS(e.what(), "bad.toml");
+  }
+}
+
+TEST(ClosedLoopScenario, ExamplesRoundTripThroughToToml) {
+  for (const char* name : {"balance_lqr.toml", "balance_place.toml", "balance_smc.toml", "balance_pid_voltage.toml",
+                           "path_waypoints.toml", "disturbances.toml", "balance_dlqr.toml"}) {
+    const Scenario a = LoadScenario(kExamples / name);
+    const std::string text = ToToml(a);
+    const Scenario b = ParseScenario(text, "<round trip>");
+    const auto body = [](const std::string& t) { return t.substr(t.find('\n')); };  // after the source line
+    EXPECT_EQ(body(ToToml(b)), body(text)) << name;
+  }
+}
+
+}  // namespace
+}  // namespace twip
