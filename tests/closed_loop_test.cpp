@@ -166,6 +166,28 @@ TEST(SlidingMode, OnTheSurfacesPitchAndYawRateErrorsDecayAtC2AndC3) {
   EXPECT_NEAR(yaw_rate, -c3, 0.02 * c3);
 }
 
+// The paper's Section 3.4 claim, measured: the CM-based controller (without
+// -(Lambda_theta/X_theta) theta' u) also stabilises the pitch and tracks the yaw rate; it differs
+// only in the transient, while gamma is large (the omitted term is proportional to sin(gamma)).
+TEST(SlidingMode, Section34BothControllersTrackTheYawRate) {
+  double rms[2], final_speed[2];
+  for (int k = 0; k < 2; ++k) {
+    const Scenario sc = LoadScenario(
+        kExamples / "ghaffari2015_smc.toml",
+        std::vector<std::string>{std::string("controller.model=") + (k == 0 ? "modified" : "conventional")});
+    const SimulationResult r = Simulate(sc);
+    ASSERT_FALSE(r.closed_loop->fell);
+    const TrackingMetric& yaw = Metric(r, "yaw_rate");
+    EXPECT_LT(std::abs(yaw.final), 1e-6);
+    EXPECT_LT(std::abs(r.samples.back().x.gamma()), 1e-6);
+    rms[k] = yaw.rms;
+    final_speed[k] = r.samples.back().x.u();
+  }
+  EXPECT_GT(rms[1], rms[0]);                      // the CM-based transient is worse ...
+  EXPECT_LT(rms[1], 1.1 * rms[0]);                // ... by a few percent only
+  EXPECT_NEAR(final_speed[1], final_speed[0], 0.01);  // both end on circles of ~0.88 m
+}
+
 // ---- linear feedback on the nonlinear plant ----
 
 // Small initial pitch, true state, 2 kHz without delay: the nonlinear closed loop follows
