@@ -4,6 +4,7 @@
 // of the actuators; bit-for-bit repeatability; and the errors of bad closed-loop tables.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -65,6 +66,50 @@ INSTANTIATE_TEST_SUITE_P(Controllers, Examples,
                                            "balance_place.toml", "balance_pid.toml",
                                            "balance_smc.toml", "balance_pid_voltage.toml",
                                            "balance_lqr_voltage.toml"));
+
+// Every controller also drives the voltage-driven robot (appendix A, 12 V, inductance simulated)
+// on the true state; the SMC's torques go through the static motor inverse.
+class VoltageControllers : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VoltageControllers, BalanceTheMotorDrivenRobot) {
+  const std::string text =
+      std::string("[robot]\npreset = \"appendix-a\"\n[motor]\npreset = \"appendix-a\"\nV_max = 12.0\n") +
+      "[initial]\ngamma = 0.2\n[simulation]\nduration = 8.0\noutput_step = 0.01\nintegrator = \"rk4\"\n"
+      "step = 2.5e-4\n[events]\npitch_limit = \"pi/2\"\n[controller]\noutput = \"voltage\"\nrate = 500\n" +
+      GetParam();
+  const Scenario sc = ParseScenario(text, "<voltage>");
+  const SimulationResult r = Simulate(sc);
+  ASSERT_TRUE(r.closed_loop);
+  EXPECT_FALSE(r.closed_loop->fell) << GetParam();
+  EXPECT_LT(std::abs(r.samples.back().x.gamma()), 0.01) << GetParam();
+  EXPECT_GT(r.closed_loop->peak_current, 0);
+  EXPECT_LT(std::abs(r.samples.back().x.theta()), 1e-9) << "symmetric start, no turning";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Controllers, VoltageControllers,
+    ::testing::Values("type = \"smc\"\nspeed_kp = 0.1\n",
+                      "type = \"place\"\npoles = [-12, -6, \"-2.5+1j\", \"-2.5-1j\", -4, -5]\n",
+                      "type = \"lqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
+                      "type = \"dlqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
+                      "type = \"pid\"\nbalance_kp = 8\nbalance_kd = 1\nvelocity_kp = 0.15\nvelocity_ki = 0.02\n"));
+
+TEST(PolePlacement, DesignHasTheRequestedPolesAndSymmetricWheels) {
+  const Scenario sc = LoadScenario(kExamples / "balance_place.toml");
+  const control::ControllerSpec& cs = sc.closed_loop->controller;
+  const auto c = control::MakeController(cs, sc.params, std::nullopt);
+  std::vector<std::complex<double>> want = cs.linear.poles, got = c->DesignPoles();
+  const auto order = [](const std::complex<double>& a, const std::complex<double>& b) {
+    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+  };
+  std::sort(want.begin(), want.end(), order);
+  std::sort(got.begin(), got.end(), order);
+  ASSERT_EQ(want.size(), got.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_LT(std::abs(want[i] - got[i]), 1e-8 * std::abs(want[i]));
+  const Eigen::MatrixXd K = c->Gain();
+  for (int j : {0, 2, 3, 5}) EXPECT_NEAR(K(0, j), K(1, j), 1e-12) << "longitudinal column " << j;
+  for (int j : {1, 4}) EXPECT_NEAR(K(0, j), -K(1, j), 1e-12) << "heading column " << j;
+}
 
 TEST(ClosedLoop, SeededRunsAreBitForBitRepeatable) {
   const Scenario sc = LoadScenario(kExamples / "balance_lqr.toml",

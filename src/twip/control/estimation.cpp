@@ -40,7 +40,7 @@ struct Estimation::Impl {
 
 Estimation::Estimation(const SensorSpec& sensors, const EstimatorSpec& estimator, const Params& p,
                        const State& x0)
-    : impl_(new Impl), sensors_(sensors), estimator_(estimator) {
+    : impl_(std::make_unique<Impl>()), sensors_(sensors), estimator_(estimator) {
   if (estimator.kind != EstimatorKind::kTrueState && !sensors.enabled)
     throw std::invalid_argument("estimator type '" + std::string(EstimatorKindName(estimator.kind)) +
                                 "' needs sensors: add a [sensors] table");
@@ -62,7 +62,7 @@ Estimation::Estimation(const SensorSpec& sensors, const EstimatorSpec& estimator
   }
 }
 
-Estimation::~Estimation() { delete impl_; }
+Estimation::~Estimation() = default;
 
 double Estimation::ImuPeriod() const {
   return impl_->imu ? impl_->imu->period() : std::numeric_limits<double>::infinity();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 
 #include "twip/control/loop_spec.hpp"
 #include "twip/model/dynamics.hpp"
@@ -40,7 +41,7 @@ class Estimation {
 
  private:
   struct Impl;
-  Impl* impl_ = nullptr;
+  std::unique_ptr<Impl> impl_;
   SensorSpec sensors_;
   EstimatorSpec estimator_;
   Measurements last_;

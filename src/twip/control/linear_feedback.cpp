@@ -29,6 +29,36 @@ Eigen::MatrixXd Diagonal(const std::vector<double>& w, const char* name, std::si
   return d;
 }
 
+// Pole placement in the robot's own coordinates. At upright rest the longitudinal states
+// (xi, gamma, u, gamma_dot and an integral) are driven by tau_v = tau1 + tau2 alone and the heading
+// (theta, theta_dot) by tau_w = tau1 - tau2 alone, so each part is a single-input placement with a
+// unique gain: poles[0 .. n-3] go to the longitudinal part, the last two to the heading. (A
+// two-input placement of all poles at once is not unique and generally couples the wheels
+// asymmetrically, exciting the heading during a balancing manoeuvre.)
+Eigen::MatrixXd PlaceDecoupled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                               const std::vector<std::complex<double>>& poles) {
+  const int n = static_cast<int>(A.rows());
+  std::vector<int> lon{0, 2, 3, 5}, head{1, 4};
+  if (n == 7) lon.push_back(6);
+  const auto pick = [](const Eigen::MatrixXd& M, const std::vector<int>& rows, const std::vector<int>& cols) {
+    Eigen::MatrixXd out(rows.size(), cols.size());
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      for (std::size_t j = 0; j < cols.size(); ++j) out(i, j) = M(rows[i], cols[j]);
+    return out;
+  };
+  // Inputs (tau_v, tau_w): B_vw = B T^-1 with T = [[1, 1], [1, -1]], T^-1 = T / 2.
+  Eigen::Matrix2d T;
+  T << 1, 1, 1, -1;
+  const Eigen::MatrixXd Bvw = B * (0.5 * T);
+  const std::vector<std::complex<double>> p_lon(poles.begin(), poles.end() - 2), p_head(poles.end() - 2, poles.end());
+  const Eigen::MatrixXd Klon = PlacePoles(pick(A, lon, lon), pick(Bvw, lon, {0}), p_lon);
+  const Eigen::MatrixXd Khead = PlacePoles(pick(A, head, head), pick(Bvw, head, {1}), p_head);
+  Eigen::MatrixXd Kvw = Eigen::MatrixXd::Zero(2, n);
+  for (std::size_t j = 0; j < lon.size(); ++j) Kvw(0, lon[j]) = Klon(0, static_cast<int>(j));
+  for (std::size_t j = 0; j < head.size(); ++j) Kvw(1, head[j]) = Khead(0, static_cast<int>(j));
+  return 0.5 * T * Kvw;  // u = T^-1 (tau_v, tau_w) = -(T/2) Kvw z
+}
+
 }  // namespace
 
 DesignModel UprightDesignModel(const Params& p, const std::optional<drive::MotorParams>& voltage_motor) {
@@ -70,7 +100,7 @@ LinearFeedbackController::LinearFeedbackController(const ControllerSpec& spec, c
     if (spec.linear.poles.size() != n)
       throw std::invalid_argument("poles must have " + std::to_string(n) + " entries (got " +
                                   std::to_string(spec.linear.poles.size()) + ")");
-    K_ = PlacePoles(A, B, spec.linear.poles);
+    K_ = PlaceDecoupled(A, B, spec.linear.poles);
     poles_ = linear::Eigenvalues(A - B * K_);
   } else {
     const Eigen::MatrixXd Q = Diagonal(spec.linear.q, "q", n);

@@ -20,7 +20,10 @@ struct DesignModel {
 };
 DesignModel UprightDesignModel(const Params& p, const std::optional<drive::MotorParams>& voltage_motor);
 
-/// u = -K (z - z_ref) with z_ref from the references; integral action appends the state
+/// u = -K (z - z_ref) with z_ref from the references. Pole placement takes the poles of the
+/// longitudinal part (xi, gamma, u, gamma_dot, and the integral) first and the heading's two last,
+/// each placed with its own input (tau_v = tau1 + tau2, tau_w = tau1 - tau2), which is unique and
+/// keeps the wheels symmetric. Integral action appends the state
 /// zeta' = xi - xi_ref (position) or u - u_ref (speed), integrated at the controller's rate and
 /// held while the command saturates (anti-windup).
 class LinearFeedbackController : public Controller {
