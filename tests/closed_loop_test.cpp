@@ -327,6 +327,7 @@ TEST(ClosedLoopErrors, NamesTheKeyAndLine) {
       {"[controller]\ntype = \"lqr\"\nq = [1, 1, -10, 1, 0.1, 0.1]\n", "controller.q", "q[2]", 8},
       {"[controller]\ntype = \"lqr\"\nr = [1, 0]\n", "controller.r", "positive definite", 8},
       {"[controller]\ntype = \"lqr\"\nrate = 1\n", "controller.rate", "bandwidth", 8},
+      {"[controller]\ntype = \"smc\"\nrate = 2\n", "controller.rate", "unstable pole", 8},
       {"[controller]\ntype = \"place\"\npoles = [-1, -2]\n", "controller.poles", "6 entries", 8},
       {"[controller]\ntype = \"place\"\npoles = [-1, -2, \"-3+1j\", -4, -5, -6]\n", "controller.poles", "", 8},
       {"[controller]\ntype = \"pid\"\nbalance_kp = -1\n", "controller.balance_kp", ">= 0", 8},

@@ -1,10 +1,14 @@
 #include "twip/control/controller.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "twip/control/linear_feedback.hpp"
 #include "twip/control/pid.hpp"
 #include "twip/control/smc.hpp"
+#include "twip/linear/state_space.hpp"
 
 namespace twip::control {
 
@@ -52,6 +56,18 @@ std::unique_ptr<Controller> MakeController(const ControllerSpec& spec, const Par
   if (!(spec.torque_limit > 0)) throw std::invalid_argument("torque_limit must be > 0 [N m]");
   if (spec.output == InputQuantity::kVoltage && !m)
     throw std::invalid_argument("output = \"voltage\" needs a [motor] table");
+  if (spec.kind == ControllerKind::kSlidingMode || spec.kind == ControllerKind::kCascadePid) {
+    // The loop must at least sample the upright robot's falling mode: its unstable pole
+    // (sqrt of the gravity stiffness over the inertia, 8.8 1/s for Table 5) below Nyquist.
+    const DesignModel d = UprightDesignModel(p, std::nullopt);
+    double fastest = 0;
+    for (const auto& s : linear::Eigenvalues(d.A)) fastest = std::max(fastest, s.real());
+    if (spec.rate < fastest / std::numbers::pi)
+      throw std::invalid_argument("rate " + std::to_string(spec.rate) +
+                                  " Hz is below the loop's bandwidth: the upright robot's unstable pole " +
+                                  std::to_string(fastest) + " 1/s needs rate >= " +
+                                  std::to_string(fastest / std::numbers::pi) + " Hz (Nyquist)");
+  }
   switch (spec.kind) {
     case ControllerKind::kSlidingMode:
       return std::make_unique<SlidingModeController>(spec.smc, spec.rate, p, m);
