@@ -1,9 +1,13 @@
 // Google Benchmark suite of the plant and its integrators (not part of the test run):
 //   cmake --build build --target twip_bench && build/bench/twip_bench
+// Numbers and how to read them: docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <cfloat>
 #include <numbers>
 
+#include "twip/linear/linearize.hpp"
+#include "twip/linear/transfer_function.hpp"
 #include "twip/model/dynamics.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/ode.hpp"
@@ -14,6 +18,8 @@ namespace {
 
 using V9 = sim::Vec<kStateSize>;
 
+const Params& Table5() { return FindPreset("ghaffari2015")->params; }
+
 State Table6State() {
   State x;
   x.gamma() = std::numbers::pi / 2;
@@ -23,15 +29,38 @@ State Table6State() {
   return x;
 }
 
+// The right-hand side as an integrator sees it: the full 3-D model, ideal torques, constants
+// precomputed once (ModelConstants).
 struct Rhs {
+  ModelConstants k;
+  Input in{0.1, -0.1};
+  void operator()(double, const V9& x, V9& dx) const {
+    dx = CalcTimeDerivatives(k, Variant::kModified, State(x), in);
+  }
+};
+
+// The same through the Params overload (ModelConstants built in every call).
+struct RhsParams {
   const Params* p;
   void operator()(double, const V9& x, V9& dx) const {
     dx = CalcTimeDerivatives(*p, Variant::kModified, State(x), Input{0.1, -0.1});
   }
 };
 
+// One evaluation of the right-hand side (throughput: successive calls are independent).
 void BM_TimeDerivatives(benchmark::State& st) {
-  const Params& p = FindPreset("ghaffari2015")->params;
+  const ModelConstants k(Table5());
+  State x = Table6State();
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x);
+    State xd = CalcTimeDerivatives(k, Variant::kModified, x, Input{0.1, -0.1});
+    benchmark::DoNotOptimize(xd);
+  }
+}
+BENCHMARK(BM_TimeDerivatives);
+
+void BM_TimeDerivativesFromParams(benchmark::State& st) {
+  const Params& p = Table5();
   State x = Table6State();
   for (auto _ : st) {
     benchmark::DoNotOptimize(x);
@@ -39,12 +68,13 @@ void BM_TimeDerivatives(benchmark::State& st) {
     benchmark::DoNotOptimize(xd);
   }
 }
-BENCHMARK(BM_TimeDerivatives);
+BENCHMARK(BM_TimeDerivativesFromParams);
 
-// One classical RK4 step of the full 3-D model with ideal torques (4 evaluations).
-void BM_Rk4Step(benchmark::State& st) {
-  const Params& p = FindPreset("ghaffari2015")->params;
-  const Rhs f{&p};
+// One classical RK4 step of the full 3-D model with ideal torques (4 evaluations); each step
+// starts from the previous one's result, so this is the latency of a step.
+template <class F>
+void Rk4StepLoop(benchmark::State& st, const F& f) {
+  const sim::ScopedFlushDenormals ftz;
   V9 x = Table6State();
   double t = 0;
   for (auto _ : st) {
@@ -53,12 +83,15 @@ void BM_Rk4Step(benchmark::State& st) {
     benchmark::DoNotOptimize(x);
   }
 }
+void BM_Rk4Step(benchmark::State& st) { Rk4StepLoop(st, Rhs{ModelConstants(Table5())}); }
 BENCHMARK(BM_Rk4Step);
+void BM_Rk4StepFromParams(benchmark::State& st) { Rk4StepLoop(st, RhsParams{&Table5()}); }
+BENCHMARK(BM_Rk4StepFromParams);
 
-// One accepted DOPRI5 step (6 evaluations with FSAL) at the default tolerances.
+// One accepted DOPRI5 step (6 evaluations with FSAL) plus Accept (dense-output coefficients).
 void BM_DormandPrinceStep(benchmark::State& st) {
-  const Params& p = FindPreset("ghaffari2015")->params;
-  const Rhs f{&p};
+  const sim::ScopedFlushDenormals ftz;
+  const Rhs f{ModelConstants(Table5())};
   sim::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
   dp.Reset(f, 0.0, V9(Table6State()));
   for (auto _ : st) {
@@ -68,6 +101,28 @@ void BM_DormandPrinceStep(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_DormandPrinceStep);
+
+// The solver alone on the Table 6 case (zero torque), 100 s, no output: RK4 at 1 ms (100 000
+// steps, the "100 s at 1 kHz" run) and DOPRI5 at rtol 1e-10, atol 1e-12, automatic first step.
+void BM_Solve100s(benchmark::State& st) {
+  const bool rk4 = st.range(0) != 0;
+  const Rhs f{ModelConstants(Table5()), Input{}};
+  sim::OdeOptions opt;
+  opt.method = rk4 ? sim::Method::kRk4 : sim::Method::kDormandPrince54;
+  opt.step = rk4 ? 1e-3 : 0;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  long steps = 0;
+  for (auto _ : st) {
+    const sim::OdeResult<kStateSize> r =
+        sim::SolveOde<kStateSize>(f, 0.0, 100.0, V9(Table6State()), opt);
+    steps = r.stats.steps_accepted;
+    benchmark::DoNotOptimize(r.x_final);
+  }
+  st.counters["steps"] = static_cast<double>(steps);
+  st.SetLabel(rk4 ? "rk4 1 ms" : "dopri5 rtol 1e-10");
+}
+BENCHMARK(BM_Solve100s)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // The Table 6 case, 100 s, with every output sample and derived signal (the CLI's work minus
 // file writing), for both integrators: RK4 at 1 ms (100 000 steps) and DOPRI5 at rtol 1e-10.
@@ -83,6 +138,71 @@ void BM_Table6Run(benchmark::State& st) {
   st.SetLabel(rk4 ? "rk4 1 ms" : "dopri5 rtol 1e-10");
 }
 BENCHMARK(BM_Table6Run)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// A decaying state: 9 damped oscillators (x'' = -x - x', decay rate 0.5/s), RK4 at 10 ms, 1000
+// steps (10 s) per iteration. range(0) = 1: from an amplitude of 1e-306, so the state is subnormal
+// (< 2.2e-308) after ~8 s and stays there for ~55 s until it falls below 1e-320, where it is
+// restarted; range(0) = 0: from 1, normal numbers throughout. range(1) = 1 flushes subnormals
+// (ScopedFlushDenormals, as SolveOde does; the state then stops at ~1e-306 instead of entering the
+// subnormal range), 0 keeps the default mode: the difference is the slowdown the guard removes.
+void BM_DecayingState(benchmark::State& st) {
+  const bool tiny = st.range(0) != 0;
+  const bool flush = st.range(1) != 0;
+  using V18 = sim::Vec<18>;
+  auto f = [](double, const V18& x, V18& dx) {
+    dx.head<9>() = x.tail<9>();
+    dx.tail<9>() = -x.head<9>() - x.tail<9>();
+  };
+  const double a0 = tiny ? 1e-306 : 1.0;
+  V18 x = V18::Constant(a0);
+  long subnormal_steps = 0, steps = 0;
+  auto run = [&] {
+    for (int i = 0; i < 1000; ++i) {
+      sim::Rk4Step<18>(f, 0.0, x, 1e-2, x);
+      const double m = x.cwiseAbs().maxCoeff();
+      subnormal_steps += (m < DBL_MIN);
+      if (m < (tiny ? 1e-320 : 1e-20)) x.setConstant(a0);  // restart the decay
+    }
+    steps += 1000;
+    benchmark::DoNotOptimize(x);
+  };
+  if (flush) {
+    const sim::ScopedFlushDenormals ftz;
+    for (auto _ : st) run();
+  } else {
+    for (auto _ : st) run();
+  }
+  st.counters["subnormal_fraction"] = static_cast<double>(subnormal_steps) / steps;
+  st.SetItemsProcessed(steps);
+  st.SetLabel(std::string(tiny ? "from 1e-306" : "from 1") +
+              (flush ? ", FTZ/DAZ" : ", default FP mode"));
+}
+BENCHMARK(BM_DecayingState)->Args({0, 1})->Args({1, 1})->Args({0, 0})->Args({1, 0});
+
+// Exact linearisation about upright at rest (Eigen AutoDiff through the same equations).
+void BM_LinearizeTorquePlant(benchmark::State& st) {
+  const Params& p = Table5();
+  for (auto _ : st) {
+    linear::StateSpace sys = linear::LinearizeTorquePlant(p, Variant::kModified, State{}, Input{});
+    benchmark::DoNotOptimize(sys.A.data());
+  }
+}
+BENCHMARK(BM_LinearizeTorquePlant)->Unit(benchmark::kMicrosecond);
+
+// All transfer functions (2 inputs x 10 outputs) of that linear model.
+void BM_TransferFunctions(benchmark::State& st) {
+  const linear::StateSpace sys =
+      linear::LinearizeTorquePlant(Table5(), Variant::kModified, State{}, Input{});
+  for (auto _ : st) {
+    for (int i = 0; i < sys.inputs(); ++i)
+      for (int o = 0; o < sys.outputs(); ++o) {
+        linear::TransferFunction tf = linear::ToTransferFunction(sys, i, o);
+        benchmark::DoNotOptimize(tf);
+      }
+  }
+  st.SetItemsProcessed(st.iterations() * sys.inputs() * sys.outputs());
+}
+BENCHMARK(BM_TransferFunctions)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace twip

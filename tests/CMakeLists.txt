@@ -35,3 +35,6 @@ twip_test(test_linear linear_test.cpp)
 twip_test(test_drive drive_test.cpp)
 twip_test(test_minimal minimal_test.cpp)
 add_test(NAME cli_linear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_linear_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR})
+# No allocation inside a step, subnormals flushed, the inline sin/cos (counts every allocation of
+# its executable, so it stays a separate one).
+twip_test(test_perf perf_test.cpp)

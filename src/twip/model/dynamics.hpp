@@ -11,6 +11,7 @@
 
 #include "twip/model/params.hpp"
 #include "twip/model/state.hpp"
+#include "twip/model/trig.hpp"
 
 namespace twip {
 
@@ -38,18 +39,69 @@ struct WheelRatesT {
   S phi2_dot;
 };
 
+/// The constant combinations of the parameters that the equations of motion use (masses and
+/// inertias of the mass matrix, 1/r_w, ...), computed once from Params. The equations below take
+/// either Params (they build this on the fly; cheap, and what autodiff and one-off callers use)
+/// or a ModelConstants built once (what the integrators use in their inner loop). Same values:
+/// the Params overloads forward to the ModelConstants ones, so each equation exists once.
+struct ModelConstants {
+  double r_w;       ///< wheel radius [m]
+  double inv_r_w;   ///< 1 / r_w [1/m]
+  double l;         ///< half track [m]
+  double b_axle;    ///< axle friction [N m s/rad]
+  double mh;        ///< m_ch h [kg m]
+  double mhg;       ///< m_ch h g [N m]
+  double m_u;       ///< translational mass m_ch + 2 m_w + 2 (I1w + J_rotor)/r_w^2 [kg]
+  double j_g;       ///< pitch inertia about the axle I_yy + m_ch h^2 + 2 J_rotor [kg m^2]
+  double b_rotor;   ///< rotor part of the u'/gamma'' coupling, 2 J_rotor / r_w [kg m]
+  double d_xz;      ///< I_xx + m_ch h^2 - I_zz [kg m^2]
+  double j_t0;      ///< constant heading inertia 2 (I2w + m_w l^2 + (I1w + J_rotor) l^2/r_w^2)
+  double j_xh;      ///< I_xx + m_ch h^2 [kg m^2]
+  double I_zz;      ///< [kg m^2]
+  double l_over_r;  ///< l / r_w [-]
+
+  // One division (1/r_w), so that building it on the fly for one evaluation stays cheap.
+  constexpr explicit ModelConstants(const Params& p)
+      : r_w(p.r_w),
+        inv_r_w(1.0 / p.r_w),
+        l(p.l),
+        b_axle(p.b_axle),
+        mh(p.m_ch * p.h),
+        mhg(p.m_ch * p.h * p.g),
+        m_u(p.m_ch + 2 * p.m_w + 2 * (p.I1w + p.J_rotor) * (inv_r_w * inv_r_w)),
+        j_g(p.I_yy + p.m_ch * p.h * p.h + 2 * p.J_rotor),
+        b_rotor(2 * p.J_rotor * inv_r_w),
+        d_xz(p.I_xx + p.m_ch * p.h * p.h - p.I_zz),
+        j_t0(2 * (p.I2w + p.m_w * p.l * p.l +
+                  (p.I1w + p.J_rotor) * p.l * p.l * (inv_r_w * inv_r_w))),
+        j_xh(p.I_xx + p.m_ch * p.h * p.h),
+        I_zz(p.I_zz),
+        l_over_r(p.l * inv_r_w) {}
+};
+
+template <class S>
+WheelRatesT<S> CalcWheelRates(const ModelConstants& k, const StateT<S>& x) {
+  return {(x.u() - k.l * x.theta_dot()) * k.inv_r_w, (x.u() + k.l * x.theta_dot()) * k.inv_r_w};
+}
 template <class S>
 WheelRatesT<S> CalcWheelRates(const Params& p, const StateT<S>& x) {
-  return {(x.u() - p.l * x.theta_dot()) / p.r_w, (x.u() + p.l * x.theta_dot()) / p.r_w};
+  return CalcWheelRates(ModelConstants(p), x);
 }
 
 /// Net torques that act between each wheel and the chassis: motor torque minus axle friction
 /// on the wheel-chassis relative rate [N m].
 template <class S>
+InputT<S> CalcAxleTorques(const ModelConstants& k, const StateT<S>& x, const InputT<S>& in) {
+  // Ideal torque sources (b_axle = 0): the torques as given, exactly what the formula below gives,
+  // without its long chain of dependent operations on the critical path of every evaluation.
+  if (k.b_axle == 0) return in;
+  const WheelRatesT<S> w = CalcWheelRates(k, x);
+  return {in.tau1 - k.b_axle * (w.phi1_dot - x.gamma_dot()),
+          in.tau2 - k.b_axle * (w.phi2_dot - x.gamma_dot())};
+}
+template <class S>
 InputT<S> CalcAxleTorques(const Params& p, const StateT<S>& x, const InputT<S>& in) {
-  const WheelRatesT<S> w = CalcWheelRates(p, x);
-  return {in.tau1 - p.b_axle * (w.phi1_dot - x.gamma_dot()),
-          in.tau2 - p.b_axle * (w.phi2_dot - x.gamma_dot())};
+  return CalcAxleTorques(ModelConstants(p), x, in);
 }
 
 /// Generalized forces of external loads (pushes, slopes), conjugate to the generalized speeds
@@ -80,12 +132,46 @@ struct AppliedForce {
 /// in frame 1 (s, c of gamma), so Q_u = Fx, Q_theta = d s Fy, Q_gamma = d (c Fx - s Fz).
 template <class S>
 GeneralizedForcesT<S> CalcGeneralizedForces(const StateT<S>& x, const AppliedForce& f) {
-  using std::cos;
-  using std::sin;
-  const S s = sin(x.gamma());
-  const S c = cos(x.gamma());
+  const SinCosT<S> g = SinCos(x.gamma());
+  const S& s = g.s;
+  const S& c = g.c;
   return {S(f.Fx), f.d * s * f.Fy, f.d * (c * f.Fx - s * f.Fz)};
 }
+
+namespace detail {
+
+/// The equations of motion solved for the accelerations, with sin/cos of gamma given (so that
+/// CalcTimeDerivatives computes them once). See CalcAccelerations.
+template <class S>
+AccelerationsT<S> Accelerations(const ModelConstants& k, Variant variant, const StateT<S>& x,
+                                const InputT<S>& in, const SinCosT<S>& sc_gamma,
+                                const GeneralizedForcesT<S>& q_ext) {
+  const S& s = sc_gamma.s;
+  const S& c = sc_gamma.c;
+  const S& u = x.u();
+  const S& td = x.theta_dot();
+  const S& gd = x.gamma_dot();
+  const InputT<S> t = CalcAxleTorques(k, x, in);
+  const S tau = t.tau1 + t.tau2;
+  const double mh = k.mh;
+
+  // Longitudinal/pitch block: [m_u b; b j_g] [u'; gamma''] = [f_u; f_g], det > 0 for any gamma.
+  const S b = mh * c - k.b_rotor;
+  const S f_u = tau * k.inv_r_w + mh * s * (gd * gd + td * td) + q_ext.Q_u;
+  const S f_g = -tau + k.d_xz * s * c * td * td + k.mhg * s + q_ext.Q_gamma;
+  const S det = k.m_u * k.j_g - b * b;
+
+  // Heading: decoupled from the block above in the mass matrix.
+  const S j_t = k.j_t0 + k.j_xh * s * s + k.I_zz * c * c;
+  S f_t = k.l_over_r * (t.tau2 - t.tau1) - 2 * k.d_xz * s * c * td * gd + q_ext.Q_theta;
+  if (variant == Variant::kModified) f_t -= mh * s * td * u;
+
+  // One division for the block (the two quotients share 1/det), one for the heading.
+  const S inv_det = 1.0 / det;
+  return {(k.j_g * f_u - b * f_g) * inv_det, f_t / j_t, (k.m_u * f_g - b * f_u) * inv_det};
+}
+
+}  // namespace detail
 
 /// Solves the equations of motion for the accelerations.
 ///
@@ -102,54 +188,30 @@ GeneralizedForcesT<S> CalcGeneralizedForces(const StateT<S>& x, const AppliedFor
 /// 2 J_r l^2/r_w^2 to the heading inertia (constant terms, so no velocity terms).
 /// External generalized forces q_ext (CalcGeneralizedForces) add to the three right-hand sides.
 template <class S>
+AccelerationsT<S> CalcAccelerations(const ModelConstants& k, Variant variant, const StateT<S>& x,
+                                    const InputT<S>& in,
+                                    const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
+  return detail::Accelerations(k, variant, x, in, SinCos(x.gamma()), q_ext);
+}
+template <class S>
 AccelerationsT<S> CalcAccelerations(const Params& p, Variant variant, const StateT<S>& x,
                                     const InputT<S>& in,
                                     const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
-  using std::cos;
-  using std::sin;
-  const S s = sin(x.gamma());
-  const S c = cos(x.gamma());
-  const S& u = x.u();
-  const S& td = x.theta_dot();
-  const S& gd = x.gamma_dot();
-  const InputT<S> t = CalcAxleTorques(p, x, in);
-  const S tau = t.tau1 + t.tau2;
-
-  const double r = p.r_w;
-  const double mh = p.m_ch * p.h;
-  const double jr = p.J_rotor;
-  const double m_u = p.m_ch + 2 * p.m_w + 2 * (p.I1w + jr) / (r * r);  // translational mass
-  const double j_g = p.I_yy + mh * p.h + 2 * jr;                      // pitch inertia, axle
-  const double d_xz = p.I_xx + mh * p.h - p.I_zz;
-
-  // Longitudinal/pitch block: [m_u b; b j_g] [u'; gamma''] = [f_u; f_g], det > 0 for any gamma.
-  const S b = mh * c - 2 * jr / r;
-  const S f_u = tau / r + mh * s * (gd * gd + td * td) + q_ext.Q_u;
-  const S f_g = -tau + d_xz * s * c * td * td + mh * p.g * s + q_ext.Q_gamma;
-  const S det = m_u * j_g - b * b;
-
-  // Heading: decoupled from the block above in the mass matrix.
-  const double j_t0 = 2 * (p.I2w + p.m_w * p.l * p.l + (p.I1w + jr) * p.l * p.l / (r * r));
-  const S j_t = j_t0 + (p.I_xx + mh * p.h) * s * s + p.I_zz * c * c;
-  S f_t = (p.l / r) * (t.tau2 - t.tau1) - 2 * d_xz * s * c * td * gd + q_ext.Q_theta;
-  if (variant == Variant::kModified) f_t -= mh * s * td * u;
-
-  return {(j_g * f_u - b * f_g) / det, f_t / j_t, (m_u * f_g - b * f_u) / det};
+  return CalcAccelerations(ModelConstants(p), variant, x, in, q_ext);
 }
 
 /// Time derivative of the state, x' = f(x, tau): kinematics (x' = u cos theta, y' = u sin theta,
 /// rolling constraints (8)) and the accelerations of CalcAccelerations.
 template <class S>
-StateT<S> CalcTimeDerivatives(const Params& p, Variant variant, const StateT<S>& x,
+StateT<S> CalcTimeDerivatives(const ModelConstants& k, Variant variant, const StateT<S>& x,
                               const InputT<S>& in,
                               const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
-  using std::cos;
-  using std::sin;
-  const AccelerationsT<S> a = CalcAccelerations(p, variant, x, in, q_ext);
-  const WheelRatesT<S> w = CalcWheelRates(p, x);
+  const auto [sc_gamma, sc_theta] = SinCos2(x.gamma(), x.theta());  // both in one pass
+  const AccelerationsT<S> a = detail::Accelerations(k, variant, x, in, sc_gamma, q_ext);
+  const WheelRatesT<S> w = CalcWheelRates(k, x);
   StateT<S> xd;
-  xd[kX] = x.u() * cos(x.theta());
-  xd[kY] = x.u() * sin(x.theta());
+  xd[kX] = x.u() * sc_theta.c;
+  xd[kY] = x.u() * sc_theta.s;
   xd[kTheta] = x.theta_dot();
   xd[kGamma] = x.gamma_dot();
   xd[kPhi1] = w.phi1_dot;
@@ -158,6 +220,12 @@ StateT<S> CalcTimeDerivatives(const Params& p, Variant variant, const StateT<S>&
   xd[kThetaDot] = a.theta_ddot;
   xd[kGammaDot] = a.gamma_ddot;
   return xd;
+}
+template <class S>
+StateT<S> CalcTimeDerivatives(const Params& p, Variant variant, const StateT<S>& x,
+                              const InputT<S>& in,
+                              const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
+  return CalcTimeDerivatives(ModelConstants(p), variant, x, in, q_ext);
 }
 
 /// Mechanical energy as the paper defines it: kinetic energy (11) on the constraint manifold (plus
@@ -172,10 +240,9 @@ struct EnergyT {
 
 template <class S>
 EnergyT<S> CalcEnergy(const Params& p, const StateT<S>& x) {
-  using std::cos;
-  using std::sin;
-  const S s = sin(x.gamma());
-  const S c = cos(x.gamma());
+  const SinCosT<S> g = SinCos(x.gamma());
+  const S& s = g.s;
+  const S& c = g.c;
   const S& u = x.u();
   const S& td = x.theta_dot();
   const S& gd = x.gamma_dot();

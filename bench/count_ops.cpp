@@ -1,0 +1,78 @@
+// Load-independent cost of the plant kernels: run one kernel N times, so that callgrind's
+// instruction count (bench/count_instructions.sh: the difference of two N) gives instructions
+// per operation. Not a benchmark by itself (no timing); not part of the test run.
+//   twip_count KERNEL N     KERNEL = rhs | rk4 | dopri5
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+
+#include "twip/model/dynamics.hpp"
+#include "twip/sim/ode.hpp"
+
+namespace {
+
+using namespace twip;
+using V9 = sim::Vec<kStateSize>;
+
+State Table6State() {
+  State x;
+  x.gamma() = std::numbers::pi / 2;
+  x.u() = 4;
+  x.theta_dot() = std::numbers::pi / 5;
+  x.gamma_dot() = std::numbers::pi / 10;
+  return x;
+}
+
+// Keeps the compiler from dropping or hoisting the work (as benchmark::DoNotOptimize).
+template <class T>
+inline void Escape(T& v) {
+  asm volatile("" : : "r"(&v) : "memory");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: twip_count rhs|rk4|dopri5 N\n");
+    return 2;
+  }
+  const char* kernel = argv[1];
+  const long n = std::atol(argv[2]);
+  const Params& p = FindPreset("ghaffari2015")->params;
+  const ModelConstants k(p);
+  const Input in{0.1, -0.1};
+  auto f = [&](double, const V9& x, V9& dx) {
+    dx = CalcTimeDerivatives(k, Variant::kModified, State(x), in);
+  };
+  V9 x = Table6State();
+  if (std::strcmp(kernel, "rhs") == 0) {
+    V9 dx;
+    for (long i = 0; i < n; ++i) {
+      Escape(x);
+      f(0.0, x, dx);
+      Escape(dx);
+    }
+  } else if (std::strcmp(kernel, "rk4") == 0) {
+    double t = 0;
+    for (long i = 0; i < n; ++i) {
+      sim::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
+      t += 1e-3;
+      Escape(x);
+    }
+  } else if (std::strcmp(kernel, "dopri5") == 0) {
+    sim::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
+    dp.Reset(f, 0.0, x);
+    for (long i = 0; i < n; ++i) {
+      double err = dp.TryStep(f, 1e-3);
+      Escape(err);
+      dp.Accept();
+    }
+    x = dp.x();
+  } else {
+    std::fprintf(stderr, "twip_count: unknown kernel '%s'\n", kernel);
+    return 2;
+  }
+  std::printf("%.17g\n", x[0]);
+  return 0;
+}
