@@ -50,3 +50,6 @@ twip_test(test_sensors sensors_test.cpp)
 twip_test(test_lqr lqr_test.cpp)
 twip_test(test_closed_loop closed_loop_test.cpp)
 add_test(NAME cli_closed_loop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_closed_loop_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR})
+# No allocation inside a step, subnormals flushed, the inline sin/cos (counts every allocation of
+# its executable, so it stays a separate one).
+twip_test(test_perf perf_test.cpp)
