@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(twip_bench bench_plant.cpp)
 target_link_libraries(twip_bench PRIVATE twip_lib benchmark::benchmark)
+target_compile_definitions(twip_bench PRIVATE TWIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Instruction counts (bench/count_instructions.sh runs it under callgrind).
 add_executable(twip_count count_ops.cpp)

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cfloat>
+#include <filesystem>
 #include <numbers>
 
 #include "twip/linear/linearize.hpp"
@@ -138,6 +139,21 @@ void BM_Table6Run(benchmark::State& st) {
   st.SetLabel(rk4 ? "rk4 1 ms" : "dopri5 rtol 1e-10");
 }
 BENCHMARK(BM_Table6Run)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// One closed-loop run with sensors: examples/balance_lqr.toml (10 s, LQR at 200 Hz with IMU and
+// encoders at 500 Hz, Kalman estimator, RK4 at 0.5 ms) and the same on the true state.
+void BM_ClosedLoopRun(benchmark::State& st) {
+  const bool sensors = st.range(0) != 0;
+  std::vector<std::string> sets;
+  if (!sensors) sets = {"estimator.type=true_state", "sensors.enabled=false"};
+  const Scenario sc = LoadScenario(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets);
+  for (auto _ : st) {
+    SimulationResult r = Simulate(sc);
+    benchmark::DoNotOptimize(r.samples.data());
+  }
+  st.SetLabel(sensors ? "10 s, sensors + Kalman" : "10 s, true state");
+}
+BENCHMARK(BM_ClosedLoopRun)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // A decaying state: 9 damped oscillators (x'' = -x - x', decay rate 0.5/s), RK4 at 10 ms, 1000
 // steps (10 s) per iteration. range(0) = 1: from an amplitude of 1e-306, so the state is subnormal
