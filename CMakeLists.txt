@@ -42,6 +42,20 @@ add_custom_command(
   DEPENDS ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css ${PROJECT_SOURCE_DIR}/cmake/embed_report.py
   COMMENT "Embedding the report front end")
 
+# The example scenarios that `twip reproduce` runs, embedded in the library (the binary works from
+# any directory, and the examples are what it runs).
+set(TWIP_EMBEDDED_EXAMPLES ${PROJECT_SOURCE_DIR}/examples/ghaffari2015_table6.toml
+                           ${PROJECT_SOURCE_DIR}/examples/ghaffari2015_smc.toml)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/reproduce
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
+          ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp twip::report::examples
+          kGhaffari2015Table6=${PROJECT_SOURCE_DIR}/examples/ghaffari2015_table6.toml
+          kGhaffari2015Smc=${PROJECT_SOURCE_DIR}/examples/ghaffari2015_smc.toml
+  DEPENDS ${TWIP_EMBEDDED_EXAMPLES} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
+  COMMENT "Embedding the example scenarios of twip reproduce")
+
 # The library: one folder per concern under src/twip.
 add_library(twip_lib
   src/twip/model/params.cpp
@@ -68,6 +82,9 @@ add_library(twip_lib
   src/twip/control/estimation.cpp
   src/twip/sim/closed_loop.cpp
   src/twip/report/report.cpp
+  src/twip/report/figures.cpp
+  src/twip/report/reproduce.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp
   src/twip/control/sensors.cpp
   src/twip/control/estimators.cpp

@@ -48,3 +48,13 @@ target_link_libraries(test_report PRIVATE twip_lib GTest::gtest GTest::gtest_mai
 gtest_discover_tests(test_report TEST_PREFIX "report." DISCOVERY_TIMEOUT 60)
 twip_test(test_sensors sensors_test.cpp)
 twip_test(test_lqr lqr_test.cpp)
+
+# twip reproduce: both reproductions, the measured values against independent expectations, the
+# reports and the SVG figures in headless Chromium. Output and screenshots in build/tests/reproduce_out.
+add_test(NAME reproduce
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/reproduce_out)
+set_tests_properties(reproduce PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_executable(test_figures figures_unit_test.cpp)
+target_link_libraries(test_figures PRIVATE twip_lib GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_figures TEST_PREFIX "figures." DISCOVERY_TIMEOUT 60)

@@ -176,7 +176,8 @@ export function xyChart(el, title, xLabel, yLabel, curves, marker, equal) {
   const series = [{}];
   curves.forEach((c) => series.push({
     label: c.run.label,
-    stroke: RUN_COLOURS[c.runIndex % RUN_COLOURS.length],
+    stroke: RUN_COLOURS[(c.colour ?? c.runIndex) % RUN_COLOURS.length],
+    dash: c.dash ? DASHES[c.dash % DASHES.length] : undefined,
     width: 1.2,
     paths: polyline,
     points: { show: false },
@@ -198,12 +199,12 @@ export function xyChart(el, title, xLabel, yLabel, curves, marker, equal) {
         const ctx = u.ctx;
         ctx.save();
         curves.forEach((c) => {
-          const m = marker(c.runIndex);
+          const m = marker(c.runIndex, c);
           if (!m) return;
           const X = u.valToPos(m[0], 'x', true), Y = u.valToPos(m[1], 'y', true);
           ctx.beginPath();
           ctx.arc(X, Y, 5 * devicePixelRatio, 0, 2 * Math.PI);
-          ctx.fillStyle = RUN_COLOURS[c.runIndex % RUN_COLOURS.length];
+          ctx.fillStyle = RUN_COLOURS[(c.colour ?? c.runIndex) % RUN_COLOURS.length];
           ctx.strokeStyle = '#000';
           ctx.lineWidth = devicePixelRatio;
           ctx.fill();
@@ -215,4 +216,41 @@ export function xyChart(el, title, xLabel, yLabel, curves, marker, equal) {
   };
   const data = [null, ...curves.map((c) => [c.xs, c.ys])];
   return new uPlot(opts, data, el);
+}
+
+/**
+ * A line chart of series with ascending x (time plots of a reproduction, frequency responses).
+ * series: [{label, x, y, colour, dash}]. opts: {logX, syncKey, onHover, onScale, height}.
+ */
+export function lineChart(el, title, xLabel, yLabel, series, opts = {}) {
+  const tables = series.map((s) => [s.x, s.y]);
+  const data = tables.length === 1 ? tables[0] : uPlot.join(tables);
+  const ser = [{ label: xLabel, value: (u, v) => fmt(v) }];
+  series.forEach((s) => ser.push({
+    label: s.label,
+    stroke: RUN_COLOURS[(s.colour ?? 0) % RUN_COLOURS.length],
+    width: 1.4,
+    dash: s.dash ? DASHES[s.dash % DASHES.length] : undefined,
+    spanGaps: true,
+    points: { show: false },
+    value: nearestValue,
+  }));
+  const x = opts.logX ? { time: false, distr: 3, log: 10 } : { time: false };
+  const cursor = { drag: { x: true, y: false } };
+  if (opts.syncKey) cursor.sync = { key: opts.syncKey, setSeries: false };
+  const hooks = {};
+  if (opts.onHover) hooks.setCursor = [(u) => opts.onHover(u)];
+  if (opts.onScale) hooks.setScale = [(u, key) => opts.onScale(u, key)];
+  return new uPlot({
+    title,
+    width: el.clientWidth || 600,
+    height: opts.height || 260,
+    scales: { x, y: { auto: true } },
+    axes: [{ label: xLabel, size: 40 }, { label: yLabel, size: 60 }],
+    series: ser,
+    cursor,
+    legend: { live: true },
+    plugins: opts.logX ? [] : [zoomPan(false)],
+    hooks,
+  }, data, el);
 }

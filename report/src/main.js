@@ -7,6 +7,7 @@ import { groupOf, groupsPresent } from './groups.js';
 import { RUN_COLOURS, timeChart, xyChart } from './charts.js';
 import { makeView3d, trackValue } from './view3d.js';
 import { h, runSection } from './tables.js';
+import { buildReproduction } from './reproduce.js';
 
 const api = (window.twipReport = { ready: false, charts: [], groupOf });
 
@@ -43,6 +44,7 @@ function main() {
   const runs = data.runs;
   for (const run of runs) {  // each column's times: delta-encoded positions in the run's "t"
     for (const col of run.columns) {
+      if (!col.i) continue;  // a reproduction page: figures carry their own data
       const t = new Array(col.i.length);
       let p = 0;
       for (let k = 0; k < t.length; k++) { p += col.i[k]; t[k] = run.t[p]; }
@@ -50,6 +52,18 @@ function main() {
     }
   }
   mark('parsed');
+  if (data.reproduction) {  // `twip reproduce`: experiments, figures beside claim tables
+    const root = document.getElementById('app');
+    root.textContent = '';
+    buildReproduction(root, data, api);
+    mark('done');
+    api.runs = runs.map((r) => ({ label: r.label, rows: r.rows, columns: r.columns.map((c) => c.name) }));
+    api.loadMs = performance.now();
+    api.ready = true;
+    document.body.dataset.ready = 'true';
+    requestAnimationFrame(() => { mark('painted'); api.paintedMs = performance.now(); });
+    return;
+  }
   const multiRun = runs.length > 1;
   const app = document.getElementById('app');
   app.textContent = '';

@@ -13,7 +13,9 @@
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/responses.hpp"
 #include "twip/io/output.hpp"
+#include "twip/report/figures.hpp"
 #include "twip/report/report.hpp"
+#include "twip/report/reproduce.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 
@@ -66,11 +68,26 @@ std::string FormatComparison(const twip::RunComparison& c) {
 }
 
 int RunReport(const std::vector<std::string>& dirs, const std::string& out, const std::string& title,
-              bool quiet) {
+              const std::string& figures, bool quiet) {
   const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
   const std::filesystem::path file = out.empty() ? twip::report::DefaultReportPath(paths) : std::filesystem::path(out);
-  twip::report::WriteReport(paths, file, {.title = title});
-  if (!quiet) std::cout << "report written to " << file.string() << "\n";
+  const std::vector<twip::report::Run> runs = twip::report::ReadRuns(paths);
+  std::vector<std::filesystem::path> svgs;
+  if (!figures.empty()) svgs = twip::report::WriteFigures(twip::report::RunFigures(runs), figures);
+  twip::report::WriteReport(runs, file, {.title = title});
+  if (!quiet) {
+    std::cout << "report written to " << file.string() << "\n";
+    if (!figures.empty()) std::cout << svgs.size() << " figures (SVG) written to " << figures << "/\n";
+  }
+  return 0;
+}
+
+int RunReproduce(const std::string& name, const std::string& out, const std::string& figures, bool quiet) {
+  const twip::report::ReproductionResult r = twip::report::Reproduce(name, {.out_dir = out, .figures_dir = figures});
+  if (!quiet) {
+    std::cout << r.text << "written to " << r.dir.string() << "/ (report.html, reproduction.json)\n";
+    if (!figures.empty()) std::cout << r.figures.size() << " figures (SVG) written to " << figures << "/\n";
+  }
   return 0;
 }
 
@@ -335,7 +352,8 @@ int main(int argc, char** argv) {
   std::string sim_out, cmp_out, preset_name;
   bool quiet = false, error_estimate = false, sim_report = false, cmp_report = false;
   std::vector<std::string> report_dirs;
-  std::string report_out, report_title;
+  std::string report_out, report_title, report_figures;
+  std::string repro_name, repro_out, repro_figures;
 
   auto* sim = app.add_subcommand("simulate", "simulate a scenario; write timeseries.csv and summary.json");
   AddScenarioArgs(sim, sim_args);
@@ -356,7 +374,16 @@ int main(int argc, char** argv) {
   rep->add_option("-o,--output", report_out,
                   "HTML file (default: RUN_DIR/report.html for one run, else report.html beside the first)");
   rep->add_option("--title", report_title, "page title");
+  rep->add_option("--figures", report_figures, "also write one SVG per plot into this folder");
   rep->add_flag("-q,--quiet", quiet, "print nothing on success");
+
+  auto* repro = app.add_subcommand("reproduce", "run every experiment of a paper; one HTML report with claims and verdicts");
+  repro->add_option("paper", repro_name, "ghaffari2015 | appendix-a")
+      ->required()
+      ->check(CLI::IsMember({"ghaffari2015", "appendix-a"}));
+  repro->add_option("-o,--output", repro_out, "output folder (default: results/reproduce-PAPER)");
+  repro->add_option("--figures", repro_figures, "also write one SVG per figure into this folder");
+  repro->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   auto* pre = app.add_subcommand("presets", "list the parameter presets, or print one as TOML");
   pre->add_option("name", preset_name, "preset to print");
@@ -392,7 +419,8 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return RunSimulate(sim_args, sim_out, quiet, error_estimate, sim_report);
     if (*cmp) return RunCompare(cmp_args, cmp_out, quiet, cmp_report);
-    if (*rep) return RunReport(report_dirs, report_out, report_title, quiet);
+    if (*rep) return RunReport(report_dirs, report_out, report_title, report_figures, quiet);
+    if (*repro) return RunReproduce(repro_name, repro_out, repro_figures, quiet);
     if (*pre) return RunPresets(preset_name);
     if (*lin) return RunLinear("linearize", lin_args);
     if (*tf) return RunLinear("tf", tf_args);

@@ -313,25 +313,14 @@ std::string EscapeHtml(std::string_view s) {
   return out;
 }
 
-std::string BuildReportHtml(const std::vector<Run>& runs, const ReportOptions& options) {
-  ReportOptions opt = options;
-  if (opt.title.empty()) {
-    std::vector<std::string> names;
-    for (const Run& r : runs) {
-      const std::string n = StringAt(r.summary, "scenario", "name");
-      if (!n.empty() && std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
-    }
-    opt.title = "twip report";
-    for (std::size_t i = 0; i < names.size(); ++i) opt.title += (i ? ", " : ": ") + names[i];
-  }
-  const std::string json =
-      ReportData(runs, opt).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+std::string BuildPageHtml(const nlohmann::json& data, const std::string& title) {
+  const std::string json = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string html;
   html.reserve(json.size() + kBundleJsSize + kBundleCssSize + 1024);
   html += "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
           "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
           "<meta name=\"generator\" content=\"twip 0.1.0\">\n<title>";
-  html += EscapeHtml(opt.title);
+  html += EscapeHtml(title);
   html += "</title>\n<style>\n";
   html.append(kBundleCss, kBundleCssSize);
   html += "\n</style>\n</head>\n<body>\n<div id=\"app\"><noscript>This report needs JavaScript.</noscript></div>\n"
@@ -343,6 +332,20 @@ std::string BuildReportHtml(const std::vector<Run>& runs, const ReportOptions& o
   return html;
 }
 
+std::string BuildReportHtml(const std::vector<Run>& runs, const ReportOptions& options) {
+  ReportOptions opt = options;
+  if (opt.title.empty()) {
+    std::vector<std::string> names;
+    for (const Run& r : runs) {
+      const std::string n = StringAt(r.summary, "scenario", "name");
+      if (!n.empty() && std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    }
+    opt.title = "twip report";
+    for (std::size_t i = 0; i < names.size(); ++i) opt.title += (i ? ", " : ": ") + names[i];
+  }
+  return BuildPageHtml(ReportData(runs, opt), opt.title);
+}
+
 std::filesystem::path DefaultReportPath(const std::vector<std::filesystem::path>& dirs) {
   if (dirs.size() == 1) return dirs.front() / "report.html";
   std::filesystem::path first = dirs.front().lexically_normal();
@@ -350,8 +353,7 @@ std::filesystem::path DefaultReportPath(const std::vector<std::filesystem::path>
   return first.parent_path() / "report.html";
 }
 
-void WriteReport(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
-                 const ReportOptions& options) {
+std::vector<Run> ReadRuns(const std::vector<std::filesystem::path>& dirs) {
   if (dirs.empty()) throw ReportError("no run folder given");
   std::vector<Run> runs;
   for (const auto& d : dirs) runs.push_back(ReadRun(d));
@@ -365,7 +367,16 @@ void WriteReport(const std::vector<std::filesystem::path>& dirs, const std::file
   }
   for (Run& r : runs)
     if (count[r.label] > 1) r.label = r.dir.lexically_normal().string();
+  return runs;
+}
+
+void WriteReport(const std::vector<Run>& runs, const std::filesystem::path& out, const ReportOptions& options) {
   WriteFileAtomically(out, BuildReportHtml(runs, options));
+}
+
+void WriteReport(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
+                 const ReportOptions& options) {
+  WriteReport(ReadRuns(dirs), out, options);
 }
 
 }  // namespace twip::report

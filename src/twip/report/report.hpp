@@ -62,6 +62,18 @@ nlohmann::json ReportData(const std::vector<Run>& runs, const ReportOptions& opt
 /// The whole page: HTML, the embedded front end, the data in <script type="application/json">.
 std::string BuildReportHtml(const std::vector<Run>& runs, const ReportOptions& options);
 
+/// The page around a data object (ReportData, possibly with more keys such as "reproduction"):
+/// HTML, the embedded front end, the data in <script type="application/json">. `title` goes to
+/// <title> (HTML-escaped).
+std::string BuildPageHtml(const nlohmann::json& data, const std::string& title);
+
+/// Reads the folders (ReadRun) and labels the runs by scenario name and variant (by folder when
+/// those repeat). Throws ReportError naming the file.
+std::vector<Run> ReadRuns(const std::vector<std::filesystem::path>& dirs);
+
+/// Builds the page of runs already read and writes it atomically to `out`.
+void WriteReport(const std::vector<Run>& runs, const std::filesystem::path& out, const ReportOptions& options);
+
 /// Reads the folders, builds the page and writes it atomically to `out`. Labels runs by scenario
 /// name and variant (by folder when those repeat). Throws ReportError on bad input (nothing
 /// written), std::runtime_error when the file cannot be written.
