@@ -53,3 +53,12 @@ add_test(NAME cli_closed_loop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_closed_loo
 # No allocation inside a step, subnormals flushed, the inline sin/cos (counts every allocation of
 # its executable, so it stays a separate one).
 twip_test(test_perf perf_test.cpp)
+# twip reproduce: both reproductions, the measured values against independent expectations, the
+# reports and the SVG figures in headless Chromium. Output and screenshots in build/tests/reproduce_out.
+add_test(NAME reproduce
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/reproduce_out)
+set_tests_properties(reproduce PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_executable(test_figures figures_unit_test.cpp)
+target_link_libraries(test_figures PRIVATE twip_lib GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_figures TEST_PREFIX "figures." DISCOVERY_TIMEOUT 60)
