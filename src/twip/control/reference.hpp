@@ -38,7 +38,6 @@ struct ReferenceValues {
   double gamma_dot = 0;  ///< [rad/s]
   double xi = 0;         ///< [m]
   double u = 0;          ///< [m/s]
-  double u_dot = 0;      ///< [m/s^2]
   double theta = 0;      ///< [rad]
   double theta_dot = 0;  ///< [rad/s]
   double cross_track = 0;  ///< distance of the estimated position from the path [m] (waypoints)
