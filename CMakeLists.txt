@@ -14,6 +14,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# PNG figures: librsvg renders the report's SVG figures with cairo.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -91,7 +94,7 @@ add_library(twip_lib
 )
 target_include_directories(twip_lib PUBLIC src)
 target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_link_libraries(twip_lib PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(twip_lib PRIVATE tomlplusplus::tomlplusplus PkgConfig::RSVG)
 set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip)
 
 # The command line: a thin layer over the library.

@@ -8,6 +8,7 @@ packages=(
   g++ cmake make
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pkg-config librsvg2-dev libcairo2-dev
   python3 python3-sympy python3-numpy
   nodejs chromium
 )

@@ -60,5 +60,5 @@ add_test(NAME reproduce
                  ${CMAKE_CURRENT_BINARY_DIR}/reproduce_out)
 set_tests_properties(reproduce PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_executable(test_figures figures_unit_test.cpp)
-target_link_libraries(test_figures PRIVATE twip_lib GTest::gtest GTest::gtest_main)
+target_link_libraries(test_figures PRIVATE twip_lib GTest::gtest GTest::gtest_main PkgConfig::RSVG)
 gtest_discover_tests(test_figures TEST_PREFIX "figures." DISCOVERY_TIMEOUT 60)

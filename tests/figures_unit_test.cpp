@@ -1,6 +1,10 @@
 // The static figures (SVG writer, ticks, the group rule, the standard plots of a report) and the
 // verdict rule of the reproductions' coefficient tables.
+#include <cairo.h>
 #include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
 
 #include <cmath>
 #include <string>
@@ -226,6 +230,41 @@ TEST(Verdict, MatchesPrintedDigits) {
 TEST(Reproduce, UnknownNameIsAnError) {
   EXPECT_THROW(Reproduce("nosuch", {}), ReportError);
   EXPECT_EQ(DefaultReproductionDir("appendix-a"), std::filesystem::path("results/reproduce-appendix-a"));
+}
+
+// PNG output: librsvg renders at twice the SVG's size; the pixels are read back with cairo (an
+// independent PNG decoder) where the document paints known colours.
+TEST(Png, RendersTheSvgAtTwiceItsSize) {
+  const std::string svg =
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"40\" height=\"20\">"
+      "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>"
+      "<rect x=\"20\" y=\"0\" width=\"20\" height=\"20\" fill=\"#ff0000\"/></svg>";
+  const std::string png = SvgToPng(svg, 2.0);
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  struct Reader {
+    const std::string* data;
+    std::size_t pos = 0;
+  } reader{&png};
+  cairo_surface_t* img = cairo_image_surface_create_from_png_stream(
+      [](void* closure, unsigned char* out, unsigned int length) {
+        auto* r = static_cast<Reader*>(closure);
+        if (r->pos + length > r->data->size()) return CAIRO_STATUS_READ_ERROR;
+        std::memcpy(out, r->data->data() + r->pos, length);
+        r->pos += length;
+        return CAIRO_STATUS_SUCCESS;
+      },
+      &reader);
+  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(cairo_image_surface_get_width(img), 80);
+  EXPECT_EQ(cairo_image_surface_get_height(img), 40);
+  const unsigned char* px = cairo_image_surface_get_data(img);
+  const int stride = cairo_image_surface_get_stride(img);
+  const auto argb = [&](int x, int y) { return *reinterpret_cast<const std::uint32_t*>(px + y * stride + 4 * x); };
+  EXPECT_EQ(argb(10, 20), 0xffffffffu);  // white half
+  EXPECT_EQ(argb(70, 20), 0xffff0000u);  // red half
+  cairo_surface_destroy(img);
+  EXPECT_THROW(SvgToPng("not an svg"), std::runtime_error);
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "twip/report/figures.hpp"
 
+#include <cairo.h>
+#include <librsvg/rsvg.h>
+
 // Designated initializers leave the other members at their defaults, on purpose.
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
@@ -501,11 +504,52 @@ std::vector<std::filesystem::path> WriteFigures(std::span<const Figure> figures,
   std::vector<std::filesystem::path> files;
   std::vector<std::string> svgs;
   for (const Figure& f : figures) svgs.push_back(FigureSvg(f, options));  // all or nothing on errors
+  std::vector<std::string> pngs;
+  for (const std::string& svg : svgs) pngs.push_back(SvgToPng(svg));
   for (std::size_t i = 0; i < figures.size(); ++i) {
     files.push_back(dir / (figures[i].id + ".svg"));
     WriteFileAtomically(files.back(), svgs[i]);
+    files.push_back(dir / (figures[i].id + ".png"));
+    WriteFileAtomically(files.back(), pngs[i]);
   }
   return files;
+}
+
+std::string SvgToPng(std::string_view svg, double scale) {
+  GError* error = nullptr;
+  RsvgHandle* handle =
+      rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()), svg.size(), &error);
+  if (!handle) {
+    const std::string why = error ? error->message : "unknown error";
+    if (error) g_error_free(error);
+    throw std::runtime_error("SvgToPng: librsvg cannot read the SVG: " + why);
+  }
+  gdouble w = 0, h = 0;
+  if (!rsvg_handle_get_intrinsic_size_in_pixels(handle, &w, &h)) w = 720, h = 440;
+  const int pw = static_cast<int>(std::ceil(w * scale)), ph = static_cast<int>(std::ceil(h * scale));
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, pw, ph);
+  cairo_t* cr = cairo_create(surface);
+  const RsvgRectangle viewport{0, 0, static_cast<double>(pw), static_cast<double>(ph)};
+  const bool ok = rsvg_handle_render_document(handle, cr, &viewport, &error);
+  cairo_destroy(cr);
+  std::string png;
+  if (ok) {
+    cairo_surface_write_to_png_stream(
+        surface,
+        [](void* closure, const unsigned char* data, unsigned int length) {
+          static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+          return CAIRO_STATUS_SUCCESS;
+        },
+        &png);
+  }
+  cairo_surface_destroy(surface);
+  g_object_unref(handle);
+  if (!ok) {
+    const std::string why = error ? error->message : "unknown error";
+    if (error) g_error_free(error);
+    throw std::runtime_error("SvgToPng: librsvg cannot render the SVG: " + why);
+  }
+  return png;
 }
 
 }  // namespace twip::report

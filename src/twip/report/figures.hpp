@@ -83,7 +83,12 @@ std::span<const char* const> GroupKeys();
 /// else by signal.
 std::vector<Figure> RunFigures(const std::vector<Run>& runs);
 
-/// Writes DIR/ID.svg for each figure (atomically, creating DIR); returns the files written.
+/// PNG of an SVG document, rendered by librsvg with cairo at `scale` times its size (2: for print
+/// and high-density screens). Throws std::runtime_error if librsvg cannot read the document.
+std::string SvgToPng(std::string_view svg, double scale = 2.0);
+
+/// Writes DIR/ID.svg and DIR/ID.png (SvgToPng) for each figure (atomically, creating DIR);
+/// returns the files written.
 std::vector<std::filesystem::path> WriteFigures(std::span<const Figure> figures,
                                                 const std::filesystem::path& dir,
                                                 const SvgOptions& options = {});
