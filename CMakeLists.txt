@@ -71,15 +71,29 @@ add_library(twip_lib
   ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp
   src/twip/control/sensors.cpp
   src/twip/control/estimators.cpp
+  src/twip/sweep/sampler.cpp
+  src/twip/sweep/sweep.cpp
+  src/twip/sweep/roa.cpp
 )
 target_include_directories(twip_lib PUBLIC src)
-target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_link_libraries(twip_lib PRIVATE tomlplusplus::tomlplusplus)
 set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip)
 
 # The command line: a thin layer over the library.
-add_executable(twip src/twip/cli/main.cpp)
+add_executable(twip src/twip/cli/main.cpp src/twip/cli/sweep_commands.cpp)
 target_link_libraries(twip PRIVATE twip_lib CLI11::CLI11)
+
+# The same sweeps across MPI ranks (OpenMPI from Debian: libopenmpi-dev, openmpi-bin), built only
+# when MPI is found. docs/sweeps.md.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_executable(twip_mpi_sweep src/twip/cli/mpi_sweep_main.cpp)
+  target_link_libraries(twip_mpi_sweep PRIVATE twip_lib CLI11::CLI11 MPI::MPI_CXX)
+else()
+  message(STATUS "MPI not found: twip_mpi_sweep is not built")
+endif()
 
 # Benchmarks (Google Benchmark), built on request: cmake --build build --target twip_bench
 add_subdirectory(bench EXCLUDE_FROM_ALL)

@@ -8,7 +8,8 @@ packages=(
   g++ cmake make
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-sympy python3-numpy
+  python3 python3-sympy python3-numpy python3-matplotlib
+  libopenmpi-dev openmpi-bin
   nodejs chromium
 )
 # npm: Debian's package, unless an npm is already on the PATH (e.g. one that came with Node.js).

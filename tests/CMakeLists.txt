@@ -50,3 +50,11 @@ twip_test(test_sensors sensors_test.cpp)
 twip_test(test_lqr lqr_test.cpp)
 twip_test(test_closed_loop closed_loop_test.cpp)
 add_test(NAME cli_closed_loop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_closed_loop_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR})
+
+# Sweeps and the region of attraction (src/twip/sweep): sampler, sweep-file errors, ordered
+# writer, RoA against independent expectations; then the command line end to end (thread-count
+# and --runs invariance, SIGINT, MPI when built).
+twip_test(test_sweep sweep_test.cpp)
+add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR}
+                                "$<$<TARGET_EXISTS:twip_mpi_sweep>:$<TARGET_FILE:twip_mpi_sweep>>")
+set_tests_properties(cli_sweep PROPERTIES TIMEOUT 600)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "twip/analysis/compare.hpp"
+#include "twip/cli/sweep_commands.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/io/linear_output.hpp"
 #include "twip/linear/linearize.hpp"
@@ -384,11 +385,14 @@ int main(int argc, char** argv) {
   step->add_option("-o,--output", step_args.out, "CSV file (default: standard output)");
   step->add_flag("--impulse", step_args.impulse, "unit-impulse instead of unit-step responses");
 
+  const auto sweep_cmds = twip::cli::AddSweepCommands(app);  // sweep, roa
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
+  if (const auto rc = twip::cli::RunSweepCommands(*sweep_cmds)) return *rc;
   try {
     if (*sim) return RunSimulate(sim_args, sim_out, quiet, error_estimate, sim_report);
     if (*cmp) return RunCompare(cmp_args, cmp_out, quiet, cmp_report);

@@ -436,6 +436,20 @@ class Section {
 // ---------------------------------------------------------------------------------------------
 // Overrides
 
+// Why `key` ("table.key") cannot be overridden, or "" when it can.
+std::string OverrideKeyProblem(std::string_view key) {
+  const std::size_t dot = key.find('.');
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 == key.size() ||
+      key.find('.', dot + 1) != std::string_view::npos) {
+    return "KEY must be of the form table.key, e.g. robot.m_ch";
+  }
+  const std::string_view table_name = key.substr(0, dot);
+  const std::string_view leaf = key.substr(dot + 1);
+  if (KeysOf(table_name).empty()) return UnknownTableMessage(table_name);
+  if (!Contains(KeysOf(table_name), leaf)) return UnknownKeyMessage(table_name, leaf);
+  return {};
+}
+
 void ApplyOverride(toml::table& root, Context& ctx, const std::string& text) {
   const auto fail = [&](std::string_view key, const std::string& message) {
     throw ScenarioError("--set", 0, std::string(key), message, text);
@@ -454,8 +468,7 @@ void ApplyOverride(toml::table& root, Context& ctx, const std::string& text) {
   }
   const std::string table_name = key.substr(0, dot);
   const std::string leaf = key.substr(dot + 1);
-  if (KeysOf(table_name).empty()) fail(key, UnknownTableMessage(table_name));
-  if (!Contains(KeysOf(table_name), leaf)) fail(key, UnknownKeyMessage(table_name, leaf));
+  if (const std::string why = OverrideKeyProblem(key); !why.empty()) fail(key, why);
 
   toml::table* table = nullptr;
   if (toml::node* existing = root.get(table_name)) {
@@ -1329,6 +1342,8 @@ Scenario ParseScenario(std::string_view toml_text, std::string_view source_name,
   ReadClosedLoop(root, ctx, s);
   return s;
 }
+
+std::string CheckOverrideKey(std::string_view key) { return OverrideKeyProblem(key); }
 
 Scenario LoadScenario(const std::filesystem::path& path, std::span<const std::string> overrides) {
   std::ifstream f(path, std::ios::binary);

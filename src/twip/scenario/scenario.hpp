@@ -112,6 +112,10 @@ Scenario ParseScenario(std::string_view toml_text, std::string_view source_name,
                        std::span<const std::string> overrides = {},
                        const std::filesystem::path& base_dir = {});
 
+/// Why the dotted KEY ("table.key") cannot be given as an override (`--set KEY=VALUE`, a sweep
+/// parameter): the same message ParseScenario's error would carry; "" when the key is valid.
+std::string CheckOverrideKey(std::string_view key);
+
 /// The built-in default: the Table 6 open-loop case, identical to
 /// examples/ghaffari2015_table6.toml.
 std::string_view DefaultScenarioText();

@@ -1,0 +1,250 @@
+#include "twip/sweep/roa.hpp"
+
+#include <toml++/toml.h>
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "twip/scenario/scenario.hpp"
+#include "twip/sim/simulate.hpp"
+#include "twip/sweep/sampler.hpp"
+#include "twip/sweep/sweep.hpp"
+
+namespace twip::sweep {
+
+namespace {
+
+std::string Shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// The resolved value of a numeric scenario field, from the canonical TOML of the scenario.
+double NominalValue(const Scenario& sc, const std::string& key) {
+  if (const std::string why = CheckOverrideKey(key); !why.empty())
+    throw std::invalid_argument("--uncertainty " + key + ": " + why);
+  const toml::table t = toml::parse(ToToml(sc));
+  const auto dot = key.find('.');
+  const toml::node* n = t.at_path(key.substr(0, dot) + "." + key.substr(dot + 1)).node();
+  if (n) {
+    if (const auto* f = n->as_floating_point()) return f->get();
+    if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
+  }
+  throw std::invalid_argument("--uncertainty " + key + ": the scenario has no numeric value for " + key +
+                              " (only numeric fields that the resolved scenario spells out can be uncertain)");
+}
+
+// 1: recovered, 0: fell or did not settle, -1: could not be run.
+class Runner {
+ public:
+  Runner(std::string_view text, const std::string& source, const std::filesystem::path& base_dir,
+         std::span<const std::string> overrides, double final_pitch)
+      : text_(text), source_(source), base_dir_(base_dir), overrides_(overrides.begin(), overrides.end()),
+        final_pitch_(final_pitch) {}
+
+  int Run(double gamma, double rate, const std::vector<std::string>& extra) const {
+    std::vector<std::string> o = overrides_;
+    o.insert(o.end(), extra.begin(), extra.end());
+    o.push_back("initial.gamma=" + TomlText(Value::Float(gamma)));
+    o.push_back("initial.gamma_dot=" + TomlText(Value::Float(rate)));
+    runs_.fetch_add(1);
+    try {
+      const Scenario sc = ParseScenario(text_, source_, o, base_dir_);
+      const SimulationResult r = Simulate(sc);
+      if (!r.ok() || !r.closed_loop) return -1;
+      if (r.closed_loop->fell || r.samples.empty()) return 0;
+      return std::abs(r.samples.back().x.gamma()) <= final_pitch_ ? 1 : 0;
+    } catch (const std::exception&) {
+      return -1;
+    }
+  }
+  std::int64_t runs() const { return runs_.load(); }
+
+ private:
+  std::string text_, source_;
+  std::filesystem::path base_dir_;
+  std::vector<std::string> overrides_;
+  double final_pitch_;
+  mutable std::atomic<std::int64_t> runs_{0};
+};
+
+// Edge of the recoverable segment from 0 along sign * pitch at zero rate.
+RoaEdge FindEdge(const Runner& run, const std::vector<std::string>& extra, double sign, const RoaOptions& o) {
+  RoaEdge e;
+  e.failed = std::numeric_limits<double>::quiet_NaN();
+  if (run.Run(0.0, 0.0, extra) != 1) return e;  // recovered = 0
+  const int steps = std::max(2, o.n / 2);
+  double lo = 0, hi = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 1; k <= steps; ++k) {
+    const double g = k == steps ? o.gamma_max : o.gamma_max * k / steps;
+    if (o.stop && o.stop->load()) break;
+    if (run.Run(sign * g, 0.0, extra) == 1) {
+      lo = g;
+    } else {
+      hi = g;
+      break;
+    }
+  }
+  if (std::isnan(hi)) {
+    e.recovered = lo;
+    return e;
+  }
+  while (hi - lo > o.tolerance && !(o.stop && o.stop->load())) {
+    const double mid = 0.5 * (lo + hi);
+    (run.Run(sign * mid, 0.0, extra) == 1 ? lo : hi) = mid;
+  }
+  e.recovered = lo;
+  e.failed = hi;
+  return e;
+}
+
+}  // namespace
+
+RoaResult ComputeRoa(std::string_view text, const std::string& source, const std::filesystem::path& base_dir,
+                     std::span<const std::string> overrides, const RoaOptions& o) {
+  if (!(o.gamma_max > 0) || !(o.rate_max >= 0) || o.n < 2 || !(o.tolerance > 0) || !(o.final_pitch > 0))
+    throw std::invalid_argument("need --gamma-max > 0, --rate-max >= 0, --n >= 2, tolerance > 0, --final-pitch > 0");
+  if (!o.uncertainty.empty() && o.samples < 1) throw std::invalid_argument("--samples must be >= 1");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scenario base = ParseScenario(text, source, overrides, base_dir);
+  if (!base.closed_loop) {
+    throw ScenarioError(source, 0, "", "no [controller]: the region of attraction needs a closed-loop scenario");
+  }
+  RoaResult res;
+  for (const auto& [key, std] : o.uncertainty) {
+    if (!(std > 0) || !std::isfinite(std)) throw std::invalid_argument("--uncertainty " + key + ": STD must be > 0");
+    res.nominal.emplace_back(key, NominalValue(base, key));
+  }
+  const Runner runner(text, source, base_dir, overrides, o.final_pitch);
+
+  // Sample m's overrides (m = -1: nominal).
+  const auto sample_overrides = [&](int m) {
+    std::vector<std::string> extra;
+    if (m < 0) return extra;
+    for (std::size_t j = 0; j < res.nominal.size(); ++j) {
+      RunStream rng(o.seed, static_cast<std::uint64_t>(m), j);
+      const double v = res.nominal[j].second + o.uncertainty[j].second * rng.Normal();
+      extra.push_back(res.nominal[j].first + "=" + TomlText(Value::Float(v)));
+    }
+    return extra;
+  };
+  const int samples = o.uncertainty.empty() ? 0 : o.samples;
+  std::vector<std::vector<std::string>> extras;
+  for (int m = -1; m < samples; ++m) extras.push_back(sample_overrides(m));
+
+  // The grid: every cell for the nominal parameters and each sample.
+  const std::vector<double> gammas = Linspace(-o.gamma_max, o.gamma_max, o.n);
+  const std::vector<double> rates = o.rate_max > 0 ? Linspace(-o.rate_max, o.rate_max, o.n) : std::vector<double>{0.0};
+  const std::int64_t cells = static_cast<std::int64_t>(gammas.size() * rates.size());
+  const std::int64_t per_cell = 1 + samples;
+  std::vector<signed char> outcome(static_cast<std::size_t>(cells * per_cell), -2);
+  const std::int64_t done = ParallelFor(
+      cells * per_cell, o.threads,
+      [&](std::int64_t k) {
+        const std::int64_t c = k / per_cell, m = k % per_cell;
+        const double g = gammas[static_cast<std::size_t>(c) / rates.size()];
+        const double r = rates[static_cast<std::size_t>(c) % rates.size()];
+        outcome[static_cast<std::size_t>(k)] = static_cast<signed char>(runner.Run(g, r, extras[static_cast<std::size_t>(m)]));
+      },
+      o.stop);
+  res.interrupted = done < cells * per_cell;
+  for (std::int64_t c = 0; c < cells; ++c) {
+    RoaCell cell;
+    cell.gamma = gammas[static_cast<std::size_t>(c) / rates.size()];
+    cell.gamma_dot = rates[static_cast<std::size_t>(c) % rates.size()];
+    cell.recovered = outcome[static_cast<std::size_t>(c * per_cell)] == 1;
+    int rec = 0;
+    for (std::int64_t m = 1; m < per_cell; ++m) {
+      const signed char v = outcome[static_cast<std::size_t>(c * per_cell + m)];
+      rec += v == 1;
+      cell.errors += v == -1;
+    }
+    cell.fraction = samples > 0 ? static_cast<double>(rec) / samples : (cell.recovered ? 1.0 : 0.0);
+    res.cells.push_back(cell);
+  }
+
+  // Zero-rate edges: nominal on both sides, then each sample on the positive side.
+  if (!res.interrupted) {
+    std::vector<RoaEdge> edges(static_cast<std::size_t>(2 + samples));
+    ParallelFor(
+        static_cast<std::int64_t>(edges.size()), o.threads,
+        [&](std::int64_t k) {
+          if (k < 2) edges[static_cast<std::size_t>(k)] = FindEdge(runner, extras[0], k == 0 ? 1.0 : -1.0, o);
+          else edges[static_cast<std::size_t>(k)] = FindEdge(runner, extras[static_cast<std::size_t>(k - 1)], 1.0, o);
+        },
+        o.stop);
+    res.positive = edges[0];
+    res.negative = edges[1];
+    res.sample_positive.assign(edges.begin() + 2, edges.end());
+    res.interrupted = o.stop && o.stop->load();
+  }
+  res.runs = runner.runs();
+  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+std::string RoaCsv(const RoaResult& r, bool with_uncertainty) {
+  std::ostringstream os;
+  os << "gamma[rad],gamma_dot[rad/s],recovered" << (with_uncertainty ? ",fraction,errors" : "") << "\n";
+  for (const RoaCell& c : r.cells) {
+    os << Shortest(c.gamma) << ',' << Shortest(c.gamma_dot) << ',' << (c.recovered ? 1 : 0);
+    if (with_uncertainty) os << ',' << Shortest(c.fraction) << ',' << c.errors;
+    os << '\n';
+  }
+  return os.str();
+}
+
+nlohmann::json RoaJson(const RoaResult& r, const RoaOptions& o, const std::string& source) {
+  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const auto edge = [&](const RoaEdge& e) {
+    return nlohmann::json{{"recovered", e.recovered}, {"failed", num(e.failed)}};
+  };
+  nlohmann::json j;
+  j["scenario"] = source;
+  j["grid"] = {{"gamma_max", o.gamma_max}, {"rate_max", o.rate_max}, {"n", o.n}};
+  j["recovered_definition"] = "no terminal event and |gamma(end)| <= final_pitch";
+  j["final_pitch"] = o.final_pitch;
+  std::int64_t rec = 0;
+  double frac = 0;
+  std::int64_t robust = 0, errors = 0;
+  for (const RoaCell& c : r.cells) {
+    rec += c.recovered;
+    frac += c.fraction;
+    robust += c.fraction >= 1.0;
+    errors += c.errors;
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(r.cells.size(), 1));
+  j["cells"] = r.cells.size();
+  j["cells_recovered"] = rec;
+  j["recovered_fraction"] = static_cast<double>(rec) / n;
+  j["largest_recoverable_pitch_at_zero_rate"] = {
+      {"positive", edge(r.positive)}, {"negative", edge(r.negative)}, {"tolerance", o.tolerance},
+      {"note", "edge of the recoverable segment containing 0; failed = null: recovers up to gamma_max"}};
+  if (!o.uncertainty.empty()) {
+    nlohmann::json u = nlohmann::json::array();
+    for (std::size_t k = 0; k < o.uncertainty.size(); ++k)
+      u.push_back({{"key", o.uncertainty[k].first}, {"nominal", r.nominal[k].second}, {"std", o.uncertainty[k].second}});
+    j["uncertainty"] = {{"parameters", u}, {"samples", o.samples}, {"seed", o.seed}};
+    j["mean_recovery_fraction"] = frac / n;
+    j["cells_recovered_by_every_sample"] = robust;
+    j["error_runs"] = errors;
+    std::vector<double> e;
+    for (const RoaEdge& s : r.sample_positive) e.push_back(s.recovered);
+    std::sort(e.begin(), e.end());
+    j["sample_largest_recoverable_pitch"] = {
+        {"min", e.empty() ? nlohmann::json(nullptr) : num(e.front())},
+        {"q05", num(Quantile(e, 0.05))}, {"q50", num(Quantile(e, 0.5))}, {"q95", num(Quantile(e, 0.95))},
+        {"max", e.empty() ? nlohmann::json(nullptr) : num(e.back())}};
+  }
+  j["runs"] = r.runs;
+  j["wall_time"] = r.wall_time;
+  j["interrupted"] = r.interrupted;
+  return j;
+}
+
+}  // namespace twip::sweep
