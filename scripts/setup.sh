@@ -9,7 +9,8 @@ packages=(
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   pkg-config librsvg2-dev libcairo2-dev
-  python3 python3-sympy python3-numpy
+  python3 python3-sympy python3-numpy python3-matplotlib
+  libopenmpi-dev openmpi-bin
   nodejs chromium
 )
 # npm: Debian's package, unless an npm is already on the PATH (e.g. one that came with Node.js).

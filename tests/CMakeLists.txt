@@ -62,3 +62,11 @@ set_tests_properties(reproduce PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_executable(test_figures figures_unit_test.cpp)
 target_link_libraries(test_figures PRIVATE twip_lib GTest::gtest GTest::gtest_main PkgConfig::RSVG)
 gtest_discover_tests(test_figures TEST_PREFIX "figures." DISCOVERY_TIMEOUT 60)
+
+# Sweeps and the region of attraction (src/twip/sweep): sampler, sweep-file errors, ordered
+# writer, RoA against independent expectations; then the command line end to end (thread-count
+# and --runs invariance, SIGINT, MPI when built).
+twip_test(test_sweep sweep_test.cpp)
+add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR}
+                                "$<$<TARGET_EXISTS:twip_mpi_sweep>:$<TARGET_FILE:twip_mpi_sweep>>")
+set_tests_properties(cli_sweep PROPERTIES TIMEOUT 600)
