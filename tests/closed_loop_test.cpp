@@ -50,7 +50,9 @@ TEST_P(Examples, BalancesFromPointTwoRadWithSensorsAndLimits) {
   EXPECT_DOUBLE_EQ(r.samples.back().t, sc.duration);
   // Upright within sensor bias and noise over the last second.
   for (const Sample& s : r.samples)
-    if (s.t > sc.duration - 1) EXPECT_LT(std::abs(s.x.gamma()), 0.03) << "t = " << s.t;
+    if (s.t > sc.duration - 1) {
+      EXPECT_LT(std::abs(s.x.gamma()), 0.03) << "t = " << s.t;
+    }
   // The limits are on; the torque-commanding examples are tuned so that they engage.
   if (sc.closed_loop->controller.output == InputQuantity::kTorque) {
     EXPECT_GT(r.closed_loop->saturation_time, 0);
