@@ -305,6 +305,23 @@ TEST(Disturbance, PushIsRejected) {
   EXPECT_LT(std::abs(r.samples.back().loop->xi), 0.05);
 }
 
+// Pure pursuit around a closed square with the estimator's dead reckoning: every corner is
+// passed, and the robot stops near the end (which is also the start).
+TEST(Reference, WaypointPathIsFollowedAndEnds) {
+  const Scenario sc = LoadScenario(kExamples / "path_waypoints.toml");
+  const SimulationResult r = Simulate(sc);
+  ASSERT_FALSE(r.closed_loop->fell);
+  for (const auto& [wx, wy] : sc.closed_loop->reference.waypoints) {
+    double nearest = 1e9;
+    for (const Sample& s : r.samples) nearest = std::min(nearest, std::hypot(s.x.x() - wx, s.x.y() - wy));
+    EXPECT_LT(nearest, 0.3) << "waypoint (" << wx << ", " << wy << ")";
+  }
+  const Sample& last = r.samples.back();
+  EXPECT_LT(std::hypot(last.x.x(), last.x.y()), 0.15);
+  EXPECT_LT(std::abs(last.x.u()), 0.01);
+  EXPECT_EQ(last.loop->ref.u, 0.0);  // arrived
+}
+
 // ---- errors of the closed-loop tables ----
 
 const std::string kLoopBase =

@@ -23,7 +23,13 @@ Projection Project(std::pair<double, double> a, std::pair<double, double> b, dou
 }  // namespace
 
 Reference::Reference(const ReferenceSpec& spec, const Params& p, const State& x0)
-    : spec_(spec), p_(p), xi0_(Xi(p, x0)), theta0_(x0.theta()), xi_(xi0_), theta_(theta0_) {}
+    : spec_(spec), p_(p), xi0_(Xi(p, x0)), theta0_(x0.theta()), xi_(xi0_), theta_(theta0_) {
+  // The path starts where the robot starts, so a single waypoint is a target to drive to.
+  if (!spec_.waypoints.empty()) {
+    path_.push_back({x0.x(), x0.y()});
+    path_.insert(path_.end(), spec_.waypoints.begin(), spec_.waypoints.end());
+  }
+}
 
 ReferenceValues Reference::At(double t, const State& x_hat) {
   ReferenceValues r;
@@ -53,11 +59,18 @@ ReferenceValues Reference::At(double t, const State& x_hat) {
 
   // Path mode: pure pursuit (Coulter 1992) commands the speed and the heading rate; the position
   // and heading channels follow the estimate, so a controller only acts on u and theta_dot.
-  const std::vector<std::pair<double, double>>& path = spec_.waypoints;
+  const std::vector<std::pair<double, double>>& path = path_;
   const double px = x_hat.x(), py = x_hat.y();
   const std::pair<double, double> end = path.back();
   const double to_end = std::hypot(end.first - px, end.second - py);
-  if (!arrived_ && (path.size() < 2 || to_end < spec_.arrive_radius)) {
+  // Advance the segment once the foot point reaches its end.
+  while (segment_ + 2 < path.size()) {
+    const Projection pr = Project(path[segment_], path[segment_ + 1], px, py);
+    if (pr.along < pr.length) break;
+    ++segment_;
+  }
+  // Arrived: on the last segment (a closed path ends where it starts) and near its end.
+  if (!arrived_ && segment_ + 2 == path.size() && to_end < spec_.arrive_radius) {
     arrived_ = true;
     xi_ = Xi(p_, x_hat);
     theta_ = x_hat.theta();
@@ -67,12 +80,6 @@ ReferenceValues Reference::At(double t, const State& x_hat) {
     r.theta = theta_;
     r.cross_track = to_end;
     return r;
-  }
-  // Advance the segment once the foot point reaches its end.
-  while (segment_ + 2 < path.size()) {
-    const Projection pr = Project(path[segment_], path[segment_ + 1], px, py);
-    if (pr.along < pr.length) break;
-    ++segment_;
   }
   const Projection pr = Project(path[segment_], path[segment_ + 1], px, py);
   r.cross_track = pr.distance;

@@ -20,7 +20,8 @@ struct ReferenceSpec {
   std::optional<double> position;   ///< desired travelled distance xi [m] (then u_ref = 0)
   double theta_dot = 0;             ///< desired heading rate [rad/s]
   std::optional<double> theta;      ///< desired heading [rad] (then theta_dot_ref = 0)
-  /// Path to follow (inertial X0, Y0 [m]); followed by pure pursuit at `speed` with `lookahead`.
+  /// Path to follow (inertial X0, Y0 [m]) from the start position; followed by pure pursuit at
+  /// `speed` with `lookahead`, stopping within `arrive_radius` of the last point.
   std::vector<std::pair<double, double>> waypoints;
   double speed = 0.5;               ///< [m/s] cruise speed along the waypoints
   double lookahead = 0.5;           ///< [m] pure-pursuit look-ahead distance
@@ -61,6 +62,7 @@ class Reference {
   Params p_;
   double xi0_, theta0_;
   double xi_ = 0, theta_ = 0;  // where the path follower arrived
+  std::vector<std::pair<double, double>> path_;  // the start point, then the waypoints
   std::size_t segment_ = 0;
   bool arrived_ = false;
 };
