@@ -41,11 +41,17 @@ struct LoopPlant {
   Variant variant;
   const drive::MotorParams* motor = nullptr;  // voltage-driven plant, else torques
   Params p;                                  // current plant parameters (payload, slope)
+  ModelConstants k{p};                       // p's constant mass-matrix terms (SetParams keeps them)
   double g_full = 9.81;                      // gravity before the slope split [m/s^2]
   InputValues held;                          // command on the plant [N m or V]
   bool push_active = false;
   control::PushSpec push;
   double slope = 0, slope_direction = 0;
+
+  void SetParams(const Params& q) {
+    p = q;
+    k = ModelConstants(q);
+  }
 
   // Loads at state x: the push (if active) and the along-floor gravity of a slope.
   int Loads(const State& x, std::array<AppliedForce, 3>& out) const {
@@ -72,7 +78,7 @@ struct LoopPlant {
     const WheelRatesT<double> w = CalcWheelRates(p, q);
     if (!motor) {
       const Input tau{held.ch1, held.ch2};
-      dz.template head<kStateSize>() = CalcTimeDerivatives(p, variant, q, tau, qe);
+      dz.template head<kStateSize>() = CalcTimeDerivatives(k, variant, q, tau, qe);
       dz[N] = tau.tau1 * (w.phi1_dot - q.gamma_dot()) + tau.tau2 * (w.phi2_dot - q.gamma_dot());
     } else {
       const sim::Vec<N> x = z.template head<N>();
@@ -172,7 +178,7 @@ SimulationResult RunLoop(const Scenario& sc, const drive::MotorParams* motor) {
   Plant plant;
   plant.variant = sc.variant;
   plant.motor = motor;
-  plant.p = ParamsOnSlope(sc.params, dist.slope);
+  plant.SetParams(ParamsOnSlope(sc.params, dist.slope));
   plant.g_full = sc.params.g;
   plant.slope = dist.slope;
   plant.slope_direction = dist.slope_direction;
@@ -235,7 +241,7 @@ SimulationResult RunLoop(const Scenario& sc, const drive::MotorParams* motor) {
   // Everything that happens at instant t, in the documented order.
   const auto instant = [&](double now) {
     if (SameInstant(now, payload_time) || (payload_time < now)) {
-      plant.p = ParamsOnSlope(WithPayload(sc.params, dist.payload->mass, dist.payload->height), dist.slope);
+      plant.SetParams(ParamsOnSlope(WithPayload(sc.params, dist.payload->mass, dist.payload->height), dist.slope));
       payload_time = kInf;
     }
     if (SameInstant(now, push_start) || push_start < now) plant.push_active = true, push_start = kInf;

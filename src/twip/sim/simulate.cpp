@@ -122,6 +122,7 @@ const std::array<Signal, 25> kLoopSignals{{
 struct TorquePlant {
   static constexpr int N = kStateSize;
   const Scenario& sc;
+  ModelConstants k{sc.params};  // the constant mass-matrix terms, computed once
 
   Input Torques(double t) const {
     const InputValues v = sc.input.At(t);
@@ -129,7 +130,7 @@ struct TorquePlant {
   }
   sim::Vec<N> Initial() const { return sc.initial; }
   void Rhs(double t, const sim::Vec<N>& x, sim::Vec<N>& dx) const {
-    dx = CalcTimeDerivatives(sc.params, sc.variant, State(x), Torques(t));
+    dx = CalcTimeDerivatives(k, sc.variant, State(x), Torques(t));
   }
   Sample At(double t, const sim::Vec<N>& x) const {
     return MakeSample(sc.params, sc.variant, t, State(x), Torques(t));
