@@ -19,6 +19,23 @@
 //                Channel 1 drives wheel 1 (left; V1 = the appendix's V_l), channel 2 wheel 2.
 //   [events]     pitch_limit [rad] in (0, pi] (optional), floor_contact (default true)
 //   [checks]     friction_coefficient > 0 (default 1.0)
+//   [controller] the closed loop (docs/control.md): type = "smc" | "lqr" | "dlqr" | "place" | "pid"
+//                (required); rate [Hz], delay [s], output = "torque" | "voltage" (needs [motor]),
+//                torque_limit [N m]; then the type's keys: smc: model, c1..c3, k1..k6,
+//                boundary_layer, speed_kp, max_pitch_ref; lqr/dlqr: q, r (arrays), integral =
+//                "none" | "position" | "speed"; place: poles (numbers or "a+bj"), integral; pid:
+//                balance_kp/ki/kd, velocity_kp/ki, position_kp, steering_kp/ki, heading_kp,
+//                max_pitch_ref. Without [controller], the four tables below are errors, and with
+//                it [input] is (the controller drives the wheels).
+//   [sensors]    enabled (default true), seed, imu_rate, imu_height, gyro_noise, gyro_bias,
+//                gyro_bias_drift, accel_noise, accel_bias, encoder_rate, encoder_counts
+//   [estimator]  type = "true_state" (default) | "complementary" | "kalman" (need [sensors]);
+//                time_constant, heading_rate = "encoders" | "gyro", rate_window,
+//                accel_pitch_std, initial_bias_std, accel_inflation
+//   [disturbance] push_time, push_duration, push_force_x, push_force_y, push_height;
+//                payload_time, payload_mass, payload_height; slope, slope_direction [rad]
+//   [reference]  t_step, gamma, u or position, theta_dot or theta; or waypoints = [[x, y], ...]
+//                with speed, lookahead, arrive_radius
 // The motors never change the mechanics: the reflected rotor inertia and the axle friction are
 // [robot] J_rotor and b_axle whether or not [motor] is given. With torque inputs a [motor] table
 // is validated and recorded but not simulated.
