@@ -24,20 +24,6 @@ constexpr const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                     "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 constexpr const char* kDashes[] = {"", "7,4", "2,3", "10,3,2,3", "4,2"};
 
-double Round(double v, int digits) {
-  if (!std::isfinite(v)) return v;
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
-  double out = v;
-  std::from_chars(buf, r.ptr, out);
-  return out;
-}
-
-nlohmann::json Values(const std::vector<double>& v, const std::vector<std::size_t>& idx, int digits) {
-  nlohmann::json a = nlohmann::json::array();
-  for (std::size_t i : idx) a.push_back(std::isfinite(v[i]) ? nlohmann::json(Round(v[i], digits)) : nlohmann::json());
-  return a;
-}
 
 const char* KindName(FigureKind k) {
   switch (k) {
@@ -160,8 +146,8 @@ nlohmann::json FigureJson(const Figure& f, std::size_t max_points) {
                       {"run", s.run},
                       {"n_full", n},
                       {"n_shown", idx.size()},
-                      {"x", Values(s.x, idx, f.kind == FigureKind::kTime ? 10 : 7)},
-                      {"y", Values(s.y, idx, 7)}});
+                      {"x", RoundedValues(s.x, idx, f.kind == FigureKind::kTime ? 10 : 7)},
+                      {"y", RoundedValues(s.y, idx, 7)}});
   }
   nlohmann::json j = {{"id", f.id},         {"title", f.title},   {"kind", KindName(f.kind)},
                       {"x_label", f.x_label}, {"y_label", f.y_label}, {"log_x", f.log_x},

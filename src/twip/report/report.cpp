@@ -58,26 +58,6 @@ bool ParseDouble(std::string_view s, double& v) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
-// Rounds to `digits` significant digits, so that the JSON (shortest round-trip form) is short.
-double Round(double v, int digits) {
-  if (!std::isfinite(v)) return v;
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
-  double out = v;
-  std::from_chars(buf, r.ptr, out);
-  return out;
-}
-
-nlohmann::json Rounded(const std::vector<double>& v, const std::vector<std::size_t>& idx, int digits) {
-  nlohmann::json a = nlohmann::json::array();
-  a.get_ref<nlohmann::json::array_t&>().reserve(idx.size());
-  for (std::size_t i : idx) {
-    const double x = v[i];
-    a.push_back(std::isfinite(x) ? nlohmann::json(Round(x, digits)) : nlohmann::json());
-  }
-  return a;
-}
-
 std::string_view DescriptionOf(std::string_view name) {
   for (const Signal& s : Signals(true))
     if (s.name == name) return s.description;
@@ -258,7 +238,7 @@ nlohmann::json ReportData(const std::vector<Run>& runs, const ReportOptions& opt
     }
     std::sort(all.begin(), all.end());
     all.erase(std::unique(all.begin(), all.end()), all.end());
-    r["t"] = Rounded(t, all, 10);
+    r["t"] = RoundedValues(t, all, 10);
     nlohmann::json cols = nlohmann::json::array();
     for (std::size_t c = 1; c < run.columns.size(); ++c) {
       const Column& col = run.columns[c];
@@ -276,7 +256,7 @@ nlohmann::json ReportData(const std::vector<Run>& runs, const ReportOptions& opt
                       {"n_full", col.values.size()},
                       {"n_shown", idx.size()},
                       {"i", std::move(pos)},
-                      {"v", Rounded(col.values, idx, 7)}});
+                      {"v", RoundedValues(col.values, idx, 7)}});
     }
     r["columns"] = std::move(cols);
     // The animation and phase-portrait track: every stride-th sample and the last.
@@ -286,10 +266,10 @@ nlohmann::json ReportData(const std::vector<Run>& runs, const ReportOptions& opt
     std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < n; i += stride) idx.push_back(i);
     if (idx.back() != n - 1) idx.push_back(n - 1);
-    nlohmann::json track = {{"n_full", n}, {"n_shown", idx.size()}, {"stride", stride}, {"t", Rounded(t, idx, 10)}};
+    nlohmann::json track = {{"n_full", n}, {"n_shown", idx.size()}, {"stride", stride}, {"t", RoundedValues(t, idx, 10)}};
     for (const char* name : {"x", "y", "theta", "gamma", "phi1", "phi2", "u", "x_dot", "y_dot", "theta_dot",
                              "gamma_dot", "E_total"}) {
-      if (const Column* col = run.Find(name)) track[name] = Rounded(col->values, idx, 7);
+      if (const Column* col = run.Find(name)) track[name] = RoundedValues(col->values, idx, 7);
     }
     r["track"] = std::move(track);
     data["runs"].push_back(std::move(r));
@@ -377,6 +357,29 @@ void WriteReport(const std::vector<Run>& runs, const std::filesystem::path& out,
 void WriteReport(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
                  const ReportOptions& options) {
   WriteReport(ReadRuns(dirs), out, options);
+}
+
+namespace {
+// Rounds to `digits` significant digits, so that the JSON (shortest round-trip form) is short.
+double Round(double v, int digits) {
+  if (!std::isfinite(v)) return v;
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+  double out = v;
+  std::from_chars(buf, r.ptr, out);
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json RoundedValues(const std::vector<double>& v, const std::vector<std::size_t>& idx, int digits) {
+  nlohmann::json a = nlohmann::json::array();
+  a.get_ref<nlohmann::json::array_t&>().reserve(idx.size());
+  for (std::size_t i : idx) {
+    const double x = v[i];
+    a.push_back(std::isfinite(x) ? nlohmann::json(Round(x, digits)) : nlohmann::json());
+  }
+  return a;
 }
 
 }  // namespace twip::report

@@ -86,4 +86,8 @@ std::filesystem::path DefaultReportPath(const std::vector<std::filesystem::path>
 /// HTML text escaping (& < > " ').
 std::string EscapeHtml(std::string_view s);
 
+/// JSON array of v[i] for i in idx, each rounded to `digits` significant digits (so that the
+/// shortest round-trip form is short); non-finite values become null.
+nlohmann::json RoundedValues(const std::vector<double>& v, const std::vector<std::size_t>& idx, int digits);
+
 }  // namespace twip::report
