@@ -19,6 +19,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Never fuse a*b + c into one rounding: the SIMD lanes of sim/batch.cpp, compiled for AVX2 and
+# AVX-512 (which have FMA), must round exactly as the scalar code does. No effect on the x86-64
+# baseline, which has no FMA.
+add_compile_options(-ffp-contract=off)
 
 # The report front end (report/src: uPlot, three.js), bundled by esbuild into one JS and one CSS
 # file and embedded in the library, so `twip report` needs no files at run time. The npm packages
@@ -84,6 +88,7 @@ add_library(twip_lib
   src/twip/control/lqr.cpp
   src/twip/control/estimation.cpp
   src/twip/sim/closed_loop.cpp
+  src/twip/sim/batch.cpp
   src/twip/report/report.cpp
   src/twip/report/figures.cpp
   src/twip/report/reproduce.cpp

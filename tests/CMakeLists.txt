@@ -27,6 +27,7 @@ gtest_discover_tests(test_kane TEST_PREFIX "kane." DISCOVERY_TIMEOUT 60
                      PROPERTIES FIXTURES_REQUIRED kane)
 twip_test(test_scenario scenario_test.cpp)
 twip_test(test_ode ode_test.cpp)
+twip_test(test_batch batch_test.cpp)
 twip_test(test_simulate simulate_test.cpp)
 
 # The command line end to end: outputs, exit codes, nothing written on bad input.

@@ -4,6 +4,7 @@
 // plain doubles and automatic differentiation. Derivation and every symbol: docs/model.md.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <span>
@@ -44,24 +45,34 @@ struct WheelRatesT {
 /// either Params (they build this on the fly; cheap, and what autodiff and one-off callers use)
 /// or a ModelConstants built once (what the integrators use in their inner loop). Same values:
 /// the Params overloads forward to the ModelConstants ones, so each equation exists once.
-struct ModelConstants {
-  double r_w;       ///< wheel radius [m]
-  double inv_r_w;   ///< 1 / r_w [1/m]
-  double l;         ///< half track [m]
-  double b_axle;    ///< axle friction [N m s/rad]
-  double mh;        ///< m_ch h [kg m]
-  double mhg;       ///< m_ch h g [N m]
-  double m_u;       ///< translational mass m_ch + 2 m_w + 2 (I1w + J_rotor)/r_w^2 [kg]
-  double j_g;       ///< pitch inertia about the axle I_yy + m_ch h^2 + 2 J_rotor [kg m^2]
-  double b_rotor;   ///< rotor part of the u'/gamma'' coupling, 2 J_rotor / r_w [kg m]
-  double d_xz;      ///< I_xx + m_ch h^2 - I_zz [kg m^2]
-  double j_t0;      ///< constant heading inertia 2 (I2w + m_w l^2 + (I1w + J_rotor) l^2/r_w^2)
-  double j_xh;      ///< I_xx + m_ch h^2 [kg m^2]
-  double I_zz;      ///< [kg m^2]
-  double l_over_r;  ///< l / r_w [-]
+template <class K>
+struct ModelConstantsT {
+  K r_w;       ///< wheel radius [m]
+  K inv_r_w;   ///< 1 / r_w [1/m]
+  K l;         ///< half track [m]
+  K b_axle;    ///< axle friction [N m s/rad]
+  K mh;        ///< m_ch h [kg m]
+  K mhg;       ///< m_ch h g [N m]
+  K m_u;       ///< translational mass m_ch + 2 m_w + 2 (I1w + J_rotor)/r_w^2 [kg]
+  K j_g;       ///< pitch inertia about the axle I_yy + m_ch h^2 + 2 J_rotor [kg m^2]
+  K b_rotor;   ///< rotor part of the u'/gamma'' coupling, 2 J_rotor / r_w [kg m]
+  K d_xz;      ///< I_xx + m_ch h^2 - I_zz [kg m^2]
+  K j_t0;      ///< constant heading inertia 2 (I2w + m_w l^2 + (I1w + J_rotor) l^2/r_w^2)
+  K j_xh;      ///< I_xx + m_ch h^2 [kg m^2]
+  K I_zz;      ///< [kg m^2]
+  K l_over_r;  ///< l / r_w [-]
 
+  /// Every member, for code that copies them one by one (the lanes of a batch, sim/batch.hpp).
+  static constexpr std::array kMembers{
+      &ModelConstantsT::r_w,  &ModelConstantsT::inv_r_w, &ModelConstantsT::l,
+      &ModelConstantsT::b_axle, &ModelConstantsT::mh,    &ModelConstantsT::mhg,
+      &ModelConstantsT::m_u,  &ModelConstantsT::j_g,     &ModelConstantsT::b_rotor,
+      &ModelConstantsT::d_xz, &ModelConstantsT::j_t0,    &ModelConstantsT::j_xh,
+      &ModelConstantsT::I_zz, &ModelConstantsT::l_over_r};
+
+  ModelConstantsT() = default;
   // One division (1/r_w), so that building it on the fly for one evaluation stays cheap.
-  constexpr explicit ModelConstants(const Params& p)
+  constexpr explicit ModelConstantsT(const Params& p)
       : r_w(p.r_w),
         inv_r_w(1.0 / p.r_w),
         l(p.l),
@@ -78,9 +89,14 @@ struct ModelConstants {
         I_zz(p.I_zz),
         l_over_r(p.l * inv_r_w) {}
 };
+/// The constants of one robot (K = Lanes<W>: of W robots, sim/batch.hpp).
+using ModelConstants = ModelConstantsT<double>;
 
-template <class S>
-WheelRatesT<S> CalcWheelRates(const ModelConstants& k, const StateT<S>& x) {
+/// x == 0, for the test that skips a term (lanes.hpp has the all-lanes version).
+inline bool AllZero(double x) { return x == 0; }
+
+template <class S, class K>
+WheelRatesT<S> CalcWheelRates(const ModelConstantsT<K>& k, const StateT<S>& x) {
   return {(x.u() - k.l * x.theta_dot()) * k.inv_r_w, (x.u() + k.l * x.theta_dot()) * k.inv_r_w};
 }
 template <class S>
@@ -90,11 +106,11 @@ WheelRatesT<S> CalcWheelRates(const Params& p, const StateT<S>& x) {
 
 /// Net torques that act between each wheel and the chassis: motor torque minus axle friction
 /// on the wheel-chassis relative rate [N m].
-template <class S>
-InputT<S> CalcAxleTorques(const ModelConstants& k, const StateT<S>& x, const InputT<S>& in) {
+template <class S, class K>
+InputT<S> CalcAxleTorques(const ModelConstantsT<K>& k, const StateT<S>& x, const InputT<S>& in) {
   // Ideal torque sources (b_axle = 0): the torques as given, exactly what the formula below gives,
   // without its long chain of dependent operations on the critical path of every evaluation.
-  if (k.b_axle == 0) return in;
+  if (AllZero(k.b_axle)) return in;
   const WheelRatesT<S> w = CalcWheelRates(k, x);
   return {in.tau1 - k.b_axle * (w.phi1_dot - x.gamma_dot()),
           in.tau2 - k.b_axle * (w.phi2_dot - x.gamma_dot())};
@@ -142,8 +158,8 @@ namespace detail {
 
 /// The equations of motion solved for the accelerations, with sin/cos of gamma given (so that
 /// CalcTimeDerivatives computes them once). See CalcAccelerations.
-template <class S>
-AccelerationsT<S> Accelerations(const ModelConstants& k, Variant variant, const StateT<S>& x,
+template <class S, class K>
+AccelerationsT<S> Accelerations(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
                                 const InputT<S>& in, const SinCosT<S>& sc_gamma,
                                 const GeneralizedForcesT<S>& q_ext) {
   const S& s = sc_gamma.s;
@@ -153,7 +169,7 @@ AccelerationsT<S> Accelerations(const ModelConstants& k, Variant variant, const 
   const S& gd = x.gamma_dot();
   const InputT<S> t = CalcAxleTorques(k, x, in);
   const S tau = t.tau1 + t.tau2;
-  const double mh = k.mh;
+  const K& mh = k.mh;
 
   // Longitudinal/pitch block: [m_u b; b j_g] [u'; gamma''] = [f_u; f_g], det > 0 for any gamma.
   const S b = mh * c - k.b_rotor;
@@ -187,8 +203,8 @@ AccelerationsT<S> Accelerations(const ModelConstants& k, Variant variant, const 
 /// i.e. 2 J_r/r_w^2 to the u' coefficient, 2 J_r to gamma'', -2 J_r/r_w to both couplings and
 /// 2 J_r l^2/r_w^2 to the heading inertia (constant terms, so no velocity terms).
 /// External generalized forces q_ext (CalcGeneralizedForces) add to the three right-hand sides.
-template <class S>
-AccelerationsT<S> CalcAccelerations(const ModelConstants& k, Variant variant, const StateT<S>& x,
+template <class S, class K>
+AccelerationsT<S> CalcAccelerations(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
                                     const InputT<S>& in,
                                     const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
   return detail::Accelerations(k, variant, x, in, SinCos(x.gamma()), q_ext);
@@ -202,8 +218,8 @@ AccelerationsT<S> CalcAccelerations(const Params& p, Variant variant, const Stat
 
 /// Time derivative of the state, x' = f(x, tau): kinematics (x' = u cos theta, y' = u sin theta,
 /// rolling constraints (8)) and the accelerations of CalcAccelerations.
-template <class S>
-StateT<S> CalcTimeDerivatives(const ModelConstants& k, Variant variant, const StateT<S>& x,
+template <class S, class K>
+StateT<S> CalcTimeDerivatives(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
                               const InputT<S>& in,
                               const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
   const auto [sc_gamma, sc_theta] = SinCos2(x.gamma(), x.theta());  // both in one pass

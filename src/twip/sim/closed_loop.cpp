@@ -6,10 +6,14 @@
 #include <deque>
 #include <limits>
 #include <memory>
+#include <numbers>
+#include <span>
 #include <stdexcept>
 
 #include "twip/control/estimation.hpp"
+#include "twip/sim/batch.hpp"
 #include "twip/sim/run_common.hpp"
+#include "twip/sim/torque_plant.hpp"
 
 namespace twip {
 namespace {
@@ -75,18 +79,14 @@ struct LoopPlant {
   void Rhs(double, const sim::Vec<M>& z, sim::Vec<M>& dz) const {
     const State q = z.template head<kStateSize>();
     const GeneralizedForces qe = Generalized(q);
-    const WheelRatesT<double> w = CalcWheelRates(p, q);
-    if (!motor) {
-      const Input tau{held.ch1, held.ch2};
-      dz.template head<kStateSize>() = CalcTimeDerivatives(k, variant, q, tau, qe);
-      dz[N] = tau.tau1 * (w.phi1_dot - q.gamma_dot()) + tau.tau2 * (w.phi2_dot - q.gamma_dot());
-    } else {
-      const sim::Vec<N> x = z.template head<N>();
-      const drive::VoltageInput v{held.ch1, held.ch2};
-      dz.template head<N>() = drive::CalcDrivenTimeDerivatives<double, N>(p, *motor, variant, x, v, qe);
-      const drive::ArmatureT<double> a = drive::CalcArmature<double, N>(p, *motor, x, v);
-      dz[N] = a.v.V1 * a.i1 + a.v.V2 * a.i2;
+    if constexpr (N == kStateSize) {
+      if (!motor) return sim::CalcTorquePlantTimeDerivatives(k, variant, Input{held.ch1, held.ch2}, qe, z, dz);
     }
+    const sim::Vec<N> x = z.template head<N>();
+    const drive::VoltageInput v{held.ch1, held.ch2};
+    dz.template head<N>() = drive::CalcDrivenTimeDerivatives<double, N>(p, *motor, variant, x, v, qe);
+    const drive::ArmatureT<double> a = drive::CalcArmature<double, N>(p, *motor, x, v);
+    dz[N] = a.v.V1 * a.i1 + a.v.V2 * a.i2;
   }
 
   // True accelerations at z under the held command (what an accelerometer feels).
@@ -165,183 +165,370 @@ std::vector<TrackingMetric> TrackingMetrics(const ClosedLoopSpec& cl, const std:
   return out;
 }
 
+// One closed-loop run: everything but the integration of the plant between two instants, so that
+// the same code serves a run integrated on its own (SolveOde per segment, RunLoop below) and
+// runs integrated together in SIMD lanes (sim/batch.cpp). Use:
+//   LoopRun r(sc, motor);
+//   while (!r.Done()) { t_next = r.NextInstant(); grid = r.SegmentGrid(t_next);
+//                       ode = <integrate r.plant() from r.t(), r.z() to t_next, sampling grid
+//                              into r.Record and checking r.Events()>; r.EndSegment(ode); }
+//   SimulationResult res = r.Finish();
 template <int N>
-SimulationResult RunLoop(const Scenario& sc, const drive::MotorParams* motor) {
+class LoopRun {
+ public:
   using Plant = LoopPlant<N>;
-  constexpr int M = Plant::M;
+  static constexpr int M = Plant::M;
   using V = sim::Vec<M>;
-  const auto wall_start = std::chrono::steady_clock::now();
-  const ClosedLoopSpec& cl = *sc.closed_loop;
-  const control::ControllerSpec& cs = cl.controller;
-  const control::DisturbanceSpec& dist = cl.disturbance;
 
-  Plant plant;
-  plant.variant = sc.variant;
-  plant.motor = motor;
-  plant.SetParams(ParamsOnSlope(sc.params, dist.slope));
-  plant.g_full = sc.params.g;
-  plant.slope = dist.slope;
-  plant.slope_direction = dist.slope_direction;
-  if (dist.push) plant.push = *dist.push;
+  LoopRun(const Scenario& sc, const drive::MotorParams* motor)
+      : sc_(sc),
+        cl_(*sc.closed_loop),
+        cs_(cl_.controller),
+        dist_(cl_.disturbance),
+        wall_start_(std::chrono::steady_clock::now()),
+        // The controller is designed on the nominal robot (no payload, flat floor).
+        controller_(control::MakeController(cs_, sc.params,
+                                            cs_.output == InputQuantity::kVoltage ? sc.motor : std::nullopt)),
+        reference_(cl_.reference, sc.params, sc.initial),
+        estimation_(cl_.sensors, cl_.estimator, sc.params, sc.initial) {
+    plant_.variant = sc.variant;
+    plant_.motor = motor;
+    plant_.SetParams(ParamsOnSlope(sc.params, dist_.slope));
+    plant_.g_full = sc.params.g;
+    plant_.slope = dist_.slope;
+    plant_.slope_direction = dist_.slope_direction;
+    if (dist_.push) plant_.push = *dist_.push;
+    limit_ = cs_.output == InputQuantity::kVoltage ? motor->V_max : cs_.torque_limit;
+    tick_.period = 1.0 / cs_.rate;
+    imu_.period = estimation_.ImuPeriod();
+    enc_.period = estimation_.EncoderPeriod();
+    if (dist_.push) push_start_ = dist_.push->t, push_end_ = dist_.push->t + dist_.push->duration;
+    if (dist_.payload) payload_time_ = dist_.payload->t;
 
-  // The controller is designed on the nominal robot (no payload, flat floor).
-  const std::unique_ptr<control::Controller> controller = control::MakeController(
-      cs, sc.params, cs.output == InputQuantity::kVoltage ? sc.motor : std::nullopt);
-  control::Reference reference(cl.reference, sc.params, sc.initial);
-  control::Estimation estimation(cl.sensors, cl.estimator, sc.params, sc.initial);
-  const double limit = cs.output == InputQuantity::kVoltage ? motor->V_max : cs.torque_limit;
+    opt_.method = sc.integrator == IntegratorKind::kRk4 ? sim::Method::kRk4 : sim::Method::kDormandPrince54;
+    opt_.step = sc.step;
+    opt_.rtol = sc.rtol;
+    opt_.atol = sc.atol;
+    opt_.max_step = sc.max_step;
+    events_ = sim_detail::TerminalEvents<M>(sc, plant_.p);
 
-  // Schedules.
-  Periodic tick{1.0 / cs.rate};
-  Periodic imu{estimation.ImuPeriod()};
-  Periodic enc{estimation.EncoderPeriod()};
+    summary_.controller = std::string(control::ControllerKindName(cs_.kind));
+    summary_.design_poles = controller_->DesignPoles();
+    summary_.gain = controller_->Gain();
+    grid_ = sim_detail::OutputGrid(sc.duration, sc.output_step);
+    res_.samples.reserve(grid_.size());
+    z_.template head<kStateSize>() = sc.initial;
+    Instant(0);
+    if (gi_ < grid_.size() && SameInstant(grid_[gi_], 0)) Record(0, z_), ++gi_;
+  }
+  LoopRun(const LoopRun&) = delete;
+  LoopRun& operator=(const LoopRun&) = delete;
+
+  const Plant& plant() const { return plant_; }
+  const sim::OdeOptions& options() const { return opt_; }
+  std::span<const sim::OdeEvent<M>> Events() const { return events_; }
+  double t() const { return t_; }
+  const V& z() const { return z_; }
+  bool Done() const { return stopped_ || !(t_ < sc_.duration && !SameInstant(t_, sc_.duration)); }
+
+  /// The next instant after t() where something happens (the end of the next segment) [s].
+  double NextInstant() const {
+    double t_next = std::min({tick_.Next(), imu_.Next(), enc_.Next(), push_start_, push_end_, payload_time_,
+                              sc_.duration});
+    if (!pending_.empty()) t_next = std::min(t_next, pending_.front().t);
+    if (!(t_next > t_)) t_next = std::nextafter(t_, kInf);  // guard; instants are processed at t
+    return t_next;
+  }
+
+  /// The output times inside (t(), t_next) (those at t_next are recorded after its instant).
+  const std::vector<double>& SegmentGrid(double t_next) {
+    seg_grid_.clear();
+    while (gi_ < grid_.size() && grid_[gi_] < t_next && !SameInstant(grid_[gi_], t_next))
+      seg_grid_.push_back(grid_[gi_++]);
+    return seg_grid_;
+  }
+
+  /// Records the plant at ts, as sampled inside a segment.
+  void Record(double ts, const V& zs) {
+    Sample s = plant_.At(ts, zs);
+    LoopSample l = loop_;
+    l.xi = control::Xi(plant_.p, s.x);
+    l.energy_drawn = zs[N];
+    s.loop = l;
+    res_.samples.push_back(std::move(s));
+  }
+
+  /// Takes the segment's outcome: a completed one goes on with the instant at its end, a failed
+  /// one or a terminal event ends the run.
+  void EndSegment(const sim::OdeResult<M>& ode) {
+    stats_.steps_accepted += ode.stats.steps_accepted;
+    stats_.steps_rejected += ode.stats.steps_rejected;
+    stats_.rhs_evaluations += ode.stats.rhs_evaluations;
+    stats_.smallest_step = std::min(stats_.smallest_step, ode.stats.smallest_step);
+    stats_.largest_step = std::max(stats_.largest_step, ode.stats.largest_step);
+    if (held_saturated_) summary_.saturation_time += ode.t_final - t_;
+    z_ = ode.x_final;
+    t_ = ode.t_final;
+    if (ode.status != sim::OdeStatus::kCompleted) {
+      status_ = ode.status;
+      message_ = ode.message;
+      for (const auto& e : ode.events) res_.events.push_back(sim_detail::DescribeEvent(sc_, e.name, e.t));
+      if (res_.samples.empty() || res_.samples.back().t < t_) Record(t_, z_);
+      stopped_ = true;
+      return;
+    }
+    Instant(t_);
+    if (gi_ < grid_.size() && SameInstant(grid_[gi_], t_)) Record(t_, z_), ++gi_;
+  }
+
+  /// The result with its figures of merit.
+  SimulationResult Finish() {
+    res_.status = status_;
+    res_.message = message_;
+    res_.stats = stats_;
+    sim_detail::CheckSamples(sc_, res_);
+    for (const SimulationEvent& e : res_.events) {
+      summary_.fell = true;
+      summary_.fall_time = e.t;
+    }
+    for (const Sample& s : res_.samples) {
+      summary_.peak_pitch = std::max(summary_.peak_pitch, std::abs(s.x.gamma()));
+      summary_.peak_torque = std::max({summary_.peak_torque, std::abs(s.input.tau1), std::abs(s.input.tau2)});
+      if (s.motor) {
+        summary_.peak_voltage = std::max({summary_.peak_voltage, std::abs(s.motor->V1), std::abs(s.motor->V2)});
+        summary_.peak_current = std::max({summary_.peak_current, std::abs(s.motor->i1), std::abs(s.motor->i2)});
+      }
+    }
+    summary_.energy_drawn = z_[N];
+    summary_.tracking = TrackingMetrics(cl_, res_.samples);
+    res_.closed_loop = std::move(summary_);
+    res_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    return std::move(res_);
+  }
+
+ private:
   struct Pending {
     double t;            // when it takes effect [s]
     InputValues value;   // after limits
     bool saturated;      // the limits changed it
   };
-  std::deque<Pending> pending;  // delayed commands
-  double push_start = kInf, push_end = kInf, payload_time = kInf;
-  if (dist.push) push_start = dist.push->t, push_end = dist.push->t + dist.push->duration;
-  if (dist.payload) payload_time = dist.payload->t;
-
-  sim::OdeOptions opt;
-  opt.method = sc.integrator == IntegratorKind::kRk4 ? sim::Method::kRk4 : sim::Method::kDormandPrince54;
-  opt.step = sc.step;
-  opt.rtol = sc.rtol;
-  opt.atol = sc.atol;
-  opt.max_step = sc.max_step;
-  const std::vector<sim::OdeEvent<M>> events = sim_detail::TerminalEvents<M>(sc, plant.p);
-
-  SimulationResult res;
-  ClosedLoopSummary summary;
-  summary.controller = std::string(control::ControllerKindName(cs.kind));
-  summary.design_poles = controller->DesignPoles();
-  summary.gain = controller->Gain();
-
-  LoopSample loop;  // the controller's view, held between instants
-  bool held_saturated = false;
-  const std::vector<double> grid = sim_detail::OutputGrid(sc.duration, sc.output_step);
-  res.samples.reserve(grid.size());
-  std::size_t gi = 0;
-
-  V z = V::Zero();
-  z.template head<kStateSize>() = sc.initial;
-  double t = 0;
-
-  const auto record = [&](double ts, const V& zs) {
-    Sample s = plant.At(ts, zs);
-    LoopSample l = loop;
-    l.xi = control::Xi(plant.p, s.x);
-    l.energy_drawn = zs[N];
-    s.loop = l;
-    res.samples.push_back(std::move(s));
-  };
 
   // Everything that happens at instant t, in the documented order.
-  const auto instant = [&](double now) {
-    if (SameInstant(now, payload_time) || (payload_time < now)) {
-      plant.SetParams(ParamsOnSlope(WithPayload(sc.params, dist.payload->mass, dist.payload->height), dist.slope));
-      payload_time = kInf;
+  void Instant(double now) {
+    if (SameInstant(now, payload_time_) || (payload_time_ < now)) {
+      plant_.SetParams(ParamsOnSlope(WithPayload(sc_.params, dist_.payload->mass, dist_.payload->height), dist_.slope));
+      payload_time_ = kInf;
     }
-    if (SameInstant(now, push_start) || push_start < now) plant.push_active = true, push_start = kInf;
-    if (SameInstant(now, push_end) || push_end < now) plant.push_active = false, push_end = kInf;
-    while (!pending.empty() && (SameInstant(pending.front().t, now) || pending.front().t < now)) {
-      plant.held = pending.front().value;
-      held_saturated = pending.front().saturated;
-      pending.pop_front();
+    if (SameInstant(now, push_start_) || push_start_ < now) plant_.push_active = true, push_start_ = kInf;
+    if (SameInstant(now, push_end_) || push_end_ < now) plant_.push_active = false, push_end_ = kInf;
+    while (!pending_.empty() && (SameInstant(pending_.front().t, now) || pending_.front().t < now)) {
+      plant_.held = pending_.front().value;
+      held_saturated_ = pending_.front().saturated;
+      pending_.pop_front();
     }
-    const State x = z.template head<kStateSize>();
-    if (imu.Due(now)) {
-      estimation.SampleImu(now, plant.p, x, plant.Accelerations(z));
-      imu.Advance();
+    const State x = z_.template head<kStateSize>();
+    if (imu_.Due(now)) {
+      estimation_.SampleImu(now, plant_.p, x, plant_.Accelerations(z_));
+      imu_.Advance();
     }
-    if (enc.Due(now)) {
-      estimation.SampleEncoders(now, x);
-      enc.Advance();
+    if (enc_.Due(now)) {
+      estimation_.SampleEncoders(now, x);
+      enc_.Advance();
     }
-    if (tick.Due(now)) {
-      const State x_hat = estimation.Estimate(x);
-      loop.estimate = x_hat;
-      loop.ref = reference.At(now, x_hat);
-      loop.command = controller->Compute(now, x_hat, loop.ref);
-      loop.applied = Clamp(loop.command, limit);
-      controller->Applied(loop.command, loop.applied);
-      const bool saturated = loop.applied.ch1 != loop.command.ch1 || loop.applied.ch2 != loop.command.ch2;
-      if (cs.delay > 0) {
-        pending.push_back({now + cs.delay, loop.applied, saturated});
+    if (tick_.Due(now)) {
+      const State x_hat = estimation_.Estimate(x);
+      loop_.estimate = x_hat;
+      loop_.ref = reference_.At(now, x_hat);
+      loop_.command = controller_->Compute(now, x_hat, loop_.ref);
+      loop_.applied = Clamp(loop_.command, limit_);
+      controller_->Applied(loop_.command, loop_.applied);
+      const bool saturated = loop_.applied.ch1 != loop_.command.ch1 || loop_.applied.ch2 != loop_.command.ch2;
+      if (cs_.delay > 0) {
+        pending_.push_back({now + cs_.delay, loop_.applied, saturated});
       } else {
-        plant.held = loop.applied;
-        held_saturated = saturated;
+        plant_.held = loop_.applied;
+        held_saturated_ = saturated;
       }
-      ++summary.ticks;
-      tick.Advance();
+      ++summary_.ticks;
+      tick_.Advance();
     }
-    const control::Measurements m = estimation.Last();
-    loop.gyro_pitch_rate = m.gyro_y;
-    loop.accel_pitch = m.accel_pitch;
-    loop.encoder1 = m.encoder1;
-    loop.encoder2 = m.encoder2;
+    const control::Measurements m = estimation_.Last();
+    loop_.gyro_pitch_rate = m.gyro_y;
+    loop_.accel_pitch = m.accel_pitch;
+    loop_.encoder1 = m.encoder1;
+    loop_.encoder2 = m.encoder2;
+  }
+
+  const Scenario& sc_;
+  const ClosedLoopSpec& cl_;
+  const control::ControllerSpec& cs_;
+  const control::DisturbanceSpec& dist_;
+  std::chrono::steady_clock::time_point wall_start_;
+  Plant plant_;
+  std::unique_ptr<control::Controller> controller_;
+  control::Reference reference_;
+  control::Estimation estimation_;
+  double limit_ = kInf;
+  Periodic tick_, imu_, enc_;  // schedules
+  std::deque<Pending> pending_;  // delayed commands
+  double push_start_ = kInf, push_end_ = kInf, payload_time_ = kInf;
+  sim::OdeOptions opt_;
+  std::vector<sim::OdeEvent<M>> events_;
+  SimulationResult res_;
+  ClosedLoopSummary summary_;
+  LoopSample loop_;  // the controller's view, held between instants
+  bool held_saturated_ = false;
+  std::vector<double> grid_, seg_grid_;
+  std::size_t gi_ = 0;
+  V z_ = V::Zero();
+  double t_ = 0;
+  sim::OdeStats stats_;
+  sim::OdeStatus status_ = sim::OdeStatus::kCompleted;
+  std::string message_;
+  bool stopped_ = false;
+};
+
+// A run integrated on its own: SolveOde from instant to instant.
+template <int N>
+SimulationResult RunLoop(const Scenario& sc, const drive::MotorParams* motor) {
+  LoopRun<N> run(sc, motor);
+  using V = typename LoopRun<N>::V;
+  constexpr int M = LoopRun<N>::M;
+  while (!run.Done()) {
+    const double t_next = run.NextInstant();
+    const std::vector<double>& seg_grid = run.SegmentGrid(t_next);
+    auto rhs = [&run](double tt, const V& x, V& dx) { run.plant().Rhs(tt, x, dx); };
+    auto observer = [&run](double ts, const V& zs) { run.Record(ts, zs); };
+    run.EndSegment(sim::SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid, observer,
+                                    run.Events()));
+  }
+  return run.Finish();
+}
+
+// |pitch| below which no terminal event of the run can fire, with a margin for the rounding of
+// the events' own functions: the pitch limit, and a quarter turn if the chassis can touch the
+// floor (its clearance r_w + extent cos(gamma) is positive for |gamma| < pi/2).
+double SafePitch(const Scenario& sc) {
+  double safe = kInf;
+  if (sc.pitch_limit) safe = std::min(safe, *sc.pitch_limit);
+  if (sc.floor_contact && sc.params.chassis_extent > sc.params.r_w) safe = std::min(safe, std::numbers::pi / 2);
+  return safe * (1 - 1e-9) - 1e-9;
+}
+
+// Integrates the plants of the runs that are not done from their common t() to t_next, as
+// SolveOde's RK4 would for each on its own, and hands each its segment's outcome.
+//
+// Per step: the kernel of sim/batch.hpp for all lanes; a lane whose |pitch| leaves SafePitch
+// goes through SolveOde's own event and sampling code (detail::StepSampler) for that step, the
+// others are sampled on the output grid by the same Hermite interpolant, evaluated for all lanes.
+void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std::span<const int> live,
+                 std::span<const double> safe_pitch, double t0, double t1, std::span<const double> grid) {
+  using Run = LoopRun<kStateSize>;
+  constexpr int M = Run::M;
+  using V = Run::V;
+  using sim::LaneVec;
+  const double h = runs[live[0]]->options().step;
+
+  sim::TorquePlantLanes plant;
+  plant.variant = runs[live[0]]->plant().variant;
+  LaneVec x1, f1, x0, f0;
+  for (int i = 0; i < sim::kLaneCount; ++i) {  // idle lanes repeat the first live one
+    const Run& r = *runs[live[0]];
+    plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
+    sim::SetLane(x1, i, r.z());
+  }
+  std::array<sim::OdeResult<M>, sim::kLaneCount> res;
+  std::array<bool, sim::kLaneCount> running{};
+  for (int i : live) {
+    const Run& r = *runs[i];
+    plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
+    sim::SetLane(x1, i, r.z());
+    res[i].t_final = t0;
+    res[i].x_final = r.z();
+    running[i] = true;
+  }
+  const auto end = [&](int i, sim::OdeStatus status, std::string message) {
+    res[i].status = status;
+    res[i].message = std::move(message);
+    running[i] = false;
   };
+  std::size_t next = 0;
+  for (; next < grid.size() && grid[next] <= t0; ++next)
+    for (int i : live) runs[i]->Record(t0, runs[i]->z());
+  for (int i : live)
+    if (!res[i].x_final.allFinite()) end(i, sim::OdeStatus::kNonFinite, "non-finite initial state");
+  sim::CalcTorquePlantLanes(plant, x1, f1);
+  for (int i : live) {
+    ++res[i].stats.rhs_evaluations;
+    if (running[i] && !sim::GetLane(f1, i).allFinite()) end(i, sim::OdeStatus::kNonFinite, "non-finite f at t0");
+  }
 
-  instant(0);
-  if (gi < grid.size() && SameInstant(grid[gi], 0)) record(0, z), ++gi;
-  sim::OdeStats stats;
-  sim::OdeStatus status = sim::OdeStatus::kCompleted;
-  std::string message;
-  std::vector<double> seg_grid;
-  while (t < sc.duration && !SameInstant(t, sc.duration)) {
-    double t_next = std::min({tick.Next(), imu.Next(), enc.Next(), push_start, push_end, payload_time,
-                              sc.duration});
-    if (!pending.empty()) t_next = std::min(t_next, pending.front().t);
-    if (!(t_next > t)) t_next = std::nextafter(t, kInf);  // guard; instants are processed at t
-    seg_grid.clear();
-    while (gi < grid.size() && grid[gi] < t_next && !SameInstant(grid[gi], t_next)) seg_grid.push_back(grid[gi++]);
-    auto rhs = [&plant](double tt, const V& x, V& dx) { plant.Rhs(tt, x, dx); };
-    auto observer = [&](double ts, const V& zs) { record(ts, zs); };
-    const sim::OdeResult<M> ode = sim::SolveOde<M>(rhs, t, t_next, z, opt, seg_grid, observer,
-                                                   std::span<const sim::OdeEvent<M>>(events));
-    stats.steps_accepted += ode.stats.steps_accepted;
-    stats.steps_rejected += ode.stats.steps_rejected;
-    stats.rhs_evaluations += ode.stats.rhs_evaluations;
-    stats.smallest_step = std::min(stats.smallest_step, ode.stats.smallest_step);
-    stats.largest_step = std::max(stats.largest_step, ode.stats.largest_step);
-    if (held_saturated) summary.saturation_time += ode.t_final - t;
-    z = ode.x_final;
-    t = ode.t_final;
-    if (ode.status != sim::OdeStatus::kCompleted) {
-      status = ode.status;
-      message = ode.message;
-      for (const auto& e : ode.events) res.events.push_back(sim_detail::DescribeEvent(sc, e.name, e.t));
-      if (res.samples.empty() || res.samples.back().t < t) record(t, z);
-      break;
+  sim::detail::HermiteInterpolant<LaneVec> step;  // all lanes
+  sim::detail::HermiteStep<M> lane;               // one lane, for its events
+  V x_lane;
+  double t = t0;
+  long k = 0;
+  int n_running = 0;
+  for (int i : live) n_running += running[i];
+  while (t < t1 && n_running > 0) {
+    double t_new = t0 + static_cast<double>(k + 1) * h;
+    const bool land = t_new >= t1 - 1e-9 * h;
+    if (land) t_new = t1;
+    std::swap(x0, x1);
+    std::swap(f0, f1);
+    sim::Rk4StepTorquePlantLanes(plant, x0, f0, t_new - t, x1, f1);
+    // x - x is 0 for finite x, NaN otherwise: one sum tells for every lane.
+    sim::LaneScalar bad = 0.0;
+    for (int j = 0; j < M; ++j) bad += (x1[j] - x1[j]) + (f1[j] - f1[j]);
+    std::size_t last = next;  // grid points in (t, t_new]
+    while (last < grid.size() && grid[last] <= t_new) ++last;
+    bool sampled = false;
+    for (int i : live) {
+      if (!running[i]) continue;
+      res[i].stats.rhs_evaluations += 4;
+      if (bad[i] != 0) {
+        end(i, sim::OdeStatus::kNonFinite, "non-finite state or f in the step" + sim::detail::AtTime(t));
+        --n_running;
+        continue;
+      }
+      sim::detail::CountStep(res[i].stats, t_new - t);
+      if (std::abs(x1[kGamma][i]) < safe_pitch[i]) {
+        for (std::size_t g = next; g < last; ++g) {
+          if (!sampled) step = {t, t_new, x0, f0, x1, f1};
+          sampled = true;
+          LaneVec xs;
+          step(grid[g], xs);  // recomputed per lane: cheap next to Record, and rare
+          runs[i]->Record(grid[g], sim::GetLane(xs, i));
+        }
+        continue;
+      }
+      // Near an event: SolveOde's sampler on this lane alone.
+      lane = {t, t_new, sim::GetLane(x0, i), sim::GetLane(f0, i), sim::GetLane(x1, i), sim::GetLane(f1, i)};
+      auto observer = [&](double ts, const V& zs) { runs[i]->Record(ts, zs); };
+      sim::detail::StepSampler<M, decltype(observer)> sampler(grid.subspan(next, last - next), observer,
+                                                             runs[i]->Events(), t, lane.x0);
+      double t_stop = t;
+      if (sampler.OnStep(t, t_new, lane.x1, lane, res[i], &t_stop, &x_lane)) {
+        res[i].t_final = t_stop;
+        res[i].x_final = x_lane;
+        end(i, sim::OdeStatus::kTerminalEvent, "terminal event '" + res[i].events.back().name + "'" +
+                                                   sim::detail::AtTime(t_stop));
+        --n_running;
+      }
     }
-    instant(t);
-    if (gi < grid.size() && SameInstant(grid[gi], t)) record(t, z), ++gi;
-  }
-  res.status = status;
-  res.message = message;
-  res.stats = stats;
-  sim_detail::CheckSamples(sc, res);
-
-  // Figures of merit.
-  for (const SimulationEvent& e : res.events) {
-    summary.fell = true;
-    summary.fall_time = e.t;
-  }
-  for (const Sample& s : res.samples) {
-    summary.peak_pitch = std::max(summary.peak_pitch, std::abs(s.x.gamma()));
-    summary.peak_torque = std::max({summary.peak_torque, std::abs(s.input.tau1), std::abs(s.input.tau2)});
-    if (s.motor) {
-      summary.peak_voltage = std::max({summary.peak_voltage, std::abs(s.motor->V1), std::abs(s.motor->V2)});
-      summary.peak_current = std::max({summary.peak_current, std::abs(s.motor->i1), std::abs(s.motor->i2)});
+    next = last;
+    for (int i : live) {
+      if (!running[i]) continue;
+      res[i].t_final = t_new;
     }
+    t = t_new;
+    if (land) break;
+    ++k;
   }
-  summary.energy_drawn = z[N];
-  summary.tracking = TrackingMetrics(cl, res.samples);
-  res.closed_loop = std::move(summary);
-  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return res;
+  for (int i : live) {
+    if (running[i]) res[i].x_final = sim::GetLane(x1, i);
+    runs[i]->EndSegment(res[i]);
+  }
 }
 
 }  // namespace
@@ -370,6 +557,70 @@ SimulationResult SimulateClosedLoop(const Scenario& sc) {
   SimulationResult r = sc.motor->L > 0 ? RunLoop<drive::kDrivenStateSize>(sc, &*sc.motor)
                                        : RunLoop<kStateSize>(sc, &*sc.motor);
   return r;
+}
+
+}  // namespace twip
+
+namespace twip {
+
+bool CanRunInLanes(const Scenario& sc) {
+  if (!sc.closed_loop || sc.integrator != IntegratorKind::kRk4) return false;
+  const control::ClosedLoopSpec& cl = *sc.closed_loop;
+  return cl.controller.output == InputQuantity::kTorque && !cl.disturbance.push && !cl.disturbance.payload &&
+         cl.disturbance.slope == 0;
+}
+
+bool SameTimeLine(const Scenario& a, const Scenario& b) {
+  if (!a.closed_loop || !b.closed_loop) return false;
+  const control::ClosedLoopSpec& ca = *a.closed_loop;
+  const control::ClosedLoopSpec& cb = *b.closed_loop;
+  const auto imu_period = [](const control::ClosedLoopSpec& c) { return c.sensors.enabled ? 1 / c.sensors.imu.rate : kInf; };
+  const auto enc_period = [](const control::ClosedLoopSpec& c) {
+    return c.sensors.enabled ? 1 / c.sensors.encoders.rate : kInf;
+  };
+  return a.variant == b.variant && a.integrator == b.integrator && a.step == b.step && a.duration == b.duration &&
+         a.output_step == b.output_step && a.pitch_limit == b.pitch_limit && a.floor_contact == b.floor_contact &&
+         ca.controller.rate == cb.controller.rate && ca.controller.delay == cb.controller.delay &&
+         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb);
+}
+
+std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios) {
+  using Run = LoopRun<kStateSize>;
+  if (scenarios.empty()) return {};
+  if (scenarios.size() > static_cast<std::size_t>(sim::kLaneCount))
+    throw std::invalid_argument("SimulateClosedLoopLanes: more scenarios than lanes");
+  for (const Scenario* sc : scenarios) {
+    if (!CanRunInLanes(*sc)) throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' cannot run in lanes");
+    if (!SameTimeLine(*sc, *scenarios[0]))
+      throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' has another time line");
+  }
+  const sim::ScopedFlushDenormals flush_denormals;
+  std::vector<std::unique_ptr<Run>> runs;
+  std::vector<double> safe;
+  for (const Scenario* sc : scenarios) {
+    runs.push_back(std::make_unique<Run>(*sc, nullptr));
+    safe.push_back(SafePitch(*sc));
+  }
+  std::vector<int> live;
+  while (true) {
+    live.clear();
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      if (!runs[i]->Done()) live.push_back(static_cast<int>(i));
+    if (live.empty()) break;
+    const Run& lead = *runs[live[0]];
+    const double t0 = lead.t(), t1 = lead.NextInstant();
+    std::span<const double> grid;
+    for (int i : live) {
+      // Same time line: the same instants and grid, to the bit (a mismatch is a bug here).
+      if (runs[i]->t() != t0 || runs[i]->NextInstant() != t1)
+        throw std::logic_error("SimulateClosedLoopLanes: the lanes' instants diverged");
+      grid = runs[i]->SegmentGrid(t1);
+    }
+    LaneSegment(runs, live, safe, t0, t1, grid);
+  }
+  std::vector<SimulationResult> out;
+  for (auto& r : runs) out.push_back(r->Finish());
+  return out;
 }
 
 }  // namespace twip

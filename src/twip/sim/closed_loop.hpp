@@ -6,6 +6,9 @@
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 
+#include <span>
+#include <vector>
+
 namespace twip {
 
 /// Runs a scenario with `closed_loop` set (Simulate() calls this for such scenarios).
@@ -20,6 +23,23 @@ namespace twip {
 /// recorded (Sample::loop). Bit-for-bit repeatable for a given scenario and seed.
 /// Throws std::invalid_argument for an inconsistent set-up (the parser prevents those).
 SimulationResult SimulateClosedLoop(const Scenario& scenario);
+
+/// Whether SimulateClosedLoopLanes can run the scenario: a closed loop with torque output
+/// integrated by RK4, without push, payload or slope (the plant of every lane is then
+/// sim::CalcTorquePlantTimeDerivatives without loads).
+bool CanRunInLanes(const Scenario& scenario);
+
+/// Whether two scenarios have the same time line (the same instants: controller rate, delay,
+/// sensor rates, duration, output grid, RK4 step) and the same variant and events, so that they
+/// can share the lanes of one batch. Robots, initial states, gains, references, seeds may differ.
+bool SameTimeLine(const Scenario& a, const Scenario& b);
+
+/// Runs up to sim::kLaneCount scenarios together, the plant of each in a SIMD lane
+/// (sim/batch.hpp); everything else (sensors, estimator, controller, recording) is the code of
+/// SimulateClosedLoop, lane by lane. Result i equals SimulateClosedLoop(*scenarios[i]) bit for
+/// bit except wall_time. Throws std::invalid_argument if a scenario fails CanRunInLanes or
+/// SameTimeLine with the first, or there are more than sim::kLaneCount.
+std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios);
 
 /// Plant parameters on a slope: the floor-normal gravity g cos(slope) (the along-floor part acts
 /// as the loads of SlopeLoads).

@@ -348,12 +348,12 @@ namespace detail {
 /// RK4 with the first stage given (k1 = f(t, x)) and the end stage at t_end_eval, followed by
 /// f_out = f(t_end_eval, x_out), the slope at the new point (the Hermite end slope and the next
 /// step's first stage): 4 evaluations in one flattened function, so that the last one overlaps
-/// with the others. x_out, f_out must not alias x, k1.
-template <int N, class F>
-TWIP_FLATTEN inline void Rk4StepWithSlope(F& f, double t, const Vec<N>& x, const Vec<N>& k1,
-                                          double h, double t_end_eval, Vec<N>& x_out,
-                                          Vec<N>& f_out) {
-  Vec<N> k2, k3, k4, xs;
+/// with the others. x_out, f_out must not alias x, k1. X is a Vec<N>, or a fixed-size vector of
+/// Lanes (model/lanes.hpp) for several systems at once (sim/batch.hpp).
+template <class X, class F>
+TWIP_FLATTEN inline void Rk4StepWithSlope(F& f, double t, const X& x, const X& k1, double h,
+                                          double t_end_eval, X& x_out, X& f_out) {
+  X k2, k3, k4, xs;
   const double h2 = 0.5 * h;
   xs.noalias() = x + h2 * k1;
   f(t + h2, xs, k2);
@@ -365,13 +365,13 @@ TWIP_FLATTEN inline void Rk4StepWithSlope(F& f, double t, const Vec<N>& x, const
   f(t_end_eval, x_out, f_out);
 }
 
-/// Cubic Hermite interpolant through (t0, x0, f0) and (t1, x1, f1).
-template <int N>
-struct HermiteStep {
+/// Cubic Hermite interpolant through (t0, x0, f0) and (t1, x1, f1); X as in Rk4StepWithSlope.
+template <class X>
+struct HermiteInterpolant {
   double t0 = 0, t1 = 0;
-  Vec<N> x0, f0, x1, f1;
+  X x0, f0, x1, f1;
 
-  void operator()(double t, Vec<N>& out) const {
+  void operator()(double t, X& out) const {
     if (t == t1) {
       out = x1;
       return;
@@ -388,6 +388,8 @@ struct HermiteStep {
                                (th * h) * f1);
   }
 };
+template <int N>
+using HermiteStep = HermiteInterpolant<Vec<N>>;
 
 /// Illinois (modified regula falsi) on [a, b], where ga and gb have strictly opposite signs.
 /// Returns the bracket end on gb's side once the bracket is below 1e-12*max(1,|t|) or after 60

@@ -1,0 +1,143 @@
+// Built with -ffp-contract=off (CMakeLists.txt, for the whole project): a fused multiply-add
+// rounds once where the scalar code rounds twice, and the lanes must equal the scalar runs.
+#include "twip/sim/batch.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "twip/sim/ode.hpp"
+
+namespace twip::sim {
+namespace {
+
+inline void Rhs(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
+  CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, GeneralizedForcesT<LaneScalar>{}, z, dz);
+}
+
+inline void Step(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,
+                 LaneVec& x_out, LaneVec& f_out) {
+  auto f = [&p](double, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); };
+  detail::Rk4StepWithSlope(f, 0.0, x, k1, h, h, x_out, f_out);
+}
+
+// Each kernel inlines everything it calls (flatten), so all of it is compiled for its target.
+// Lanes travel by reference only: a 64-byte vector passed by value between functions built for
+// different targets would not have the same calling convention.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define TWIP_LANES_X86 1
+[[gnu::target("avx512f"), gnu::flatten]] void RhsAvx512(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
+  Rhs(p, z, dz);
+}
+[[gnu::target("avx512f"), gnu::flatten]] void StepAvx512(const TorquePlantLanes& p, const LaneVec& x,
+                                                         const LaneVec& k1, double h, LaneVec& x_out,
+                                                         LaneVec& f_out) {
+  Step(p, x, k1, h, x_out, f_out);
+}
+[[gnu::target("avx2"), gnu::flatten]] void RhsAvx2(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
+  Rhs(p, z, dz);
+}
+[[gnu::target("avx2"), gnu::flatten]] void StepAvx2(const TorquePlantLanes& p, const LaneVec& x,
+                                                    const LaneVec& k1, double h, LaneVec& x_out,
+                                                    LaneVec& f_out) {
+  Step(p, x, k1, h, x_out, f_out);
+}
+#endif
+[[gnu::flatten]] void RhsGeneric(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); }
+[[gnu::flatten]] void StepGeneric(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,
+                                  LaneVec& x_out, LaneVec& f_out) {
+  Step(p, x, k1, h, x_out, f_out);
+}
+
+LaneIsa BestIsa() {
+  const char* env = std::getenv("TWIP_LANE_ISA");
+  if (env) {
+    const std::optional<LaneIsa> isa = ParseLaneIsa(env);
+    if (isa && LaneIsaSupported(*isa)) return *isa;
+  }
+  if (LaneIsaSupported(LaneIsa::kAvx512)) return LaneIsa::kAvx512;
+  if (LaneIsaSupported(LaneIsa::kAvx2)) return LaneIsa::kAvx2;
+  return LaneIsa::kGeneric;
+}
+
+LaneIsa& Active() {
+  static LaneIsa isa = BestIsa();
+  return isa;
+}
+
+}  // namespace
+
+void TorquePlantLanes::SetLane(int i, const ModelConstants& robot, const Input& torques) {
+  using KL = ModelConstantsT<LaneScalar>;
+  for (std::size_t m = 0; m < ModelConstants::kMembers.size(); ++m)
+    (k.*KL::kMembers[m]).set(i, robot.*ModelConstants::kMembers[m]);
+  tau.tau1.set(i, torques.tau1);
+  tau.tau2.set(i, torques.tau2);
+}
+
+TorquePlantVec<double> GetLane(const LaneVec& v, int i) {
+  TorquePlantVec<double> x;
+  for (int j = 0; j < kTorquePlantSize; ++j) x[j] = v[j][i];
+  return x;
+}
+
+void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x) {
+  for (int j = 0; j < kTorquePlantSize; ++j) v[j].set(i, x[j]);
+}
+
+void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz) {
+  switch (Active()) {
+#ifdef TWIP_LANES_X86
+    case LaneIsa::kAvx512: return RhsAvx512(plant, z, dz);
+    case LaneIsa::kAvx2: return RhsAvx2(plant, z, dz);
+#endif
+    default: return RhsGeneric(plant, z, dz);
+  }
+}
+
+void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
+                             double h, LaneVec& x_out, LaneVec& f_out) {
+  switch (Active()) {
+#ifdef TWIP_LANES_X86
+    case LaneIsa::kAvx512: return StepAvx512(plant, x, k1, h, x_out, f_out);
+    case LaneIsa::kAvx2: return StepAvx2(plant, x, k1, h, x_out, f_out);
+#endif
+    default: return StepGeneric(plant, x, k1, h, x_out, f_out);
+  }
+}
+
+std::string_view LaneIsaName(LaneIsa isa) {
+  switch (isa) {
+    case LaneIsa::kGeneric: return "generic";
+    case LaneIsa::kAvx2: return "avx2";
+    case LaneIsa::kAvx512: return "avx512";
+  }
+  return "generic";
+}
+
+std::optional<LaneIsa> ParseLaneIsa(std::string_view name) {
+  for (LaneIsa isa : {LaneIsa::kGeneric, LaneIsa::kAvx2, LaneIsa::kAvx512})
+    if (name == LaneIsaName(isa)) return isa;
+  return std::nullopt;
+}
+
+bool LaneIsaSupported(LaneIsa isa) {
+  switch (isa) {
+    case LaneIsa::kGeneric: return true;
+#ifdef TWIP_LANES_X86
+    case LaneIsa::kAvx2: return __builtin_cpu_supports("avx2");
+    case LaneIsa::kAvx512: return __builtin_cpu_supports("avx512f");
+#endif
+    default: return false;
+  }
+}
+
+LaneIsa ActiveLaneIsa() { return Active(); }
+
+void SetLaneIsa(LaneIsa isa) {
+  if (!LaneIsaSupported(isa))
+    throw std::invalid_argument("SetLaneIsa: this CPU cannot run the " + std::string(LaneIsaName(isa)) + " kernels");
+  Active() = isa;
+}
+
+}  // namespace twip::sim

@@ -1,0 +1,60 @@
+// Runs integrated together, one per SIMD lane: the torque plant of kLaneCount robots stepped by
+// one RK4 step, every lane bit for bit the step the scalar code takes for that lane's robot.
+//
+// The kernels are the scalar ones (CalcTorquePlantTimeDerivatives, detail::Rk4StepWithSlope)
+// instantiated for Lanes<kLaneCount> and compiled three times: for AVX-512, for AVX2 and for the
+// x86-64 baseline; the best one the CPU has is chosen at run time (no -march=native needed, and
+// the binary still runs on a CPU without AVX). The closed loop's lane driver is
+// SimulateClosedLoopLanes (closed_loop.hpp).
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "twip/model/lanes.hpp"
+#include "twip/sim/torque_plant.hpp"
+
+namespace twip::sim {
+
+/// Robots per batch: one AVX-512 register of doubles.
+inline constexpr int kLaneCount = 8;
+using LaneScalar = Lanes<kLaneCount>;
+using LaneVec = TorquePlantVec<LaneScalar>;
+
+/// The torque plant of kLaneCount robots: each lane's constants and held torques, one variant.
+struct TorquePlantLanes {
+  ModelConstantsT<LaneScalar> k;
+  Variant variant = Variant::kModified;
+  InputT<LaneScalar> tau;
+
+  /// Sets lane i to robot k with held torques tau [N m].
+  void SetLane(int i, const ModelConstants& robot, const Input& torques);
+};
+
+/// Lane i of v, and the reverse.
+TorquePlantVec<double> GetLane(const LaneVec& v, int i);
+void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x);
+
+/// dz/dt of every lane (CalcTorquePlantTimeDerivatives, no external forces).
+void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz);
+
+/// One RK4 step of size h [s] from x with first stage k1 = f(x), and f at the new point:
+/// detail::Rk4StepWithSlope for every lane (the plant does not depend on t).
+void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
+                             double h, LaneVec& x_out, LaneVec& f_out);
+
+/// Instruction sets the lane kernels are compiled for.
+enum class LaneIsa { kGeneric, kAvx2, kAvx512 };
+std::string_view LaneIsaName(LaneIsa isa);  ///< "generic", "avx2", "avx512"
+std::optional<LaneIsa> ParseLaneIsa(std::string_view name);
+/// Whether this CPU can run the kernels compiled for isa.
+bool LaneIsaSupported(LaneIsa isa);
+/// The kernels in use: the best supported one, unless the environment variable TWIP_LANE_ISA
+/// names another supported one (generic, avx2, avx512) or SetLaneIsa chose.
+LaneIsa ActiveLaneIsa();
+/// Chooses the kernels (tests and benchmarks compare them); throws std::invalid_argument if the
+/// CPU cannot run them. Not thread-safe against running kernels.
+void SetLaneIsa(LaneIsa isa);
+
+}  // namespace twip::sim

@@ -1,0 +1,248 @@
+// SIMD lanes (model/lanes.hpp, sim/batch.hpp, SimulateClosedLoopLanes): every lane must be bit
+// for bit what the scalar code computes for the same numbers, on every instruction set the CPU
+// has. The scalar code is the independent reference (it is checked against closed forms and the
+// Kane derivation elsewhere); equality is exact, not within a tolerance.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "twip/model/lanes.hpp"
+#include "twip/scenario/scenario.hpp"
+#include "twip/sim/batch.hpp"
+#include "twip/sim/closed_loop.hpp"
+#include "twip/sim/ode.hpp"
+#include "twip/sweep/sweep.hpp"
+
+namespace twip {
+namespace {
+
+using sim::kLaneCount;
+using sim::LaneScalar;
+using sim::LaneVec;
+
+std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+// Runs the body once per instruction set this CPU can run, restoring the active one after.
+template <class F>
+void ForEachIsa(F body) {
+  const sim::LaneIsa saved = sim::ActiveLaneIsa();
+  for (sim::LaneIsa isa : {sim::LaneIsa::kGeneric, sim::LaneIsa::kAvx2, sim::LaneIsa::kAvx512}) {
+    if (!sim::LaneIsaSupported(isa)) continue;
+    sim::SetLaneIsa(isa);
+    SCOPED_TRACE(std::string(sim::LaneIsaName(isa)));
+    body();
+  }
+  sim::SetLaneIsa(saved);
+}
+
+TEST(Lanes, SinCosIsTheScalarSinCosLaneByLane) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> angle(-50, 50);
+  const double specials[] = {0.0, -0.0, 1e-300, std::numbers::pi / 4, 1e5, 1e5 + 1, -3e7,
+                             std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN()};
+  for (int round = 0; round < 2000; ++round) {
+    LaneScalar x;
+    for (int i = 0; i < kLaneCount; ++i) x.set(i, angle(rng));
+    if (round < 9) x.set(round % kLaneCount, specials[round]);  // also the std::sin fallback
+    const SinCosT<LaneScalar> r = SinCos(x);
+    for (int i = 0; i < kLaneCount; ++i) {
+      const SinCosT<double> s = SinCos(x[i]);
+      ASSERT_EQ(Bits(r.s[i]), Bits(s.s)) << x[i];
+      ASSERT_EQ(Bits(r.c[i]), Bits(s.c)) << x[i];
+    }
+  }
+}
+
+// Eight different robots and states, with axle friction and rotor inertia in some lanes.
+struct Case {
+  std::array<ModelConstants, kLaneCount> k{ModelConstants(Params{}), ModelConstants(Params{}),
+                                           ModelConstants(Params{}), ModelConstants(Params{}),
+                                           ModelConstants(Params{}), ModelConstants(Params{}),
+                                           ModelConstants(Params{}), ModelConstants(Params{})};
+  std::array<Input, kLaneCount> tau;
+  std::array<sim::Vec<sim::kTorquePlantSize>, kLaneCount> z;
+};
+
+Case MakeCase(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Case c;
+  for (int i = 0; i < kLaneCount; ++i) {
+    Params p = FindPreset("ghaffari2015")->params;
+    p.m_ch *= 1 + 0.3 * u(rng);
+    p.h *= 1 + 0.3 * u(rng);
+    p.r_w *= 1 + 0.2 * u(rng);
+    if (i % 3 == 1) p.b_axle = 0.05 * (1 + u(rng));
+    if (i % 4 == 2) p.J_rotor = 1e-4 * (1 + u(rng));
+    c.k[i] = ModelConstants(p);
+    c.tau[i] = {u(rng), u(rng)};
+    for (int j = 0; j < sim::kTorquePlantSize; ++j) c.z[i][j] = 3 * u(rng);
+  }
+  return c;
+}
+
+TEST(Lanes, TorquePlantRhsIsTheScalarRhsLaneByLane) {
+  ForEachIsa([] {
+    for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+      const Case c = MakeCase(seed);
+      for (Variant v : {Variant::kModified, Variant::kConventional}) {
+        sim::TorquePlantLanes plant;
+        plant.variant = v;
+        LaneVec z, dz;
+        for (int i = 0; i < kLaneCount; ++i) {
+          plant.SetLane(i, c.k[i], c.tau[i]);
+          sim::SetLane(z, i, c.z[i]);
+        }
+        sim::CalcTorquePlantLanes(plant, z, dz);
+        for (int i = 0; i < kLaneCount; ++i) {
+          sim::Vec<sim::kTorquePlantSize> want;
+          sim::CalcTorquePlantTimeDerivatives(c.k[i], v, c.tau[i], GeneralizedForces{}, c.z[i], want);
+          for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(dz[j][i]), Bits(want[j])) << i << " " << j;
+        }
+      }
+    }
+  });
+}
+
+TEST(Lanes, Rk4StepIsTheScalarStepLaneByLane) {
+  ForEachIsa([] {
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      const Case c = MakeCase(100 + seed);
+      sim::TorquePlantLanes plant;
+      LaneVec x, k1, x_out, f_out;
+      for (int i = 0; i < kLaneCount; ++i) {
+        plant.SetLane(i, c.k[i], c.tau[i]);
+        sim::SetLane(x, i, c.z[i]);
+      }
+      sim::CalcTorquePlantLanes(plant, x, k1);
+      const double h = 1e-3 * (1 + 0.1 * static_cast<double>(seed));
+      // 200 steps: rounding differences would grow and show.
+      for (int n = 0; n < 200; ++n) {
+        sim::Rk4StepTorquePlantLanes(plant, x, k1, h, x_out, f_out);
+        x = x_out;
+        k1 = f_out;
+      }
+      for (int i = 0; i < kLaneCount; ++i) {
+        auto f = [&](double, const sim::Vec<sim::kTorquePlantSize>& z, sim::Vec<sim::kTorquePlantSize>& dz) {
+          sim::CalcTorquePlantTimeDerivatives(c.k[i], Variant::kModified, c.tau[i], GeneralizedForces{}, z, dz);
+        };
+        sim::Vec<sim::kTorquePlantSize> xs = c.z[i], ks, xo, fo;
+        f(0, xs, ks);
+        for (int n = 0; n < 200; ++n) {
+          sim::detail::Rk4StepWithSlope(f, 0.0, xs, ks, h, h, xo, fo);
+          xs = xo;
+          ks = fo;
+        }
+        for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(x[j][i]), Bits(xs[j])) << i << " " << j;
+      }
+    }
+  });
+}
+
+std::filesystem::path Example(const std::string& name) {
+  return std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / name;
+}
+Scenario Load(const std::string& example, const std::vector<std::string>& overrides = {}) {
+  return LoadScenario(Example(example), overrides);
+}
+
+// Everything a run records, compared exactly: every output column of every sample, the events,
+// the status, the solver counters and the sweep metrics.
+void ExpectSameRun(const SimulationResult& a, const SimulationResult& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.message, b.message);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t s = 0; s < a.samples.size(); ++s) {
+    for (const Signal& sig : Signals(false, true))
+      ASSERT_EQ(Bits(sig.get(a.samples[s])), Bits(sig.get(b.samples[s]))) << "sample " << s << " " << sig.name;
+  }
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t e = 0; e < a.events.size(); ++e) EXPECT_EQ(Bits(a.events[e].t), Bits(b.events[e].t));
+  EXPECT_EQ(a.stats.steps_accepted, b.stats.steps_accepted);
+  EXPECT_EQ(a.stats.rhs_evaluations, b.stats.rhs_evaluations);
+  EXPECT_EQ(Bits(a.stats.smallest_step), Bits(b.stats.smallest_step));
+  EXPECT_EQ(Bits(a.stats.largest_step), Bits(b.stats.largest_step));
+  ASSERT_TRUE(a.closed_loop && b.closed_loop);
+  const auto ma = sweep::ClosedLoopMetrics(*a.closed_loop, false);
+  const auto mb = sweep::ClosedLoopMetrics(*b.closed_loop, false);
+  ASSERT_EQ(ma.size(), mb.size());
+  for (std::size_t m = 0; m < ma.size(); ++m) EXPECT_EQ(Bits(ma[m].second), Bits(mb[m].second)) << ma[m].first.name;
+  EXPECT_EQ(a.closed_loop->fell, b.closed_loop->fell);
+  EXPECT_EQ(a.closed_loop->ticks, b.closed_loop->ticks);
+}
+
+// Eight runs of one example with different robots, initial pitches (some fall) and seeds.
+std::vector<Scenario> Variations(const std::string& example, const std::vector<std::string>& common) {
+  std::vector<Scenario> out;
+  for (int i = 0; i < kLaneCount; ++i) {
+    std::vector<std::string> o = common;
+    o.push_back("robot.m_ch=" + std::to_string(3.0 + 0.3 * i));
+    o.push_back("robot.h=" + std::to_string(0.15 + 0.02 * i));
+    o.push_back("initial.gamma=" + std::to_string(-0.7 + 0.2 * i));  // |0.7| falls
+    o.push_back("simulation.duration=2");
+    out.push_back(Load(example, o));
+  }
+  return out;
+}
+
+void ExpectLanesEqualScalar(const std::vector<Scenario>& scs) {
+  std::vector<SimulationResult> scalar;
+  for (const Scenario& sc : scs) scalar.push_back(SimulateClosedLoop(sc));
+  std::vector<const Scenario*> ptrs;
+  for (const Scenario& sc : scs) ptrs.push_back(&sc);
+  int fell = 0;
+  for (const SimulationResult& r : scalar) fell += r.closed_loop->fell;
+  EXPECT_GT(fell, 0) << "the set should include runs that fall";
+  EXPECT_LT(fell, static_cast<int>(scs.size())) << "and runs that recover";
+  ForEachIsa([&] {
+    const std::vector<SimulationResult> lanes = SimulateClosedLoopLanes(ptrs);
+    ASSERT_EQ(lanes.size(), scs.size());
+    for (std::size_t i = 0; i < scs.size(); ++i) {
+      SCOPED_TRACE("lane " + std::to_string(i));
+      ExpectSameRun(lanes[i], scalar[i]);
+    }
+  });
+}
+
+TEST(ClosedLoopLanes, LqrWithSensorsKalmanDelayAndLimitsEqualsScalarRuns) {
+  ExpectLanesEqualScalar(Variations("balance_lqr.toml", {"sensors.seed=11"}));
+}
+
+TEST(ClosedLoopLanes, EveryControllerKindEqualsScalarRuns) {
+  for (const char* ex : {"balance_dlqr.toml", "balance_place.toml", "balance_pid.toml", "balance_smc.toml"}) {
+    SCOPED_TRACE(ex);
+    ExpectLanesEqualScalar(Variations(ex, {}));
+  }
+}
+
+TEST(ClosedLoopLanes, FewerRunsThanLanesAndTrueState) {
+  std::vector<Scenario> scs = Variations("balance_lqr.toml", {"estimator.type=true_state"});
+  scs.resize(3);  // lanes 3..7 idle
+  scs[0] = Load("balance_lqr.toml", {"estimator.type=true_state", "initial.gamma=1.2",
+                                                     "simulation.duration=2"});  // falls at once
+  ExpectLanesEqualScalar(scs);
+}
+
+TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
+  const Scenario lqr = Load("balance_lqr.toml");
+  EXPECT_TRUE(CanRunInLanes(lqr));
+  EXPECT_FALSE(CanRunInLanes(Load("disturbances.toml")));
+  EXPECT_FALSE(CanRunInLanes(Load("balance_lqr_voltage.toml")));
+  EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"simulation.integrator=dopri5"})));
+  const Scenario other_rate = Load("balance_lqr.toml", {"controller.rate=250"});
+  EXPECT_FALSE(SameTimeLine(lqr, other_rate));
+  EXPECT_TRUE(SameTimeLine(lqr, Load("balance_lqr.toml", {"robot.m_ch=5"})));
+  const Scenario* two[] = {&lqr, &other_rate};
+  EXPECT_THROW(SimulateClosedLoopLanes(two), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace twip
