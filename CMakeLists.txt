@@ -40,9 +40,9 @@ add_custom_command(
   COMMENT "Bundling the report front end (esbuild)")
 add_custom_command(
   OUTPUT ${TWIP_BUNDLE_DIR}/report_bundle.cpp
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_report.py
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py report
           ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css ${TWIP_BUNDLE_DIR}/report_bundle.cpp
-  DEPENDS ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css ${PROJECT_SOURCE_DIR}/cmake/embed_report.py
+  DEPENDS ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
   COMMENT "Embedding the report front end")
 
 # The example scenarios that `twip reproduce` runs, embedded in the library (the binary works from
@@ -52,7 +52,7 @@ set(TWIP_EMBEDDED_EXAMPLES ${PROJECT_SOURCE_DIR}/examples/ghaffari2015_table6.to
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/reproduce
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py text
           ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp twip::report::examples
           kGhaffari2015Table6=${PROJECT_SOURCE_DIR}/examples/ghaffari2015_table6.toml
           kGhaffari2015Smc=${PROJECT_SOURCE_DIR}/examples/ghaffari2015_smc.toml

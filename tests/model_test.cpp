@@ -6,22 +6,11 @@
 #include <numbers>
 #include <random>
 
+#include "test_states.hpp"
 #include "twip/model/dynamics.hpp"
 
 namespace twip {
 namespace {
-
-const Params& Table5() { return FindPreset("ghaffari2015")->params; }
-
-State MakeState(double gamma, double u, double theta_dot, double gamma_dot, double theta = 0.3) {
-  State x;
-  x.theta() = theta;
-  x.gamma() = gamma;
-  x.u() = u;
-  x.theta_dot() = theta_dot;
-  x.gamma_dot() = gamma_dot;
-  return x;
-}
 
 TEST(Params, PresetsAreValid) {
   for (const Preset& p : Presets()) EXPECT_TRUE(Validate(p.params).empty()) << p.name;

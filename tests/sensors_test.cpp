@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "test_states.hpp"
 #include "twip/control/estimators.hpp"
 #include "twip/model/dynamics.hpp"
 
@@ -25,18 +26,7 @@ namespace {
 using Eigen::Vector3d;
 using std::numbers::pi;
 
-const Params& Table5() { return FindPreset("ghaffari2015")->params; }  // r_w = 0.3, l = 0.2
 constexpr AccelerationsT<double> kNoAccel{0, 0, 0};
-
-State MakeState(double gamma, double u, double theta_dot, double gamma_dot, double theta = 0.3) {
-  State x;
-  x.theta() = theta;
-  x.gamma() = gamma;
-  x.u() = u;
-  x.theta_dot() = theta_dot;
-  x.gamma_dot() = gamma_dot;
-  return x;
-}
 
 // Expects that `f` throws std::invalid_argument whose message contains `text`.
 template <class F>

@@ -8,16 +8,10 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
+import { check, collectErrors, finish, launchBrowser } from '../browser_common.mjs';
 
 const [out, src] = process.argv.slice(2);
-const { chromium } = await import(pathToFileURL(path.join(src, 'report/node_modules/playwright-core/index.mjs')).href);
 const { groupOf, groupsPresent } = await import(pathToFileURL(path.join(src, 'report/src/groups.js')).href);
-
-let pass = 0, fail = 0;
-function check(name, ok, detail = '') {
-  if (ok) pass++;
-  else { fail++; console.log(`FAILED: ${name}${detail ? ': ' + detail : ''}`); }
-}
 
 // The name rule for columns twip does not write yet.
 check('group rule: gamma_est joins pitch', groupOf('gamma_est') === 'pitch');
@@ -61,21 +55,7 @@ const reports = [
 
 const shots = path.join(out, 'screenshots');
 fs.mkdirSync(shots, { recursive: true });
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'twip-chromium-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  viewport: { width: 1400, height: 900 },
-});
-const blocked = [];
-await context.route('**/*', (route) => {
-  const url = route.request().url();
-  if (url.startsWith('file:')) return route.continue();
-  blocked.push(url);
-  return route.abort();
-});
+const { context, blocked, close } = await launchBrowser(src);
 // Let the browser finish its own start-up work before timing anything.
 const warm = await context.newPage();
 await warm.goto('about:blank');
@@ -88,9 +68,7 @@ try {
     const file = path.join(out, rep.file);
     const exp = expected(rep.runs.map((r) => path.join(out, r)));
     const page = await context.newPage();
-    const errors = [];
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    page.on('pageerror', (e) => errors.push(e.message));
+    const errors = collectErrors(page);
     const before = blocked.length;
     const t0 = Date.now();
     await page.goto(pathToFileURL(file).href);
@@ -198,10 +176,7 @@ try {
     await page.close();
   }
 } finally {
-  await context.close();
-  fs.rmSync(profile, { recursive: true, force: true });
+  await close();
 }
 fs.writeFileSync(path.join(out, 'load_times.json'), JSON.stringify(loadTimes, null, 2) + '\n');
-console.log(`screenshots in ${shots}`);
-console.log(`${pass} passed, ${fail} failed`);
-process.exit(fail ? 1 : 0);
+finish(shots);

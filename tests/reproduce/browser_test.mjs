@@ -7,18 +7,11 @@
 // Usage: node browser_test.mjs OUT_DIR SOURCE_DIR   (screenshots go to OUT_DIR/screenshots; with
 // TWIP_UPDATE_FIGURES=1 also to docs/figures/reproduce-*.png)
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
+import { check, collectErrors, finish, launchBrowser } from '../browser_common.mjs';
 
 const [out, src] = process.argv.slice(2);
-const { chromium } = await import(pathToFileURL(path.join(src, 'report/node_modules/playwright-core/index.mjs')).href);
-
-let pass = 0, fail = 0;
-function check(name, ok, detail = '') {
-  if (ok) pass++;
-  else { fail++; console.log(`FAILED: ${name}${detail ? ': ' + detail : ''}`); }
-}
 
 const VERDICTS = ['reproduced', 'differs', 'not reproduced'];
 const reports = [
@@ -34,30 +27,14 @@ function csvRows(dir) {
 
 const shots = path.join(out, 'screenshots');
 fs.mkdirSync(shots, { recursive: true });
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'twip-chromium-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  viewport: { width: 1400, height: 900 },
-});
-const blocked = [];
-await context.route('**/*', (route) => {
-  const url = route.request().url();
-  if (url.startsWith('file:')) return route.continue();
-  blocked.push(url);
-  return route.abort();
-});
+const { context, blocked, close } = await launchBrowser(src);
 
 try {
   for (const rep of reports) {
     const dir = path.join(out, rep.dir);
     const json = JSON.parse(fs.readFileSync(path.join(dir, 'reproduction.json'), 'utf8'));
     const page = await context.newPage();
-    const errors = [];
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    page.on('pageerror', (e) => errors.push(e.message));
+    const errors = collectErrors(page);
     const before = blocked.length;
     await page.goto(pathToFileURL(path.join(dir, 'report.html')).href);
     await page.waitForFunction(() => window.twipReport && (window.twipReport.paintedMs || window.twipReport.error));
@@ -149,9 +126,6 @@ try {
     await svgPage.close();
   }
 } finally {
-  await context.close();
-  fs.rmSync(profile, { recursive: true, force: true });
+  await close();
 }
-console.log(`screenshots in ${shots}`);
-console.log(`${pass} passed, ${fail} failed`);
-process.exit(fail ? 1 : 0);
+finish(shots);

@@ -14,7 +14,7 @@
 namespace twip::report {
 
 // The bundled front end (report/src, bundled by esbuild), generated at build time by
-// cmake/embed_report.py into report_bundle.cpp.
+// cmake/embed_text.py report into report_bundle.cpp.
 extern const char kBundleJs[];
 extern const std::size_t kBundleJsSize;
 extern const char kBundleCss[];
