@@ -128,3 +128,7 @@ if(TWIP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# GCC notes that 64-byte vectors change the calling convention between AVX-512 and other code;
+# batch.cpp's kernels inline all they call (flatten; objdump shows only libm's scalar sincos
+# called from them), so no vector crosses such a boundary.
+set_source_files_properties(src/twip/sim/batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")

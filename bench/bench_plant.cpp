@@ -11,6 +11,8 @@
 #include "twip/linear/transfer_function.hpp"
 #include "twip/model/dynamics.hpp"
 #include "twip/scenario/scenario.hpp"
+#include "twip/sim/batch.hpp"
+#include "twip/sim/closed_loop.hpp"
 #include "twip/sim/ode.hpp"
 #include "twip/sim/simulate.hpp"
 
@@ -89,6 +91,43 @@ BENCHMARK(BM_Rk4Step);
 void BM_Rk4StepFromParams(benchmark::State& st) { Rk4StepLoop(st, RhsParams{&Table5()}); }
 BENCHMARK(BM_Rk4StepFromParams);
 
+// One RK4 step of the torque plant (the 9 states and the energy drawn) of 8 robots in SIMD lanes,
+// each step starting from the last (as a run does). items/s = lane steps per second, to compare
+// with 1 / BM_Rk4Step. Arg: 0 generic (x86-64 baseline), 1 AVX2, 2 AVX-512; skipped when the CPU
+// lacks it.
+void BM_Rk4StepLanes(benchmark::State& st) {
+  const sim::LaneIsa isa = static_cast<sim::LaneIsa>(st.range(0));
+  if (!sim::LaneIsaSupported(isa)) {
+    st.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  const sim::LaneIsa saved = sim::ActiveLaneIsa();
+  sim::SetLaneIsa(isa);
+  const sim::ScopedFlushDenormals ftz;
+  sim::TorquePlantLanes plant;
+  sim::LaneVec x, k1, x_out, f_out;
+  for (int i = 0; i < sim::kLaneCount; ++i) {
+    Params p = Table5();
+    p.m_ch *= 1 + 0.05 * i;  // eight different robots
+    plant.SetLane(i, ModelConstants(p), Input{});
+    sim::Vec<sim::kTorquePlantSize> z = sim::Vec<sim::kTorquePlantSize>::Zero();
+    z.head<kStateSize>() = V9(Table6State());
+    sim::SetLane(x, i, z);
+  }
+  sim::CalcTorquePlantLanes(plant, x, k1);
+  sim::LaneScalar bad;
+  for (auto _ : st) {
+    sim::Rk4StepTorquePlantLanes(plant, x, k1, 1e-3, x_out, f_out, bad);
+    x = x_out;
+    k1 = f_out;
+    benchmark::DoNotOptimize(x);
+  }
+  st.SetItemsProcessed(st.iterations() * sim::kLaneCount);
+  st.SetLabel(std::string(sim::LaneIsaName(isa)));
+  sim::SetLaneIsa(saved);
+}
+BENCHMARK(BM_Rk4StepLanes)->Arg(0)->Arg(1)->Arg(2);
+
 // One accepted DOPRI5 step (6 evaluations with FSAL) plus Accept (dense-output coefficients).
 void BM_DormandPrinceStep(benchmark::State& st) {
   const sim::ScopedFlushDenormals ftz;
@@ -154,6 +193,28 @@ void BM_ClosedLoopRun(benchmark::State& st) {
   st.SetLabel(sensors ? "10 s, sensors + Kalman" : "10 s, true state");
 }
 BENCHMARK(BM_ClosedLoopRun)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// The same run for 8 robots (chassis mass 3.6-4.3 kg) at once in SIMD lanes
+// (SimulateClosedLoopLanes); items/s = runs per second, to compare with 1 / BM_ClosedLoopRun.
+void BM_ClosedLoopRunLanes(benchmark::State& st) {
+  const bool sensors = st.range(0) != 0;
+  std::vector<Scenario> scs;
+  for (int i = 0; i < sim::kLaneCount; ++i) {
+    std::vector<std::string> sets{"robot.m_ch=" + std::to_string(3.6 + 0.1 * i)};
+    if (!sensors) sets.insert(sets.end(), {"estimator.type=true_state", "sensors.enabled=false"});
+    scs.push_back(LoadScenario(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets));
+  }
+  std::vector<const Scenario*> ptrs;
+  for (const Scenario& sc : scs) ptrs.push_back(&sc);
+  for (auto _ : st) {
+    std::vector<SimulationResult> r = SimulateClosedLoopLanes(ptrs);
+    benchmark::DoNotOptimize(r.data());
+  }
+  st.SetItemsProcessed(st.iterations() * sim::kLaneCount);
+  st.SetLabel(std::string(sensors ? "8 x 10 s, sensors + Kalman, " : "8 x 10 s, true state, ") +
+              std::string(sim::LaneIsaName(sim::ActiveLaneIsa())));
+}
+BENCHMARK(BM_ClosedLoopRunLanes)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // A decaying state: 9 damped oscillators (x'' = -x - x', decay rate 0.5/s), RK4 at 10 ms, 1000
 // steps (10 s) per iteration. range(0) = 1: from an amplitude of 1e-306, so the state is subnormal

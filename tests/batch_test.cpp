@@ -126,7 +126,9 @@ TEST(Lanes, Rk4StepIsTheScalarStepLaneByLane) {
       const double h = 1e-3 * (1 + 0.1 * static_cast<double>(seed));
       // 200 steps: rounding differences would grow and show.
       for (int n = 0; n < 200; ++n) {
-        sim::Rk4StepTorquePlantLanes(plant, x, k1, h, x_out, f_out);
+        LaneScalar bad;
+        sim::Rk4StepTorquePlantLanes(plant, x, k1, h, x_out, f_out, bad);
+        for (int i = 0; i < kLaneCount; ++i) ASSERT_EQ(bad[i], 0.0);
         x = x_out;
         k1 = f_out;
       }

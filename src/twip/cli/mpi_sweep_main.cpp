@@ -3,7 +3,7 @@
 // reorder buffer and writes the same DIR/runs.csv, byte for byte, as `twip sweep` (each run's
 // sample depends only on (seed, i)). One run at a time per rank: start one rank per core.
 //
-//   mpirun -np N [--hostfile H] build/twip_mpi_sweep SWEEP_FILE [-o DIR] [--runs N] [-q]
+//   mpirun -np N [--hostfile H] build/twip_mpi_sweep SWEEP_FILE [-o DIR] [--runs N] [--no-lanes] [-q]
 #include <mpi.h>
 #include <unistd.h>
 
@@ -69,10 +69,12 @@ int main(int argc, char** argv) {
   std::string file, out;
   long long runs = 0;
   bool quiet = false;
+  bool no_lanes = false;
   app.add_option("sweep_file", file, "sweep file (TOML)")->required();
   app.add_option("-o,--output", out, "output folder (default: results/SWEEP_STEM)");
   app.add_option("--runs", runs, "run only N runs (as twip sweep --runs)")->check(CLI::PositiveNumber);
   app.add_flag("-q,--quiet", quiet, "print nothing on success");
+  app.add_flag("--no-lanes", no_lanes, "simulate every run on its own (as twip sweep --no-lanes)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
   try {
     plan = std::make_unique<twip::sweep::SweepPlan>(twip::sweep::LoadSweep(file));
     if (runs != 0) plan->SetRuns(runs);
+    plan->SetLanes(!no_lanes);
   } catch (const std::exception& e) {
     error = e.what();
   }
@@ -126,11 +129,14 @@ int main(int argc, char** argv) {
                    static_cast<long long>(n), rate, rate > 0 ? static_cast<double>(n - writer->written()) / rate : 0.0);
       std::fflush(stderr);
     };
+    // Rank r runs the groups g = r, r + size, ... (SweepPlan::RunGroup: up to 8 runs in SIMD lanes).
+    const std::int64_t groups = plan->groups();
+    const std::int64_t group_size = twip::sweep::SweepPlan::kGroupSize;
     std::int64_t own = 0;
-    for (std::int64_t i = 0; i < n; i += size) ++own;
+    for (std::int64_t g = 0; g < groups; g += size) own += std::min(group_size, n - g * group_size);
     std::int64_t expected = n - own, received = 0;
-    for (std::int64_t i = 0; i < n; i += size) {
-      writer->Add(plan->Run(i));
+    for (std::int64_t g = 0; g < groups; g += size) {
+      for (twip::sweep::RunRecord& r : plan->RunGroup(g)) writer->Add(std::move(r));
       // Collect whatever arrived meanwhile, so the reorder buffer stays small.
       for (int flag = 1; flag;) {
         MPI_Iprobe(MPI_ANY_SOURCE, kTagRecord, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
@@ -166,9 +172,11 @@ int main(int argc, char** argv) {
     MPI_Finalize();
     return rc;
   }
-  for (std::int64_t i = rank; i < n; i += size) {
-    const std::string bytes = twip::sweep::Serialize(plan->Run(i));
-    MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagRecord, MPI_COMM_WORLD);
+  for (std::int64_t g = rank; g < plan->groups(); g += size) {
+    for (const twip::sweep::RunRecord& r : plan->RunGroup(g)) {
+      const std::string bytes = twip::sweep::Serialize(r);
+      MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagRecord, MPI_COMM_WORLD);
+    }
   }
   MPI_Finalize();
   return 0;

@@ -26,6 +26,7 @@ struct SweepCommands {
   int threads = 0;
   long long runs = 0;
   bool quiet = false;
+  bool no_lanes = false;
   // roa
   std::string roa_scenario, roa_out;
   std::vector<std::string> roa_sets, roa_uncertainty;
@@ -82,6 +83,7 @@ int RunSweepCommand(const SweepCommands& c) {
   sweep::SweepSpec spec = sweep::LoadSweep(c.sweep_file);
   sweep::SweepPlan plan(std::move(spec));
   if (c.runs != 0) plan.SetRuns(c.runs);
+  plan.SetLanes(!c.no_lanes);
   const std::filesystem::path dir =
       c.sweep_out.empty() ? std::filesystem::path("results") / std::filesystem::path(c.sweep_file).stem()
                           : std::filesystem::path(c.sweep_out);
@@ -175,6 +177,8 @@ std::shared_ptr<SweepCommands> AddSweepCommands(CLI::App& app) {
   c->sweep->add_option("--runs", c->runs, "run only N runs: Monte Carlo samples 0..N-1, or the grid's first N points")
       ->check(CLI::PositiveNumber);
   c->sweep->add_flag("-q,--quiet", c->quiet, "print nothing on success (and no progress line)");
+  c->sweep->add_flag("--no-lanes", c->no_lanes,
+                     "simulate every run on its own instead of 8 at a time in SIMD lanes (same results; for comparison)");
 
   c->roa = app.add_subcommand("roa", "region of attraction over initial pitch and pitch rate");
   c->roa->add_option("scenario", c->roa_scenario, "closed-loop scenario file (TOML)")->required();

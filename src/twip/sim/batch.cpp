@@ -16,9 +16,13 @@ inline void Rhs(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
 }
 
 inline void Step(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,
-                 LaneVec& x_out, LaneVec& f_out) {
+                 LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite) {
   auto f = [&p](double, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); };
   detail::Rk4StepWithSlope(f, 0.0, x, k1, h, h, x_out, f_out);
+  // v - v is 0 for finite v and NaN for inf/NaN; a sum keeps any NaN.
+  LaneScalar bad = 0.0;
+  for (int j = 0; j < kTorquePlantSize; ++j) bad += (x_out[j] - x_out[j]) + (f_out[j] - f_out[j]);
+  non_finite = bad;
 }
 
 // Each kernel inlines everything it calls (flatten), so all of it is compiled for its target.
@@ -31,22 +35,22 @@ inline void Step(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1,
 }
 [[gnu::target("avx512f"), gnu::flatten]] void StepAvx512(const TorquePlantLanes& p, const LaneVec& x,
                                                          const LaneVec& k1, double h, LaneVec& x_out,
-                                                         LaneVec& f_out) {
-  Step(p, x, k1, h, x_out, f_out);
+                                                         LaneVec& f_out, LaneScalar& bad) {
+  Step(p, x, k1, h, x_out, f_out, bad);
 }
 [[gnu::target("avx2"), gnu::flatten]] void RhsAvx2(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
   Rhs(p, z, dz);
 }
 [[gnu::target("avx2"), gnu::flatten]] void StepAvx2(const TorquePlantLanes& p, const LaneVec& x,
                                                     const LaneVec& k1, double h, LaneVec& x_out,
-                                                    LaneVec& f_out) {
-  Step(p, x, k1, h, x_out, f_out);
+                                                    LaneVec& f_out, LaneScalar& bad) {
+  Step(p, x, k1, h, x_out, f_out, bad);
 }
 #endif
 [[gnu::flatten]] void RhsGeneric(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); }
 [[gnu::flatten]] void StepGeneric(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,
-                                  LaneVec& x_out, LaneVec& f_out) {
-  Step(p, x, k1, h, x_out, f_out);
+                                  LaneVec& x_out, LaneVec& f_out, LaneScalar& bad) {
+  Step(p, x, k1, h, x_out, f_out, bad);
 }
 
 LaneIsa BestIsa() {
@@ -96,13 +100,13 @@ void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneV
 }
 
 void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
-                             double h, LaneVec& x_out, LaneVec& f_out) {
+                             double h, LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite) {
   switch (Active()) {
 #ifdef TWIP_LANES_X86
-    case LaneIsa::kAvx512: return StepAvx512(plant, x, k1, h, x_out, f_out);
-    case LaneIsa::kAvx2: return StepAvx2(plant, x, k1, h, x_out, f_out);
+    case LaneIsa::kAvx512: return StepAvx512(plant, x, k1, h, x_out, f_out, non_finite);
+    case LaneIsa::kAvx2: return StepAvx2(plant, x, k1, h, x_out, f_out, non_finite);
 #endif
-    default: return StepGeneric(plant, x, k1, h, x_out, f_out);
+    default: return StepGeneric(plant, x, k1, h, x_out, f_out, non_finite);
   }
 }
 

@@ -40,9 +40,10 @@ void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x);
 void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz);
 
 /// One RK4 step of size h [s] from x with first stage k1 = f(x), and f at the new point:
-/// detail::Rk4StepWithSlope for every lane (the plant does not depend on t).
+/// detail::Rk4StepWithSlope for every lane (the plant does not depend on t). Lane i of
+/// `non_finite` is 0 if x_out and f_out are finite in lane i, NaN otherwise.
 void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
-                             double h, LaneVec& x_out, LaneVec& f_out);
+                             double h, LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite);
 
 /// Instruction sets the lane kernels are compiled for.
 enum class LaneIsa { kGeneric, kAvx2, kAvx512 };

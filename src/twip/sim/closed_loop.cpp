@@ -431,18 +431,19 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
 
   sim::TorquePlantLanes plant;
   plant.variant = runs[live[0]]->plant().variant;
-  LaneVec x1, f1, x0, f0;
+  std::array<LaneVec, 2> xb, fb;  // the step's start and end, swapped by index
+  int cur = 0;
   for (int i = 0; i < sim::kLaneCount; ++i) {  // idle lanes repeat the first live one
     const Run& r = *runs[live[0]];
     plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
-    sim::SetLane(x1, i, r.z());
+    sim::SetLane(xb[cur], i, r.z());
   }
   std::array<sim::OdeResult<M>, sim::kLaneCount> res;
   std::array<bool, sim::kLaneCount> running{};
   for (int i : live) {
     const Run& r = *runs[i];
     plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
-    sim::SetLane(x1, i, r.z());
+    sim::SetLane(xb[cur], i, r.z());
     res[i].t_final = t0;
     res[i].x_final = r.z();
     running[i] = true;
@@ -457,10 +458,10 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     for (int i : live) runs[i]->Record(t0, runs[i]->z());
   for (int i : live)
     if (!res[i].x_final.allFinite()) end(i, sim::OdeStatus::kNonFinite, "non-finite initial state");
-  sim::CalcTorquePlantLanes(plant, x1, f1);
+  sim::CalcTorquePlantLanes(plant, xb[cur], fb[cur]);
   for (int i : live) {
     ++res[i].stats.rhs_evaluations;
-    if (running[i] && !sim::GetLane(f1, i).allFinite()) end(i, sim::OdeStatus::kNonFinite, "non-finite f at t0");
+    if (running[i] && !sim::GetLane(fb[cur], i).allFinite()) end(i, sim::OdeStatus::kNonFinite, "non-finite f at t0");
   }
 
   sim::detail::HermiteInterpolant<LaneVec> step;  // all lanes
@@ -474,12 +475,11 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     double t_new = t0 + static_cast<double>(k + 1) * h;
     const bool land = t_new >= t1 - 1e-9 * h;
     if (land) t_new = t1;
-    std::swap(x0, x1);
-    std::swap(f0, f1);
-    sim::Rk4StepTorquePlantLanes(plant, x0, f0, t_new - t, x1, f1);
-    // x - x is 0 for finite x, NaN otherwise: one sum tells for every lane.
-    sim::LaneScalar bad = 0.0;
-    for (int j = 0; j < M; ++j) bad += (x1[j] - x1[j]) + (f1[j] - f1[j]);
+    const LaneVec &x0 = xb[cur], &f0 = fb[cur];
+    LaneVec &x1 = xb[1 - cur], &f1 = fb[1 - cur];
+    cur = 1 - cur;
+    sim::LaneScalar bad;
+    sim::Rk4StepTorquePlantLanes(plant, x0, f0, t_new - t, x1, f1, bad);
     std::size_t last = next;  // grid points in (t, t_new]
     while (last < grid.size() && grid[last] <= t_new) ++last;
     bool sampled = false;
@@ -526,7 +526,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     ++k;
   }
   for (int i : live) {
-    if (running[i]) res[i].x_final = sim::GetLane(x1, i);
+    if (running[i]) res[i].x_final = sim::GetLane(xb[cur], i);
     runs[i]->EndSegment(res[i]);
   }
 }

@@ -15,6 +15,8 @@
 
 #include "twip/io/output.hpp"
 #include "twip/scenario/scenario.hpp"
+#include "twip/sim/batch.hpp"
+#include "twip/sim/closed_loop.hpp"
 
 namespace twip::sweep {
 
@@ -126,6 +128,7 @@ std::string Serialize(const RunRecord& r) {
     Put(out, static_cast<std::uint8_t>(m.has_value()));
     Put(out, m.value_or(0.0));
   }
+  Put(out, static_cast<std::uint8_t>(r.in_lanes));
   PutString(out, r.message);
   PutString(out, r.row);
   return out;
@@ -144,6 +147,7 @@ RunRecord Deserialize(std::string_view bytes) {
     const double v = rd.Get<double>();
     if (has) m = v;
   }
+  r.in_lanes = rd.Get<std::uint8_t>() != 0;
   r.message = rd.GetString();
   r.row = rd.GetString();
   return r;
@@ -222,48 +226,63 @@ std::vector<std::string> SweepPlan::Overrides(std::int64_t index) const {
   return o;
 }
 
-RunRecord SweepPlan::Run(std::int64_t index) const {
-  RunRecord r;
-  r.index = index;
+// Run i's sampled values and scenario, or why it has none.
+struct SweepPlan::Prepared {
+  std::int64_t index = 0;
   std::vector<Value> values;
+  std::optional<Scenario> scenario;
+  std::string error;
+};
+
+SweepPlan::Prepared SweepPlan::Prepare(std::int64_t index) const {
+  Prepared p;
+  p.index = index;
   try {
-    values = SampleRun(spec_, index);
+    p.values = SampleRun(spec_, index);
     std::vector<std::string> overrides = spec_.set;
-    for (std::size_t j = 0; j < values.size(); ++j) overrides.push_back(spec_.parameters[j].key + "=" + TomlText(values[j]));
-    const Scenario sc = ParseScenario(base_text_, spec_.scenario.string(), overrides, spec_.scenario.parent_path());
-    const SimulationResult res = Simulate(sc);
-    if (!res.ok()) {
-      r.outcome = Outcome::kError;
-      r.message = "the simulation failed: " + res.message;
-    } else if (!res.closed_loop) {
-      r.outcome = Outcome::kError;
-      r.message = "the run has no closed loop (a parameter removed the controller?)";
-    } else {
-      const ClosedLoopSummary& cl = *res.closed_loop;
-      r.outcome = cl.fell ? Outcome::kFell : Outcome::kOk;
-      r.fall_time = cl.fall_time;
-      const auto got = ClosedLoopMetrics(cl, voltage_);
-      r.metrics.resize(metrics_.size());
-      for (std::size_t k = 0; k < metrics_.size(); ++k) {
-        for (const auto& [m, v] : got) {
-          if (m.name == metrics_[k].name) {
-            r.metrics[k] = v;
-            break;
-          }
+    for (std::size_t j = 0; j < p.values.size(); ++j)
+      overrides.push_back(spec_.parameters[j].key + "=" + TomlText(p.values[j]));
+    p.scenario = ParseScenario(base_text_, spec_.scenario.string(), overrides, spec_.scenario.parent_path());
+  } catch (const std::exception& e) {
+    p.scenario.reset();
+    p.error = e.what();
+  }
+  return p;
+}
+
+RunRecord SweepPlan::MakeRecord(const Prepared& p, const SimulationResult* res, std::string error) const {
+  RunRecord r;
+  r.index = p.index;
+  if (!res) {
+    r.outcome = Outcome::kError;
+    r.message = std::move(error);
+  } else if (!res->ok()) {
+    r.outcome = Outcome::kError;
+    r.message = "the simulation failed: " + res->message;
+  } else if (!res->closed_loop) {
+    r.outcome = Outcome::kError;
+    r.message = "the run has no closed loop (a parameter removed the controller?)";
+  } else {
+    const ClosedLoopSummary& cl = *res->closed_loop;
+    r.outcome = cl.fell ? Outcome::kFell : Outcome::kOk;
+    r.fall_time = cl.fall_time;
+    const auto got = ClosedLoopMetrics(cl, voltage_);
+    r.metrics.resize(metrics_.size());
+    for (std::size_t k = 0; k < metrics_.size(); ++k) {
+      for (const auto& [m, v] : got) {
+        if (m.name == metrics_[k].name) {
+          r.metrics[k] = v;
+          break;
         }
       }
     }
-  } catch (const std::exception& e) {
-    r.outcome = Outcome::kError;
-    r.message = e.what();
-    r.metrics.clear();
   }
   if (r.outcome == Outcome::kError) r.metrics.assign(metrics_.size(), std::nullopt);
 
-  std::string row = std::to_string(index);
+  std::string row = std::to_string(p.index);
   for (std::size_t j = 0; j < spec_.parameters.size(); ++j) {
     row += ',';
-    if (j < values.size()) row += CsvText(values[j]);
+    if (j < p.values.size()) row += CsvText(p.values[j]);
   }
   row += ',';
   row += OutcomeName(r.outcome);
@@ -278,6 +297,70 @@ RunRecord SweepPlan::Run(std::int64_t index) const {
   row += '\n';
   r.row = std::move(row);
   return r;
+}
+
+RunRecord SweepPlan::Run(std::int64_t index) const {
+  const Prepared p = Prepare(index);
+  if (!p.scenario) return MakeRecord(p, nullptr, p.error);
+  try {
+    const SimulationResult res = Simulate(*p.scenario);
+    return MakeRecord(p, &res, "");
+  } catch (const std::exception& e) {
+    return MakeRecord(p, nullptr, e.what());
+  }
+}
+
+std::int64_t SweepPlan::groups() const { return (runs_ + kGroupSize - 1) / kGroupSize; }
+
+std::vector<RunRecord> SweepPlan::RunGroup(std::int64_t group) const {
+  const std::int64_t first = group * kGroupSize;
+  const std::int64_t count = std::min<std::int64_t>(kGroupSize, runs_ - first);
+  std::vector<Prepared> prepared;
+  for (std::int64_t i = first; i < first + count; ++i) prepared.push_back(Prepare(i));
+  std::vector<std::optional<RunRecord>> records(prepared.size());
+  // The runs that can share lanes with the group's first such run go together; the others (and
+  // a lone one: a batch of one lane is slower than the scalar run) run on their own.
+  std::vector<std::size_t> lane_runs;
+  if (lanes_) {
+    for (std::size_t k = 0; k < prepared.size(); ++k) {
+      const std::optional<Scenario>& sc = prepared[k].scenario;
+      if (sc && CanRunInLanes(*sc) && (lane_runs.empty() || SameTimeLine(*sc, *prepared[lane_runs[0]].scenario)))
+        lane_runs.push_back(k);
+    }
+  }
+  if (lane_runs.size() >= 2) {
+    std::vector<const Scenario*> scs;
+    for (std::size_t k : lane_runs) scs.push_back(&*prepared[k].scenario);
+    try {
+      const std::vector<SimulationResult> res = SimulateClosedLoopLanes(scs);
+      for (std::size_t j = 0; j < lane_runs.size(); ++j) {
+        records[lane_runs[j]] = MakeRecord(prepared[lane_runs[j]], &res[j], "");
+        records[lane_runs[j]]->in_lanes = true;
+      }
+    } catch (const std::exception&) {
+      // A controller that cannot be designed for one robot throws for the whole batch: run
+      // them one by one, so that only that run is an error, as without lanes.
+    }
+  }
+  std::vector<RunRecord> out;
+  for (std::size_t k = 0; k < prepared.size(); ++k) {
+    if (records[k]) {
+      out.push_back(std::move(*records[k]));
+      continue;
+    }
+    const Prepared& p = prepared[k];
+    if (!p.scenario) {
+      out.push_back(MakeRecord(p, nullptr, p.error));
+      continue;
+    }
+    try {
+      const SimulationResult res = Simulate(*p.scenario);
+      out.push_back(MakeRecord(p, &res, ""));
+    } catch (const std::exception& e) {
+      out.push_back(MakeRecord(p, nullptr, e.what()));
+    }
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -306,6 +389,7 @@ SweepWriter::~SweepWriter() {
 
 void SweepWriter::Write(const RunRecord& r) {
   std::fwrite(r.row.data(), 1, r.row.size(), csv_);
+  in_lanes_ += r.in_lanes;
   switch (r.outcome) {
     case Outcome::kOk: ++ok_; break;
     case Outcome::kFell: ++fell_; fall_times_.push_back(r.fall_time); break;
@@ -411,6 +495,10 @@ nlohmann::json SweepWriter::Finish(const RunInfo& info) {
                                             : nlohmann::json(nullptr);
   j["parallelism"] = info.parallelism;
   j["workers"] = info.workers;
+  j["lanes"] = {{"runs", in_lanes_},
+                {"width", sim::kLaneCount},
+                {"isa", plan_.lanes() ? std::string(sim::LaneIsaName(sim::ActiveLaneIsa())) : std::string("off")},
+                {"note", "runs simulated in the SIMD lanes of a batch (same results as on their own)"}};
   WriteFileAtomically(dir_ / "summary.json", j.dump(2) + "\n");
   return j;
 }
@@ -479,13 +567,18 @@ nlohmann::json RunSweep(const SweepPlan& plan, const std::filesystem::path& dir,
   const int threads = ThreadCount(options.threads);
   std::function<void()> tick;
   if (options.progress) tick = [&] { options.progress(writer.written(), plan.runs(), elapsed()); };
-  ParallelFor(plan.runs(), threads, [&](std::int64_t i) { writer.Add(plan.Run(i)); }, options.stop, tick);
+  ParallelFor(
+      plan.groups(), threads,
+      [&](std::int64_t g) {
+        for (RunRecord& r : plan.RunGroup(g)) writer.Add(std::move(r));
+      },
+      options.stop, tick);
   if (options.progress) options.progress(writer.written(), plan.runs(), elapsed());
   RunInfo info;
   info.interrupted = writer.written() < plan.runs();
   info.wall_time = elapsed();
   info.parallelism = "threads";
-  info.workers = static_cast<int>(std::min<std::int64_t>(threads, plan.runs()));
+  info.workers = static_cast<int>(std::min<std::int64_t>(threads, plan.groups()));
   return writer.Finish(info);
 }
 

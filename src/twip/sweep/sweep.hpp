@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "twip/sim/batch.hpp"
 #include "twip/sim/simulate.hpp"
 #include "twip/sweep/sampler.hpp"
 
@@ -47,6 +48,7 @@ struct RunRecord {
   std::vector<std::optional<double>> metrics;  ///< the plan's columns; absent for error runs
   std::string message;   ///< error runs: why
   std::string row;       ///< the CSV line, ending in '\n'
+  bool in_lanes = false; ///< simulated in the SIMD lanes of a batch (SimulateClosedLoopLanes)
 };
 
 /// A record as bytes and back (for MPI).
@@ -75,12 +77,29 @@ class SweepPlan {
   /// Parses and simulates run i; never throws (a bad value or a failed run is an "error" record).
   RunRecord Run(std::int64_t index) const;
 
+  /// Runs are simulated in groups of kGroupSize consecutive indices; the runs of a group that
+  /// can (CanRunInLanes, SameTimeLine) share the SIMD lanes of one batch
+  /// (SimulateClosedLoopLanes), the others run on their own. Every record is the one Run(i)
+  /// gives, byte for byte.
+  static constexpr int kGroupSize = sim::kLaneCount;
+  std::int64_t groups() const;  ///< ceil(runs / kGroupSize)
+  /// The records of group g's runs, in index order; never throws.
+  std::vector<RunRecord> RunGroup(std::int64_t group) const;
+  /// false: RunGroup runs every run on its own (--no-lanes, for comparison). Default true.
+  void SetLanes(bool on) { lanes_ = on; }
+  bool lanes() const { return lanes_; }
+
  private:
+  struct Prepared;
+  Prepared Prepare(std::int64_t index) const;
+  RunRecord MakeRecord(const Prepared& p, const SimulationResult* res, std::string error) const;
+
   SweepSpec spec_;
   std::int64_t runs_ = 0;
   std::string base_text_;
   std::vector<Metric> metrics_;
   bool voltage_ = false;
+  bool lanes_ = true;
 };
 
 /// How a sweep was run, for summary.json.
@@ -119,7 +138,7 @@ class SweepWriter {
   std::int64_t next_ = 0;
   std::atomic<std::int64_t> written_{0};
   // Statistics over the written rows.
-  std::int64_t ok_ = 0, fell_ = 0, error_ = 0;
+  std::int64_t ok_ = 0, fell_ = 0, error_ = 0, in_lanes_ = 0;
   std::vector<double> fall_times_;
   std::vector<std::vector<double>> values_;  // per metric, finite values
   std::vector<std::int64_t> nan_counts_;     // per metric, NaN values (e.g. never settled)
