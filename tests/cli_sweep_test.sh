@@ -62,6 +62,22 @@ check "201 lines (header + 200 rows)" test "$(wc -l <"$tmp/t1/runs.csv")" -eq 20
 check "no partial file left" test ! -e "$tmp/t1/runs.csv.partial"
 check "sweep file copied" cmp "$sweep" "$tmp/t1/sweep.toml"
 check "scenario copied" cmp "$src/examples/balance_lqr.toml" "$tmp/t1/scenario.toml"
+# SIMD lanes (8 runs per batch) against every run on its own: the same bytes.
+"$twip" sweep "$sweep" --runs 200 --no-lanes -o "$tmp/nolanes" -q
+check "--no-lanes: exit 0" test $? -eq 0
+check "runs.csv identical with and without SIMD lanes" cmp "$tmp/t1/runs.csv" "$tmp/nolanes/runs.csv"
+check "summary: all 200 runs in lanes, none with --no-lanes" $py - "$tmp/t1/summary.json" "$tmp/nolanes/summary.json" <<'EOF'
+import json, sys
+a, b = (json.load(open(f))["lanes"] for f in sys.argv[1:3])
+assert a["runs"] == 200 and a["width"] == 8 and a["isa"] in ("generic", "avx2", "avx512"), a
+assert b["runs"] == 0 and b["isa"] == "off", b
+EOF
+# Every instruction set this CPU has gives the same bytes (TWIP_LANE_ISA chooses the kernels;
+# one the CPU lacks falls back to the best it has).
+for isa in generic avx2; do
+  TWIP_LANE_ISA=$isa "$twip" sweep "$sweep" --runs 40 -o "$tmp/isa_$isa" -q
+  check "TWIP_LANE_ISA=$isa: the first 40 rows as ever" cmp "$tmp/isa_$isa/runs.csv" <(head -n 41 "$tmp/t1/runs.csv")
+done
 "$twip" sweep "$sweep" --runs 50 --threads 2 -o "$tmp/t50" -q
 check "--runs 50 is the first 50 rows of --runs 200" cmp "$tmp/t50/runs.csv" <(head -n 51 "$tmp/t1/runs.csv")
 check "summary: counts, quantiles, not interrupted" $py - "$tmp/t1/summary.json" <<'EOF'

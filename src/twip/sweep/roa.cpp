@@ -5,11 +5,15 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <span>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "twip/scenario/scenario.hpp"
+#include "twip/sim/batch.hpp"
+#include "twip/sim/closed_loop.hpp"
 #include "twip/sim/simulate.hpp"
 #include "twip/sweep/sampler.hpp"
 #include "twip/sweep/sweep.hpp"
@@ -48,24 +52,63 @@ class Runner {
         final_pitch_(final_pitch) {}
 
   int Run(double gamma, double rate, const std::vector<std::string>& extra) const {
-    std::vector<std::string> o = overrides_;
-    o.insert(o.end(), extra.begin(), extra.end());
-    o.push_back("initial.gamma=" + TomlText(Value::Float(gamma)));
-    o.push_back("initial.gamma_dot=" + TomlText(Value::Float(rate)));
-    runs_.fetch_add(1);
-    try {
-      const Scenario sc = ParseScenario(text_, source_, o, base_dir_);
-      const SimulationResult r = Simulate(sc);
-      if (!r.ok() || !r.closed_loop) return -1;
-      if (r.closed_loop->fell || r.samples.empty()) return 0;
-      return std::abs(r.samples.back().x.gamma()) <= final_pitch_ ? 1 : 0;
-    } catch (const std::exception&) {
-      return -1;
+    const Job job{gamma, rate, &extra};
+    return RunGroup(std::span(&job, 1))[0];
+  }
+
+  struct Job {
+    double gamma, rate;                     // initial pitch [rad] and pitch rate [rad/s]
+    const std::vector<std::string>* extra;  // the parameter sample's overrides
+  };
+  // Run() of each job; those that can share SIMD lanes (CanRunInLanes, SameTimeLine) run
+  // together in batches of up to sim::kLaneCount (same results as on their own).
+  std::vector<int> RunGroup(std::span<const Job> jobs) const {
+    std::vector<int> out(jobs.size(), -1);
+    std::vector<std::optional<Scenario>> scs(jobs.size());
+    std::vector<std::size_t> lanes;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      std::vector<std::string> o = overrides_;
+      o.insert(o.end(), jobs[j].extra->begin(), jobs[j].extra->end());
+      o.push_back("initial.gamma=" + TomlText(Value::Float(jobs[j].gamma)));
+      o.push_back("initial.gamma_dot=" + TomlText(Value::Float(jobs[j].rate)));
+      runs_.fetch_add(1);
+      try {
+        scs[j] = ParseScenario(text_, source_, o, base_dir_);
+      } catch (const std::exception&) {
+        continue;
+      }
+      if (CanRunInLanes(*scs[j]) && (lanes.empty() || SameTimeLine(*scs[j], *scs[lanes[0]]))) lanes.push_back(j);
     }
+    std::vector<bool> done(jobs.size(), false);
+    if (lanes.size() >= 2) {
+      std::vector<const Scenario*> ptrs;
+      for (std::size_t j : lanes) ptrs.push_back(&*scs[j]);
+      try {
+        const std::vector<SimulationResult> r = SimulateClosedLoopLanes(ptrs);
+        for (std::size_t k = 0; k < lanes.size(); ++k) out[lanes[k]] = Classify(r[k]), done[lanes[k]] = true;
+      } catch (const std::exception&) {
+        // one design failed: run them one by one below, so only that one is an error
+      }
+    }
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      if (done[j] || !scs[j]) continue;
+      try {
+        out[j] = Classify(Simulate(*scs[j]));
+      } catch (const std::exception&) {
+        out[j] = -1;
+      }
+    }
+    return out;
   }
   std::int64_t runs() const { return runs_.load(); }
 
  private:
+  int Classify(const SimulationResult& r) const {
+    if (!r.ok() || !r.closed_loop) return -1;
+    if (r.closed_loop->fell || r.samples.empty()) return 0;
+    return std::abs(r.samples.back().x.gamma()) <= final_pitch_ ? 1 : 0;
+  }
+
   std::string text_, source_;
   std::filesystem::path base_dir_;
   std::vector<std::string> overrides_;
@@ -143,16 +186,23 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source, const std
   const std::int64_t cells = static_cast<std::int64_t>(gammas.size() * rates.size());
   const std::int64_t per_cell = 1 + samples;
   std::vector<signed char> outcome(static_cast<std::size_t>(cells * per_cell), -2);
-  const std::int64_t done = ParallelFor(
-      cells * per_cell, o.threads,
-      [&](std::int64_t k) {
-        const std::int64_t c = k / per_cell, m = k % per_cell;
-        const double g = gammas[static_cast<std::size_t>(c) / rates.size()];
-        const double r = rates[static_cast<std::size_t>(c) % rates.size()];
-        outcome[static_cast<std::size_t>(k)] = static_cast<signed char>(runner.Run(g, r, extras[static_cast<std::size_t>(m)]));
+  // In groups of sim::kLaneCount consecutive runs, which share SIMD lanes where they can.
+  const std::int64_t total = cells * per_cell, group = sim::kLaneCount;
+  const std::int64_t done_groups = ParallelFor(
+      (total + group - 1) / group, o.threads,
+      [&](std::int64_t grp) {
+        std::vector<Runner::Job> jobs;
+        for (std::int64_t k = grp * group; k < std::min(total, (grp + 1) * group); ++k) {
+          const std::int64_t c = k / per_cell, m = k % per_cell;
+          jobs.push_back({gammas[static_cast<std::size_t>(c) / rates.size()],
+                          rates[static_cast<std::size_t>(c) % rates.size()], &extras[static_cast<std::size_t>(m)]});
+        }
+        const std::vector<int> r = runner.RunGroup(jobs);
+        for (std::size_t j = 0; j < r.size(); ++j)
+          outcome[static_cast<std::size_t>(grp * group) + j] = static_cast<signed char>(r[j]);
       },
       o.stop);
-  res.interrupted = done < cells * per_cell;
+  res.interrupted = done_groups * group < total;
   for (std::int64_t c = 0; c < cells; ++c) {
     RoaCell cell;
     cell.gamma = gammas[static_cast<std::size_t>(c) / rates.size()];
