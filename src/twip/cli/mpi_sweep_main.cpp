@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  twip::sweep::KeepFreedMemory();
   MPI_Barrier(MPI_COMM_WORLD);
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t n = plan->runs();

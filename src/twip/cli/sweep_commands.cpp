@@ -80,6 +80,7 @@ void Progress(std::int64_t done, std::int64_t total, double elapsed) {
 }
 
 int RunSweepCommand(const SweepCommands& c) {
+  sweep::KeepFreedMemory();
   sweep::SweepSpec spec = sweep::LoadSweep(c.sweep_file);
   sweep::SweepPlan plan(std::move(spec));
   if (c.runs != 0) plan.SetRuns(c.runs);
@@ -113,6 +114,7 @@ int RunSweepCommand(const SweepCommands& c) {
 }
 
 int RunRoaCommand(const SweepCommands& c) {
+  sweep::KeepFreedMemory();
   sweep::RoaOptions o = c.roa_opt;
   for (const std::string& u : c.roa_uncertainty) {
     const auto eq = u.find('=');

@@ -28,8 +28,18 @@ inline void Step(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1,
 // Each kernel inlines everything it calls (flatten), so all of it is compiled for its target.
 // Lanes travel by reference only: a 64-byte vector passed by value between functions built for
 // different targets would not have the same calling convention.
+inline void Interpolate(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) { step(t, out); }
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TWIP_LANES_X86 1
+[[gnu::target("avx512f"), gnu::flatten]] void InterpolateAvx512(const detail::HermiteInterpolant<LaneVec>& step,
+                                                                double t, LaneVec& out) {
+  Interpolate(step, t, out);
+}
+[[gnu::target("avx2"), gnu::flatten]] void InterpolateAvx2(const detail::HermiteInterpolant<LaneVec>& step,
+                                                           double t, LaneVec& out) {
+  Interpolate(step, t, out);
+}
 [[gnu::target("avx512f"), gnu::flatten]] void RhsAvx512(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
   Rhs(p, z, dz);
 }
@@ -47,6 +57,9 @@ inline void Step(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1,
   Step(p, x, k1, h, x_out, f_out, bad);
 }
 #endif
+[[gnu::flatten]] void InterpolateGeneric(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) {
+  Interpolate(step, t, out);
+}
 [[gnu::flatten]] void RhsGeneric(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); }
 [[gnu::flatten]] void StepGeneric(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,
                                   LaneVec& x_out, LaneVec& f_out, LaneScalar& bad) {
@@ -107,6 +120,16 @@ void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, co
     case LaneIsa::kAvx2: return StepAvx2(plant, x, k1, h, x_out, f_out, non_finite);
 #endif
     default: return StepGeneric(plant, x, k1, h, x_out, f_out, non_finite);
+  }
+}
+
+void InterpolateLanes(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) {
+  switch (Active()) {
+#ifdef TWIP_LANES_X86
+    case LaneIsa::kAvx512: return InterpolateAvx512(step, t, out);
+    case LaneIsa::kAvx2: return InterpolateAvx2(step, t, out);
+#endif
+    default: return InterpolateGeneric(step, t, out);
   }
 }
 

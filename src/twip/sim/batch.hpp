@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "twip/model/lanes.hpp"
+#include "twip/sim/ode.hpp"
 #include "twip/sim/torque_plant.hpp"
 
 namespace twip::sim {
@@ -44,6 +45,10 @@ void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneV
 /// `non_finite` is 0 if x_out and f_out are finite in lane i, NaN otherwise.
 void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
                              double h, LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite);
+
+/// The step's cubic Hermite interpolant (detail::HermiteInterpolant) at t in [step.t0, step.t1],
+/// every lane.
+void InterpolateLanes(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out);
 
 /// Instruction sets the lane kernels are compiled for.
 enum class LaneIsa { kGeneric, kAvx2, kAvx512 };

@@ -465,6 +465,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   }
 
   sim::detail::HermiteInterpolant<LaneVec> step;  // all lanes
+  LaneVec xs;                                     // interpolated at a grid point
   sim::detail::HermiteStep<M> lane;               // one lane, for its events
   V x_lane;
   double t = t0;
@@ -482,7 +483,8 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     sim::Rk4StepTorquePlantLanes(plant, x0, f0, t_new - t, x1, f1, bad);
     std::size_t last = next;  // grid points in (t, t_new]
     while (last < grid.size() && grid[last] <= t_new) ++last;
-    bool sampled = false;
+    // Which lanes are near an event (they take SolveOde's sampler below), which are not.
+    std::array<bool, sim::kLaneCount> near{};
     for (int i : live) {
       if (!running[i]) continue;
       res[i].stats.rhs_evaluations += 4;
@@ -492,16 +494,19 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
         continue;
       }
       sim::detail::CountStep(res[i].stats, t_new - t);
-      if (std::abs(x1[kGamma][i]) < safe_pitch[i]) {
-        for (std::size_t g = next; g < last; ++g) {
-          if (!sampled) step = {t, t_new, x0, f0, x1, f1};
-          sampled = true;
-          LaneVec xs;
-          step(grid[g], xs);  // recomputed per lane: cheap next to Record, and rare
-          runs[i]->Record(grid[g], sim::GetLane(xs, i));
-        }
-        continue;
+      near[i] = !(std::abs(x1[kGamma][i]) < safe_pitch[i]);
+    }
+    if (last > next) {
+      step.t0 = t, step.t1 = t_new;
+      step.x0 = x0, step.f0 = f0, step.x1 = x1, step.f1 = f1;
+      for (std::size_t g = next; g < last; ++g) {
+        sim::InterpolateLanes(step, grid[g], xs);
+        for (int i : live)
+          if (running[i] && !near[i]) runs[i]->Record(grid[g], sim::GetLane(xs, i));
       }
+    }
+    for (int i : live) {
+      if (!running[i] || !near[i]) continue;
       // Near an event: SolveOde's sampler on this lane alone.
       lane = {t, t_new, sim::GetLane(x0, i), sim::GetLane(f0, i), sim::GetLane(x1, i), sim::GetLane(f1, i)};
       auto observer = [&](double ts, const V& zs) { runs[i]->Record(ts, zs); };

@@ -9,6 +9,9 @@
 #include <exception>
 #include <fstream>
 #include <limits>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -129,6 +132,7 @@ std::string Serialize(const RunRecord& r) {
     Put(out, m.value_or(0.0));
   }
   Put(out, static_cast<std::uint8_t>(r.in_lanes));
+  Put(out, r.steps);
   PutString(out, r.message);
   PutString(out, r.row);
   return out;
@@ -148,6 +152,7 @@ RunRecord Deserialize(std::string_view bytes) {
     if (has) m = v;
   }
   r.in_lanes = rd.Get<std::uint8_t>() != 0;
+  r.steps = rd.Get<std::int64_t>();
   r.message = rd.GetString();
   r.row = rd.GetString();
   return r;
@@ -253,6 +258,7 @@ SweepPlan::Prepared SweepPlan::Prepare(std::int64_t index) const {
 RunRecord SweepPlan::MakeRecord(const Prepared& p, const SimulationResult* res, std::string error) const {
   RunRecord r;
   r.index = p.index;
+  if (res) r.steps = res->stats.steps_accepted;
   if (!res) {
     r.outcome = Outcome::kError;
     r.message = std::move(error);
@@ -390,6 +396,7 @@ SweepWriter::~SweepWriter() {
 void SweepWriter::Write(const RunRecord& r) {
   std::fwrite(r.row.data(), 1, r.row.size(), csv_);
   in_lanes_ += r.in_lanes;
+  steps_ += r.steps;
   switch (r.outcome) {
     case Outcome::kOk: ++ok_; break;
     case Outcome::kFell: ++fell_; fall_times_.push_back(r.fall_time); break;
@@ -495,6 +502,9 @@ nlohmann::json SweepWriter::Finish(const RunInfo& info) {
                                             : nlohmann::json(nullptr);
   j["parallelism"] = info.parallelism;
   j["workers"] = info.workers;
+  j["integrator_steps"] = steps_;
+  j["steps_per_second"] = info.wall_time > 0 ? nlohmann::json(static_cast<double>(steps_) / info.wall_time)
+                                             : nlohmann::json(nullptr);
   j["lanes"] = {{"runs", in_lanes_},
                 {"width", sim::kLaneCount},
                 {"isa", plan_.lanes() ? std::string(sim::LaneIsaName(sim::ActiveLaneIsa())) : std::string("off")},
@@ -505,6 +515,13 @@ nlohmann::json SweepWriter::Finish(const RunInfo& info) {
 
 // ---------------------------------------------------------------------------------------------
 // Running on threads
+
+void KeepFreedMemory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // blocks up to 256 MB from the heap, not mmap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and the heap's free top kept up to 1 GB
+#endif
+}
 
 int ThreadCount(int requested) {
   if (requested > 0) return requested;

@@ -49,6 +49,7 @@ struct RunRecord {
   std::string message;   ///< error runs: why
   std::string row;       ///< the CSV line, ending in '\n'
   bool in_lanes = false; ///< simulated in the SIMD lanes of a batch (SimulateClosedLoopLanes)
+  std::int64_t steps = 0;  ///< integrator steps the run took (not in the CSV)
 };
 
 /// A record as bytes and back (for MPI).
@@ -138,7 +139,7 @@ class SweepWriter {
   std::int64_t next_ = 0;
   std::atomic<std::int64_t> written_{0};
   // Statistics over the written rows.
-  std::int64_t ok_ = 0, fell_ = 0, error_ = 0, in_lanes_ = 0;
+  std::int64_t ok_ = 0, fell_ = 0, error_ = 0, in_lanes_ = 0, steps_ = 0;
   std::vector<double> fall_times_;
   std::vector<std::vector<double>> values_;  // per metric, finite values
   std::vector<std::int64_t> nan_counts_;     // per metric, NaN values (e.g. never settled)
@@ -155,6 +156,13 @@ double Quantile(const std::vector<double>& sorted, double q);
 std::int64_t ParallelFor(std::int64_t n, int threads, const std::function<void(std::int64_t)>& fn,
                          const std::atomic<bool>* stop = nullptr, const std::function<void()>& tick = {},
                          double tick_interval = 0.5);
+
+/// For processes that run many simulations (the sweep commands call it once at start): asks
+/// glibc's malloc to keep freed memory instead of returning it to the system. Otherwise the
+/// recorded samples of a batch of runs (a few MB) are mmapped and unmapped for every batch, and
+/// each of their pages faults in anew (measured: 90,000 page faults and 20 % of the time of a
+/// sweep of 800 ten-second runs). No effect without glibc.
+void KeepFreedMemory();
 
 /// Resolves a thread count: 0 means std::thread::hardware_concurrency() (at least 1).
 int ThreadCount(int requested);
