@@ -50,7 +50,7 @@ struct Lanes {
 
   V v;
 
-  Lanes() : v(V{}) {}
+  Lanes() = default;  // uninitialised, as a double is (arrays of lanes are not zeroed for nothing)
   Lanes(double d) : v(V{} + d) {}  // NOLINT: implicit broadcast, as a scalar literal
   explicit Lanes(V x) : v(x) {}
 

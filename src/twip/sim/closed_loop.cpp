@@ -421,31 +421,72 @@ double SafePitch(const Scenario& sc) {
 // Per step: the kernel of sim/batch.hpp for all lanes; a lane whose |pitch| leaves SafePitch
 // goes through SolveOde's own event and sampling code (detail::StepSampler) for that step, the
 // others are sampled on the output grid by the same Hermite interpolant, evaluated for all lanes.
+// LaneSegment's arrays, kept from segment to segment (zeroing ~10 kB per segment showed).
+struct LaneWorkspace {
+  static constexpr int M = LoopRun<kStateSize>::M;
+  sim::TorquePlantLanes plant;
+  std::array<sim::LaneVec, 2> xb, fb;                  // the step's start and end, swapped by index
+  sim::detail::HermiteInterpolant<sim::LaneVec> step;  // all lanes
+  sim::LaneVec xs;                                     // interpolated at a grid point
+  std::array<sim::OdeResult<M>, sim::kLaneCount> res;  // each lane's segment
+  sim::detail::HermiteStep<M> lane;                    // one lane, for its events
+  int cur = 0;                                         // xb[cur], fb[cur]: the current point
+  bool loaded = false;                                 // the lanes hold the runs' robots
+};
+
+// Lane i is 0 if every component of lane i of v is finite, NaN otherwise.
+sim::LaneScalar NonFinite(const sim::LaneVec& v) {
+  sim::LaneScalar bad = 0.0;
+  for (int j = 0; j < sim::kTorquePlantSize; ++j) bad += v[j] - v[j];
+  return bad;
+}
+
 void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std::span<const int> live,
-                 std::span<const double> safe_pitch, double t0, double t1, std::span<const double> grid) {
+                 std::span<const double> safe_pitch, double t0, double t1, std::span<const double> grid,
+                 LaneWorkspace& w) {
   using Run = LoopRun<kStateSize>;
   constexpr int M = Run::M;
   using V = Run::V;
   using sim::LaneVec;
   const double h = runs[live[0]]->options().step;
 
-  sim::TorquePlantLanes plant;
+  sim::TorquePlantLanes& plant = w.plant;
   plant.variant = runs[live[0]]->plant().variant;
-  std::array<LaneVec, 2> xb, fb;  // the step's start and end, swapped by index
-  int cur = 0;
-  for (int i = 0; i < sim::kLaneCount; ++i) {  // idle lanes repeat the first live one
-    const Run& r = *runs[live[0]];
-    plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
-    sim::SetLane(xb[cur], i, r.z());
+  std::array<LaneVec, 2>& xb = w.xb;
+  std::array<LaneVec, 2>& fb = w.fb;
+  int& cur = w.cur;
+  // The robots and their states stay in the lanes from segment to segment (lanes have no
+  // payload, and instants do not move the plant); only the held torques change.
+  if (!w.loaded) {
+    for (int i = 0; i < sim::kLaneCount; ++i) {
+      const Run& r = *runs[static_cast<std::size_t>(i) < runs.size() ? static_cast<std::size_t>(i) : 0];
+      plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
+      sim::SetLane(xb[cur], i, r.z());
+    }
+    w.loaded = true;
   }
-  std::array<sim::OdeResult<M>, sim::kLaneCount> res;
+  // A lane whose run has ended would go on integrating a fallen robot, whose angles may grow
+  // past SinCos's fast range (or become inf) and slow every lane down: it follows the first
+  // live lane instead.
+  std::array<bool, sim::kLaneCount> is_live{};
+  for (int i : live) is_live[i] = true;
+  for (int i = 0; i < sim::kLaneCount; ++i) {
+    if (is_live[i]) continue;
+    const Run& r = *runs[live[0]];
+    plant.SetLane(i, r.plant().k, Input{});
+    sim::SetLane(xb[cur], i, sim::GetLane(xb[cur], live[0]));
+  }
+  std::array<sim::OdeResult<M>, sim::kLaneCount>& res = w.res;
   std::array<bool, sim::kLaneCount> running{};
   for (int i : live) {
     const Run& r = *runs[i];
-    plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
-    sim::SetLane(xb[cur], i, r.z());
+    res[i].status = sim::OdeStatus::kCompleted;
+    res[i].stats = sim::OdeStats{};
+    res[i].events.clear();
+    res[i].message.clear();
+    plant.tau.tau1.set(i, r.plant().held.ch1);
+    plant.tau.tau2.set(i, r.plant().held.ch2);
     res[i].t_final = t0;
-    res[i].x_final = r.z();
     running[i] = true;
   }
   const auto end = [&](int i, sim::OdeStatus status, std::string message) {
@@ -456,17 +497,18 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   std::size_t next = 0;
   for (; next < grid.size() && grid[next] <= t0; ++next)
     for (int i : live) runs[i]->Record(t0, runs[i]->z());
-  for (int i : live)
-    if (!res[i].x_final.allFinite()) end(i, sim::OdeStatus::kNonFinite, "non-finite initial state");
   sim::CalcTorquePlantLanes(plant, xb[cur], fb[cur]);
+  const sim::LaneScalar bad_x0 = NonFinite(xb[cur]), bad_f0 = NonFinite(fb[cur]);
   for (int i : live) {
     ++res[i].stats.rhs_evaluations;
-    if (running[i] && !sim::GetLane(fb[cur], i).allFinite()) end(i, sim::OdeStatus::kNonFinite, "non-finite f at t0");
+    if (bad_x0[i] != 0) end(i, sim::OdeStatus::kNonFinite, "non-finite initial state");
+    else if (bad_f0[i] != 0) end(i, sim::OdeStatus::kNonFinite, "non-finite f at t0");
+    if (!running[i]) res[i].x_final = runs[i]->z();
   }
 
-  sim::detail::HermiteInterpolant<LaneVec> step;  // all lanes
-  LaneVec xs;                                     // interpolated at a grid point
-  sim::detail::HermiteStep<M> lane;               // one lane, for its events
+  sim::detail::HermiteInterpolant<LaneVec>& step = w.step;
+  LaneVec& xs = w.xs;
+  sim::detail::HermiteStep<M>& lane = w.lane;
   V x_lane;
   double t = t0;
   long k = 0;
@@ -489,6 +531,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
       if (!running[i]) continue;
       res[i].stats.rhs_evaluations += 4;
       if (bad[i] != 0) {
+        res[i].x_final = sim::GetLane(x0, i);  // the last accepted state, as SolveOde
         end(i, sim::OdeStatus::kNonFinite, "non-finite state or f in the step" + sim::detail::AtTime(t));
         --n_running;
         continue;
@@ -607,6 +650,7 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* 
     safe.push_back(SafePitch(*sc));
   }
   std::vector<int> live;
+  LaneWorkspace workspace;
   while (true) {
     live.clear();
     for (std::size_t i = 0; i < runs.size(); ++i)
@@ -621,7 +665,7 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* 
         throw std::logic_error("SimulateClosedLoopLanes: the lanes' instants diverged");
       grid = runs[i]->SegmentGrid(t1);
     }
-    LaneSegment(runs, live, safe, t0, t1, grid);
+    LaneSegment(runs, live, safe, t0, t1, grid, workspace);
   }
   std::vector<SimulationResult> out;
   for (auto& r : runs) out.push_back(r->Finish());
