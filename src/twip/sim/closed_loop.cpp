@@ -22,7 +22,11 @@ using control::ClosedLoopSpec;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Instants that coincide up to rounding (k/rate computed for different rates) are one instant.
-bool SameInstant(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); }
+// "Never" (infinity) coincides with no instant: without the isfinite test inf <= 1e-12 * inf
+// made every instant "the payload's time" (and the push's), re-applying an absent payload.
+bool SameInstant(double a, double b) {
+  return std::isfinite(b) && std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b));
+}
 
 // A periodic schedule k * period, k = 0, 1, ... (no accumulated rounding).
 struct Periodic {
