@@ -485,12 +485,10 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   for (int i : live) {
     const Run& r = *runs[i];
     res[i].status = sim::OdeStatus::kCompleted;
-    res[i].stats = sim::OdeStats{};
     res[i].events.clear();
     res[i].message.clear();
     plant.tau.tau1.set(i, r.plant().held.ch1);
     plant.tau.tau2.set(i, r.plant().held.ch2);
-    res[i].t_final = t0;
     running[i] = true;
   }
   const auto end = [&](int i, sim::OdeStatus status, std::string message) {
@@ -503,11 +501,14 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     for (int i : live) runs[i]->Record(t0, runs[i]->z());
   sim::CalcTorquePlantLanes(plant, xb[cur], fb[cur]);
   const sim::LaneScalar bad_x0 = NonFinite(xb[cur]), bad_f0 = NonFinite(fb[cur]);
+  // Every running lane has taken the same steps: one set of counters, copied into a lane's
+  // result when it stops.
+  sim::OdeStats seg;
+  seg.rhs_evaluations = 1;
   for (int i : live) {
-    ++res[i].stats.rhs_evaluations;
     if (bad_x0[i] != 0) end(i, sim::OdeStatus::kNonFinite, "non-finite initial state");
     else if (bad_f0[i] != 0) end(i, sim::OdeStatus::kNonFinite, "non-finite f at t0");
-    if (!running[i]) res[i].x_final = runs[i]->z();
+    if (!running[i]) res[i].t_final = t0, res[i].x_final = runs[i]->z(), res[i].stats = seg;
   }
 
   sim::detail::HermiteInterpolant<LaneVec>& step = w.step;
@@ -529,20 +530,24 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     sim::Rk4StepTorquePlantLanes(plant, x0, f0, t_new - t, x1, f1, bad);
     std::size_t last = next;  // grid points in (t, t_new]
     while (last < grid.size() && grid[last] <= t_new) ++last;
+    seg.rhs_evaluations += 4;
     // Which lanes are near an event (they take SolveOde's sampler below), which are not.
     std::array<bool, sim::kLaneCount> near{};
+    bool any_near = false;
     for (int i : live) {
       if (!running[i]) continue;
-      res[i].stats.rhs_evaluations += 4;
-      if (bad[i] != 0) {
-        res[i].x_final = sim::GetLane(x0, i);  // the last accepted state, as SolveOde
+      if (bad[i] != 0) {  // as SolveOde: the last accepted point, the step not counted
+        res[i].t_final = t;
+        res[i].x_final = sim::GetLane(x0, i);
+        res[i].stats = seg;
         end(i, sim::OdeStatus::kNonFinite, "non-finite state or f in the step" + sim::detail::AtTime(t));
         --n_running;
         continue;
       }
-      sim::detail::CountStep(res[i].stats, t_new - t);
       near[i] = !(std::abs(x1[kGamma][i]) < safe_pitch[i]);
+      any_near |= near[i];
     }
+    sim::detail::CountStep(seg, t_new - t);
     if (last > next) {
       step.t0 = t, step.t1 = t_new;
       step.x0 = x0, step.f0 = f0, step.x1 = x1, step.f1 = f1;
@@ -553,6 +558,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
       }
     }
     for (int i : live) {
+      if (!any_near) break;
       if (!running[i] || !near[i]) continue;
       // Near an event: SolveOde's sampler on this lane alone.
       lane = {t, t_new, sim::GetLane(x0, i), sim::GetLane(f0, i), sim::GetLane(x1, i), sim::GetLane(f1, i)};
@@ -563,22 +569,19 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
       if (sampler.OnStep(t, t_new, lane.x1, lane, res[i], &t_stop, &x_lane)) {
         res[i].t_final = t_stop;
         res[i].x_final = x_lane;
+        res[i].stats = seg;
         end(i, sim::OdeStatus::kTerminalEvent, "terminal event '" + res[i].events.back().name + "'" +
                                                    sim::detail::AtTime(t_stop));
         --n_running;
       }
     }
     next = last;
-    for (int i : live) {
-      if (!running[i]) continue;
-      res[i].t_final = t_new;
-    }
     t = t_new;
     if (land) break;
     ++k;
   }
   for (int i : live) {
-    if (running[i]) res[i].x_final = sim::GetLane(xb[cur], i);
+    if (running[i]) res[i].t_final = t, res[i].x_final = sim::GetLane(xb[cur], i), res[i].stats = seg;
     runs[i]->EndSegment(res[i]);
   }
 }
