@@ -25,46 +25,34 @@ inline void Step(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1,
   non_finite = bad;
 }
 
-// Each kernel inlines everything it calls (flatten), so all of it is compiled for its target.
-// Lanes travel by reference only: a 64-byte vector passed by value between functions built for
-// different targets would not have the same calling convention.
 inline void Interpolate(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) { step(t, out); }
 
+// The kernels of one target: each inlines everything it calls (flatten), so all of it is
+// compiled for that target. Lanes travel by reference only: a 64-byte vector passed by value
+// between functions built for different targets would not have the same calling convention.
+struct Kernels {
+  void (*rhs)(const TorquePlantLanes&, const LaneVec&, LaneVec&);
+  void (*step)(const TorquePlantLanes&, const LaneVec&, const LaneVec&, double, LaneVec&, LaneVec&, LaneScalar&);
+  void (*interpolate)(const detail::HermiteInterpolant<LaneVec>&, double, LaneVec&);
+};
+#define TWIP_LANE_KERNELS(NAME, ...)                                                                   \
+  __VA_ARGS__ void Rhs##NAME(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); } \
+  __VA_ARGS__ void Step##NAME(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,   \
+                              LaneVec& x_out, LaneVec& f_out, LaneScalar& bad) {                      \
+    Step(p, x, k1, h, x_out, f_out, bad);                                                             \
+  }                                                                                                    \
+  __VA_ARGS__ void Interpolate##NAME(const detail::HermiteInterpolant<LaneVec>& st, double t, LaneVec& out) { \
+    Interpolate(st, t, out);                                                                           \
+  }                                                                                                    \
+  constexpr Kernels k##NAME{Rhs##NAME, Step##NAME, Interpolate##NAME};
+
+TWIP_LANE_KERNELS(Generic, [[gnu::flatten]])
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TWIP_LANES_X86 1
-[[gnu::target("avx512f"), gnu::flatten]] void InterpolateAvx512(const detail::HermiteInterpolant<LaneVec>& step,
-                                                                double t, LaneVec& out) {
-  Interpolate(step, t, out);
-}
-[[gnu::target("avx2"), gnu::flatten]] void InterpolateAvx2(const detail::HermiteInterpolant<LaneVec>& step,
-                                                           double t, LaneVec& out) {
-  Interpolate(step, t, out);
-}
-[[gnu::target("avx512f"), gnu::flatten]] void RhsAvx512(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
-  Rhs(p, z, dz);
-}
-[[gnu::target("avx512f"), gnu::flatten]] void StepAvx512(const TorquePlantLanes& p, const LaneVec& x,
-                                                         const LaneVec& k1, double h, LaneVec& x_out,
-                                                         LaneVec& f_out, LaneScalar& bad) {
-  Step(p, x, k1, h, x_out, f_out, bad);
-}
-[[gnu::target("avx2"), gnu::flatten]] void RhsAvx2(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
-  Rhs(p, z, dz);
-}
-[[gnu::target("avx2"), gnu::flatten]] void StepAvx2(const TorquePlantLanes& p, const LaneVec& x,
-                                                    const LaneVec& k1, double h, LaneVec& x_out,
-                                                    LaneVec& f_out, LaneScalar& bad) {
-  Step(p, x, k1, h, x_out, f_out, bad);
-}
+TWIP_LANE_KERNELS(Avx2, [[gnu::target("avx2"), gnu::flatten]])
+TWIP_LANE_KERNELS(Avx512, [[gnu::target("avx512f"), gnu::flatten]])
 #endif
-[[gnu::flatten]] void InterpolateGeneric(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) {
-  Interpolate(step, t, out);
-}
-[[gnu::flatten]] void RhsGeneric(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); }
-[[gnu::flatten]] void StepGeneric(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,
-                                  LaneVec& x_out, LaneVec& f_out, LaneScalar& bad) {
-  Step(p, x, k1, h, x_out, f_out, bad);
-}
+#undef TWIP_LANE_KERNELS
 
 LaneIsa BestIsa() {
   const char* env = std::getenv("TWIP_LANE_ISA");
@@ -80,6 +68,16 @@ LaneIsa BestIsa() {
 LaneIsa& Active() {
   static LaneIsa isa = BestIsa();
   return isa;
+}
+
+const Kernels& ActiveKernels() {
+  switch (Active()) {
+#ifdef TWIP_LANES_X86
+    case LaneIsa::kAvx512: return kAvx512;
+    case LaneIsa::kAvx2: return kAvx2;
+#endif
+    default: return kGeneric;
+  }
 }
 
 }  // namespace
@@ -103,34 +101,16 @@ void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x) {
 }
 
 void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz) {
-  switch (Active()) {
-#ifdef TWIP_LANES_X86
-    case LaneIsa::kAvx512: return RhsAvx512(plant, z, dz);
-    case LaneIsa::kAvx2: return RhsAvx2(plant, z, dz);
-#endif
-    default: return RhsGeneric(plant, z, dz);
-  }
+  ActiveKernels().rhs(plant, z, dz);
 }
 
 void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
                              double h, LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite) {
-  switch (Active()) {
-#ifdef TWIP_LANES_X86
-    case LaneIsa::kAvx512: return StepAvx512(plant, x, k1, h, x_out, f_out, non_finite);
-    case LaneIsa::kAvx2: return StepAvx2(plant, x, k1, h, x_out, f_out, non_finite);
-#endif
-    default: return StepGeneric(plant, x, k1, h, x_out, f_out, non_finite);
-  }
+  ActiveKernels().step(plant, x, k1, h, x_out, f_out, non_finite);
 }
 
 void InterpolateLanes(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) {
-  switch (Active()) {
-#ifdef TWIP_LANES_X86
-    case LaneIsa::kAvx512: return InterpolateAvx512(step, t, out);
-    case LaneIsa::kAvx2: return InterpolateAvx2(step, t, out);
-#endif
-    default: return InterpolateGeneric(step, t, out);
-  }
+  ActiveKernels().interpolate(step, t, out);
 }
 
 std::string_view LaneIsaName(LaneIsa isa) {
