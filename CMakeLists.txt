@@ -92,6 +92,7 @@ add_library(twip_lib
   src/twip/report/report.cpp
   src/twip/report/figures.cpp
   src/twip/report/reproduce.cpp
+  src/twip/report/roa_page.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp
   src/twip/control/sensors.cpp

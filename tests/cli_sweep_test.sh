@@ -161,6 +161,18 @@ s = json.load(open(sys.argv[1] + "/roa.json"))
 e = s["largest_recoverable_pitch_at_zero_rate"]["positive"]
 assert 0.3 < e["recovered"] < e["failed"] <= e["recovered"] + 1.001e-3 < 0.8, e
 EOF
+check "roa: report.html with the map and the edges" $py - "$tmp/roa" <<'EOF'
+import json, re, sys
+html = open(sys.argv[1] + "/report.html", encoding="utf-8").read()
+data = json.loads(re.search(r'<script type="application/json" id="twip-data">(.*?)</script>', html, re.S).group(1))
+rep = data["reproduction"]
+fig = rep["experiments"][0]["blocks"][0]["figures"][0]
+assert fig["id"] == "roa-map", fig["id"]
+s = json.load(open(sys.argv[1] + "/roa.json"))
+edge = s["largest_recoverable_pitch_at_zero_rate"]["positive"]["recovered"]
+rows = [t for t in rep["experiments"][0]["blocks"][0]["tables"] if t["title"].startswith("Largest")][0]["rows"]
+assert abs(float(rows[0][1]) - edge) < 1e-3, (rows, edge)
+EOF
 "$twip" roa "$src/examples/balance_lqr.toml" --set simulation.duration=2 --set simulation.output_step=0.01 \
   --n 5 --gamma-max 0.8 --rate-max 3 --uncertainty robot.m_ch=0.4 --uncertainty robot.h=0.03 --samples 4 -o "$tmp/roa_u" -q
 check "roa with uncertainty: exit 0" test $? -eq 0

@@ -12,6 +12,7 @@
 
 #include "twip/report/figures.hpp"
 #include "twip/report/reproduce.hpp"
+#include "twip/report/roa_page.hpp"
 
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
@@ -268,3 +269,33 @@ TEST(Png, RendersTheSvgAtTwiceItsSize) {
 }
 
 }  // namespace
+
+// The region-of-attraction outline of a known set: on a 9 x 7 grid the cells with
+// |gamma| + 0.1 |gamma_dot| <= 0.5 (a diamond). Per rate row the outline must pass through the
+// largest and the smallest selected pitch of that row, which for this set are known in closed form.
+TEST(RoaOutline, TracesTheOutermostCellsOfEachRow) {
+  twip::sweep::RoaResult r;
+  const double gammas[] = {-0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8};
+  const double rates[] = {-3, -2, -1, 0, 1, 2, 3};
+  for (double g : gammas)
+    for (double d : rates) r.cells.push_back({g, d, std::abs(g) + 0.1 * std::abs(d) <= 0.5 + 1e-12, 0, 0});
+  const twip::report::FigureSeries s =
+      twip::report::RoaOutline(r, [](const twip::sweep::RoaCell& c) { return c.recovered; }, "recovered", 0);
+  // One closed outline over all 7 rows: 7 up, 7 back, the closing point, the NaN break.
+  ASSERT_EQ(s.x.size(), 16u);
+  for (int j = 0; j < 7; ++j) {
+    // Largest gamma on the grid with gamma <= 0.5 - 0.1 |rate| (grid step 0.2).
+    const double edge = std::floor((0.5 - 0.1 * std::abs(rates[j])) / 0.2 + 1e-9) * 0.2;
+    EXPECT_NEAR(s.x[static_cast<std::size_t>(j)], edge, 1e-12) << "row " << j;
+    EXPECT_EQ(s.y[static_cast<std::size_t>(j)], rates[j]);
+    EXPECT_NEAR(s.x[static_cast<std::size_t>(13 - j)], -edge, 1e-12) << "row " << j;
+  }
+  EXPECT_EQ(s.x[14], s.x[0]);  // closed
+  EXPECT_TRUE(std::isnan(s.x[15]));
+  // A row without a selected cell splits the outline in two.
+  for (auto& c : r.cells)
+    if (c.gamma_dot == 0) c.recovered = false;
+  const twip::report::FigureSeries split =
+      twip::report::RoaOutline(r, [](const twip::sweep::RoaCell& c) { return c.recovered; }, "recovered", 0);
+  EXPECT_EQ(split.x.size(), 2u * (3 + 3 + 1 + 1));
+}

@@ -49,10 +49,12 @@ export function buildReproduction(app, data, api) {
   for (const [k, v] of Object.entries(counts)) {
     summary.append(h('span', { class: `verdict ${VERDICT_CLASS[k]}`, text: `${v} ${k}` }), ' ');
   }
+  // A page without claims (the region-of-attraction map) has no verdict line.
+  const claims = Object.values(counts).some((v) => v > 0);
   app.append(h('header', {}, h('h1', { text: rep.title }),
     h('p', { class: 'description', text: rep.source }),
     h('p', {}, h('code', { text: rep.command })),
-    h('p', { class: 'description', text: rep.text }), summary,
+    h('p', { class: 'description', text: rep.text }), claims ? summary : null,
     h('p', { class: 'help', text: 'Plots: drag to zoom, Ctrl+wheel to zoom, Shift+drag to pan, double-click to reset. ' +
       '3-D: drag to orbit, wheel to zoom, right-drag to pan.' })));
 

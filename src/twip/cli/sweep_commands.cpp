@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "twip/io/output.hpp"
+#include "twip/report/roa_page.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sweep/roa.hpp"
 #include "twip/sweep/sweep.hpp"
@@ -141,6 +142,11 @@ int RunRoaCommand(const SweepCommands& c) {
   WriteFileAtomically(dir / "roa.csv", sweep::RoaCsv(r, unc));
   const nlohmann::json j = sweep::RoaJson(r, o, path.string());
   WriteFileAtomically(dir / "roa.json", j.dump(2) + "\n");
+  std::string command = "twip roa " + c.roa_scenario;
+  for (const std::string& s : c.roa_sets) command += " --set " + s;
+  for (const std::string& u : c.roa_uncertainty) command += " --uncertainty " + u;
+  WriteFileAtomically(dir / "report.html",
+                      report::BuildBlocksPageHtml(report::RoaPage(r, o, path.string(), command)));
   if (!c.quiet) {
     const auto edge = [](const sweep::RoaEdge& e) {
       char buf[96];
@@ -161,7 +167,7 @@ int RunRoaCommand(const SweepCommands& c) {
                   j["cells_recovered_by_every_sample"].get<long long>(), q["q05"].get<double>(), q["q50"].get<double>(),
                   q["q95"].get<double>());
     }
-    std::printf("  %lld runs in %.2f s%s; written to %s/ (plot: /usr/bin/python3 tools/plot_roa.py %s)\n",
+    std::printf("  %lld runs in %.2f s%s; written to %s/ (report.html; PNG: /usr/bin/python3 tools/plot_roa.py %s)\n",
                 static_cast<long long>(r.runs), r.wall_time, r.interrupted ? ", interrupted" : "",
                 dir.string().c_str(), dir.string().c_str());
   }

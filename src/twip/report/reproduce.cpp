@@ -1,5 +1,7 @@
 #include "twip/report/reproduce.hpp"
 
+#include "twip/report/page.hpp"
+
 // Designated initializers leave the other members at their defaults, on purpose.
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
@@ -37,35 +39,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using linear::Complex;
-
-// ---- The page model: experiments of blocks (figures beside tables) ------------------------------
-
-struct Table {
-  std::string title;
-  std::vector<std::string> headers;
-  std::vector<std::vector<std::string>> rows;
-  int verdict_column = -1;  // the column holding the verdict, or -1
-};
-
-struct Block {
-  std::string title, text;
-  std::vector<Figure> figures;
-  std::vector<Table> tables;
-};
-
-struct Experiment {
-  std::string id, title, text;
-  std::vector<int> runs;  // indices into Page::runs
-  bool view3d = false;
-  std::vector<Block> blocks;
-};
-
-struct Page {
-  std::string id, title, source, command, text;
-  std::vector<Experiment> experiments;
-  std::vector<Run> runs;
-  nlohmann::json measured = nlohmann::json::object();
-};
 
 struct Claim {
   std::string claim, paper, measured, verdict, explanation;
@@ -780,35 +753,6 @@ Page AppendixA(const fs::path& dir) {
 
 // ---- Page JSON, text, files ---------------------------------------------------------------------
 
-nlohmann::json TableJson(const Table& t) {
-  return {{"title", t.title}, {"headers", t.headers}, {"rows", t.rows}, {"verdict_column", t.verdict_column}};
-}
-
-nlohmann::json PageJson(const Page& page, bool with_data, std::size_t max_points) {
-  nlohmann::json exps = nlohmann::json::array();
-  for (const Experiment& e : page.experiments) {
-    nlohmann::json blocks = nlohmann::json::array();
-    for (const Block& b : e.blocks) {
-      nlohmann::json figs = nlohmann::json::array(), tables = nlohmann::json::array();
-      for (const Figure& f : b.figures) {
-        if (with_data) {
-          figs.push_back(FigureJson(f, max_points));
-        } else {
-          figs.push_back({{"id", f.id}, {"title", f.title}, {"series", f.series.size()}});
-        }
-      }
-      for (const Table& t : b.tables) tables.push_back(TableJson(t));
-      blocks.push_back({{"title", b.title}, {"text", b.text}, {"figures", figs}, {"tables", tables}});
-    }
-    exps.push_back({{"id", e.id}, {"title", e.title}, {"text", e.text}, {"runs", e.runs}, {"view3d", e.view3d},
-                    {"blocks", blocks}});
-  }
-  nlohmann::json runs = nlohmann::json::array();
-  for (const Run& r : page.runs) runs.push_back({{"label", r.label}, {"dir", r.dir.string()}});
-  return {{"id", page.id}, {"title", page.title}, {"source", page.source}, {"command", page.command},
-          {"text", page.text}, {"experiments", exps}, {"run_folders", runs}, {"measured", page.measured}};
-}
-
 void Count(const Page& page, int counts[3]) {
   for (const Experiment& e : page.experiments)
     for (const Block& b : e.blocks)
@@ -881,7 +825,65 @@ ReproductionResult Reproduce(std::string_view name, const ReproduceOptions& opti
   Page page = name == "ghaffari2015" ? Ghaffari2015(res.dir) : AppendixA(res.dir);
   Count(page, res.verdicts);
 
-  ReportOptions ropt{.title = page.title};
+  const ReportOptions ropt{.title = page.title};
+  res.json = PageJson(page, false, ropt.max_points);
+  res.json["verdicts"] = {{kReproduced, res.verdicts[0]}, {kDiffers, res.verdicts[1]}, {kNotReproduced, res.verdicts[2]}};
+  // Files: figures first (they may fail on bad data), then the JSON, then the page.
+  if (!options.figures_dir.empty()) {
+    std::vector<Figure> figs;
+    for (const Experiment& e : page.experiments)
+      for (const Block& b : e.blocks) figs.insert(figs.end(), b.figures.begin(), b.figures.end());
+    res.figures = WriteFigures(figs, options.figures_dir);
+  }
+  WriteFileAtomically(res.dir / "reproduction.json", res.json.dump(2) + "\n");
+  res.report = res.dir / "report.html";
+  WriteFileAtomically(res.report, BuildBlocksPageHtml(page));
+
+  std::ostringstream os;
+  os << PageText(page) << "\nverdicts: " << res.verdicts[0] << " reproduced, " << res.verdicts[1] << " differ, "
+     << res.verdicts[2] << " not reproduced\n";
+  res.text = os.str();
+  return res;
+}
+
+namespace {
+nlohmann::json TableJson(const Table& t) {
+  return {{"title", t.title}, {"headers", t.headers}, {"rows", t.rows}, {"verdict_column", t.verdict_column}};
+}
+
+nlohmann::json PageJsonImpl(const Page& page, bool with_data, std::size_t max_points) {
+  nlohmann::json exps = nlohmann::json::array();
+  for (const Experiment& e : page.experiments) {
+    nlohmann::json blocks = nlohmann::json::array();
+    for (const Block& b : e.blocks) {
+      nlohmann::json figs = nlohmann::json::array(), tables = nlohmann::json::array();
+      for (const Figure& f : b.figures) {
+        if (with_data) {
+          figs.push_back(FigureJson(f, max_points));
+        } else {
+          figs.push_back({{"id", f.id}, {"title", f.title}, {"series", f.series.size()}});
+        }
+      }
+      for (const Table& t : b.tables) tables.push_back(TableJson(t));
+      blocks.push_back({{"title", b.title}, {"text", b.text}, {"figures", figs}, {"tables", tables}});
+    }
+    exps.push_back({{"id", e.id}, {"title", e.title}, {"text", e.text}, {"runs", e.runs}, {"view3d", e.view3d},
+                    {"blocks", blocks}});
+  }
+  nlohmann::json runs = nlohmann::json::array();
+  for (const Run& r : page.runs) runs.push_back({{"label", r.label}, {"dir", r.dir.string()}});
+  return {{"id", page.id}, {"title", page.title}, {"source", page.source}, {"command", page.command},
+          {"text", page.text}, {"experiments", exps}, {"run_folders", runs}, {"measured", page.measured}};
+}
+
+}  // namespace
+
+nlohmann::json PageJson(const Page& page, bool with_data, std::size_t max_points) {
+  return PageJsonImpl(page, with_data, max_points);
+}
+
+std::string BuildBlocksPageHtml(const Page& page) {
+  const ReportOptions ropt{.title = page.title};
   nlohmann::json data = ReportData(page.runs, ropt);
   // The page draws its figures from their own data; of the runs it needs the track (3-D view,
   // markers) and the columns' names and counts (the Signals tables), not the decimated columns.
@@ -894,24 +896,7 @@ ReproductionResult Reproduce(std::string_view name, const ReproduceOptions& opti
     }
   }
   data["reproduction"] = PageJson(page, true, ropt.max_points);
-  res.json = PageJson(page, false, ropt.max_points);
-  res.json["verdicts"] = {{kReproduced, res.verdicts[0]}, {kDiffers, res.verdicts[1]}, {kNotReproduced, res.verdicts[2]}};
-  // Files: figures first (they may fail on bad data), then the JSON, then the page.
-  if (!options.figures_dir.empty()) {
-    std::vector<Figure> figs;
-    for (const Experiment& e : page.experiments)
-      for (const Block& b : e.blocks) figs.insert(figs.end(), b.figures.begin(), b.figures.end());
-    res.figures = WriteFigures(figs, options.figures_dir);
-  }
-  WriteFileAtomically(res.dir / "reproduction.json", res.json.dump(2) + "\n");
-  res.report = res.dir / "report.html";
-  WriteFileAtomically(res.report, BuildPageHtml(data, page.title));
-
-  std::ostringstream os;
-  os << PageText(page) << "\nverdicts: " << res.verdicts[0] << " reproduced, " << res.verdicts[1] << " differ, "
-     << res.verdicts[2] << " not reproduced\n";
-  res.text = os.str();
-  return res;
+  return BuildPageHtml(data, page.title);
 }
 
 }  // namespace twip::report
