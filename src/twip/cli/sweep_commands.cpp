@@ -142,9 +142,12 @@ int RunRoaCommand(const SweepCommands& c) {
   WriteFileAtomically(dir / "roa.csv", sweep::RoaCsv(r, unc));
   const nlohmann::json j = sweep::RoaJson(r, o, path.string());
   WriteFileAtomically(dir / "roa.json", j.dump(2) + "\n");
-  std::string command = "twip roa " + c.roa_scenario;
+  char grid[96];
+  std::snprintf(grid, sizeof grid, " --gamma-max %g --rate-max %g --n %d", o.gamma_max, o.rate_max, o.n);
+  std::string command = "twip roa " + c.roa_scenario + grid;
   for (const std::string& s : c.roa_sets) command += " --set " + s;
   for (const std::string& u : c.roa_uncertainty) command += " --uncertainty " + u;
+  if (!c.roa_uncertainty.empty()) command += " --samples " + std::to_string(o.samples);
   WriteFileAtomically(dir / "report.html",
                       report::BuildBlocksPageHtml(report::RoaPage(r, o, path.string(), command)));
   if (!c.quiet) {
