@@ -679,4 +679,23 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* 
   return out;
 }
 
+std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<const Scenario* const> scenarios) {
+  std::vector<std::optional<SimulationResult>> out(scenarios.size());
+  std::vector<std::size_t> lanes;
+  for (std::size_t k = 0; k < scenarios.size() && lanes.size() < static_cast<std::size_t>(sim::kLaneCount); ++k) {
+    const Scenario* sc = scenarios[k];
+    if (sc && CanRunInLanes(*sc) && (lanes.empty() || SameTimeLine(*sc, *scenarios[lanes[0]]))) lanes.push_back(k);
+  }
+  if (lanes.size() < 2) return out;
+  std::vector<const Scenario*> batch;
+  for (std::size_t k : lanes) batch.push_back(scenarios[k]);
+  try {
+    std::vector<SimulationResult> res = SimulateClosedLoopLanes(batch);
+    for (std::size_t j = 0; j < lanes.size(); ++j) out[lanes[j]] = std::move(res[j]);
+  } catch (const std::exception&) {
+    for (auto& r : out) r.reset();
+  }
+  return out;
+}
+
 }  // namespace twip

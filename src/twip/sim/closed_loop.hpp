@@ -6,6 +6,7 @@
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -40,6 +41,14 @@ bool SameTimeLine(const Scenario& a, const Scenario& b);
 /// bit except wall_time. Throws std::invalid_argument if a scenario fails CanRunInLanes or
 /// SameTimeLine with the first, or there are more than sim::kLaneCount.
 std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios);
+
+/// For a group of runs (entries may be null: runs without a scenario): those that can share lanes
+/// with the group's first such run (CanRunInLanes, SameTimeLine) are simulated together by
+/// SimulateClosedLoopLanes when there are at least two (one lane alone is slower than the run on
+/// its own); result k is set for them and empty for the others. If the batch throws (a
+/// controller that cannot be designed for one robot), all are empty: run them on their own to
+/// see which fails.
+std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<const Scenario* const> scenarios);
 
 /// Plant parameters on a slope: the floor-normal gravity g cos(slope) (the along-floor part acts
 /// as the loads of SlopeLoads).

@@ -65,7 +65,7 @@ class Runner {
   std::vector<int> RunGroup(std::span<const Job> jobs) const {
     std::vector<int> out(jobs.size(), -1);
     std::vector<std::optional<Scenario>> scs(jobs.size());
-    std::vector<std::size_t> lanes;
+    std::vector<const Scenario*> ptrs(jobs.size(), nullptr);
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       std::vector<std::string> o = overrides_;
       o.insert(o.end(), jobs[j].extra->begin(), jobs[j].extra->end());
@@ -74,28 +74,20 @@ class Runner {
       runs_.fetch_add(1);
       try {
         scs[j] = ParseScenario(text_, source_, o, base_dir_);
+        ptrs[j] = &*scs[j];
       } catch (const std::exception&) {
-        continue;
-      }
-      if (CanRunInLanes(*scs[j]) && (lanes.empty() || SameTimeLine(*scs[j], *scs[lanes[0]]))) lanes.push_back(j);
-    }
-    std::vector<bool> done(jobs.size(), false);
-    if (lanes.size() >= 2) {
-      std::vector<const Scenario*> ptrs;
-      for (std::size_t j : lanes) ptrs.push_back(&*scs[j]);
-      try {
-        const std::vector<SimulationResult> r = SimulateClosedLoopLanes(ptrs);
-        for (std::size_t k = 0; k < lanes.size(); ++k) out[lanes[k]] = Classify(r[k]), done[lanes[k]] = true;
-      } catch (const std::exception&) {
-        // one design failed: run them one by one below, so only that one is an error
       }
     }
+    const std::vector<std::optional<SimulationResult>> lanes = SimulateGroupInLanes(ptrs);
     for (std::size_t j = 0; j < jobs.size(); ++j) {
-      if (done[j] || !scs[j]) continue;
-      try {
-        out[j] = Classify(Simulate(*scs[j]));
-      } catch (const std::exception&) {
-        out[j] = -1;
+      if (lanes[j]) {
+        out[j] = Classify(*lanes[j]);
+      } else if (scs[j]) {
+        try {
+          out[j] = Classify(Simulate(*scs[j]));
+        } catch (const std::exception&) {
+          out[j] = -1;
+        }
       }
     }
     return out;

@@ -305,8 +305,7 @@ RunRecord SweepPlan::MakeRecord(const Prepared& p, const SimulationResult* res, 
   return r;
 }
 
-RunRecord SweepPlan::Run(std::int64_t index) const {
-  const Prepared p = Prepare(index);
+RunRecord SweepPlan::RunOnItsOwn(const Prepared& p) const {
   if (!p.scenario) return MakeRecord(p, nullptr, p.error);
   try {
     const SimulationResult res = Simulate(*p.scenario);
@@ -316,6 +315,8 @@ RunRecord SweepPlan::Run(std::int64_t index) const {
   }
 }
 
+RunRecord SweepPlan::Run(std::int64_t index) const { return RunOnItsOwn(Prepare(index)); }
+
 std::int64_t SweepPlan::groups() const { return (runs_ + kGroupSize - 1) / kGroupSize; }
 
 std::vector<RunRecord> SweepPlan::RunGroup(std::int64_t group) const {
@@ -323,49 +324,18 @@ std::vector<RunRecord> SweepPlan::RunGroup(std::int64_t group) const {
   const std::int64_t count = std::min<std::int64_t>(kGroupSize, runs_ - first);
   std::vector<Prepared> prepared;
   for (std::int64_t i = first; i < first + count; ++i) prepared.push_back(Prepare(i));
+  std::vector<const Scenario*> scs;
+  for (const Prepared& p : prepared) scs.push_back(lanes_ && p.scenario ? &*p.scenario : nullptr);
+  const std::vector<std::optional<SimulationResult>> res = SimulateGroupInLanes(scs);
   std::vector<std::optional<RunRecord>> records(prepared.size());
-  // The runs that can share lanes with the group's first such run go together; the others (and
-  // a lone one: a batch of one lane is slower than the scalar run) run on their own.
-  std::vector<std::size_t> lane_runs;
-  if (lanes_) {
-    for (std::size_t k = 0; k < prepared.size(); ++k) {
-      const std::optional<Scenario>& sc = prepared[k].scenario;
-      if (sc && CanRunInLanes(*sc) && (lane_runs.empty() || SameTimeLine(*sc, *prepared[lane_runs[0]].scenario)))
-        lane_runs.push_back(k);
-    }
-  }
-  if (lane_runs.size() >= 2) {
-    std::vector<const Scenario*> scs;
-    for (std::size_t k : lane_runs) scs.push_back(&*prepared[k].scenario);
-    try {
-      const std::vector<SimulationResult> res = SimulateClosedLoopLanes(scs);
-      for (std::size_t j = 0; j < lane_runs.size(); ++j) {
-        records[lane_runs[j]] = MakeRecord(prepared[lane_runs[j]], &res[j], "");
-        records[lane_runs[j]]->in_lanes = true;
-      }
-    } catch (const std::exception&) {
-      // A controller that cannot be designed for one robot throws for the whole batch: run
-      // them one by one, so that only that run is an error, as without lanes.
-    }
+  for (std::size_t k = 0; k < prepared.size(); ++k) {
+    if (!res[k]) continue;
+    records[k] = MakeRecord(prepared[k], &*res[k], "");
+    records[k]->in_lanes = true;
   }
   std::vector<RunRecord> out;
-  for (std::size_t k = 0; k < prepared.size(); ++k) {
-    if (records[k]) {
-      out.push_back(std::move(*records[k]));
-      continue;
-    }
-    const Prepared& p = prepared[k];
-    if (!p.scenario) {
-      out.push_back(MakeRecord(p, nullptr, p.error));
-      continue;
-    }
-    try {
-      const SimulationResult res = Simulate(*p.scenario);
-      out.push_back(MakeRecord(p, &res, ""));
-    } catch (const std::exception& e) {
-      out.push_back(MakeRecord(p, nullptr, e.what()));
-    }
-  }
+  for (std::size_t k = 0; k < prepared.size(); ++k)
+    out.push_back(records[k] ? std::move(*records[k]) : RunOnItsOwn(prepared[k]));
   return out;
 }
 

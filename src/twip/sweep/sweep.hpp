@@ -94,6 +94,7 @@ class SweepPlan {
   struct Prepared;
   Prepared Prepare(std::int64_t index) const;
   RunRecord MakeRecord(const Prepared& p, const SimulationResult* res, std::string error) const;
+  RunRecord RunOnItsOwn(const Prepared& p) const;
 
   SweepSpec spec_;
   std::int64_t runs_ = 0;
