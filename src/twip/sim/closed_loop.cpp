@@ -412,19 +412,16 @@ SimulationResult RunLoop(const Scenario& sc, const drive::MotorParams* motor) {
 // |pitch| below which no terminal event of the run can fire, with a margin for the rounding of
 // the events' own functions: the pitch limit, and a quarter turn if the chassis can touch the
 // floor (its clearance r_w + extent cos(gamma) is positive for |gamma| < pi/2).
-double SafePitch(const Scenario& sc) {
+double SafePitch(const Scenario& sc, std::span<const sim::OdeEvent<kStateSize + 1>> events) {
+  for (const auto& e : events)  // a new terminal event needs its bound here
+    if (e.name != "pitch_limit" && e.name != "floor_contact")
+      throw std::logic_error("SafePitch: no pitch bound for the event '" + e.name + "'");
   double safe = kInf;
   if (sc.pitch_limit) safe = std::min(safe, *sc.pitch_limit);
   if (sc.floor_contact && sc.params.chassis_extent > sc.params.r_w) safe = std::min(safe, std::numbers::pi / 2);
   return safe * (1 - 1e-9) - 1e-9;
 }
 
-// Integrates the plants of the runs that are not done from their common t() to t_next, as
-// SolveOde's RK4 would for each on its own, and hands each its segment's outcome.
-//
-// Per step: the kernel of sim/batch.hpp for all lanes; a lane whose |pitch| leaves SafePitch
-// goes through SolveOde's own event and sampling code (detail::StepSampler) for that step, the
-// others are sampled on the output grid by the same Hermite interpolant, evaluated for all lanes.
 // LaneSegment's arrays, kept from segment to segment (zeroing ~10 kB per segment showed).
 struct LaneWorkspace {
   static constexpr int M = LoopRun<kStateSize>::M;
@@ -445,6 +442,12 @@ sim::LaneScalar NonFinite(const sim::LaneVec& v) {
   return bad;
 }
 
+// Integrates the plants of the runs that are not done from their common t() to t_next, as
+// SolveOde's RK4 would for each on its own, and hands each its segment's outcome.
+//
+// Per step: the kernel of sim/batch.hpp for all lanes; a lane whose |pitch| leaves SafePitch
+// goes through SolveOde's own event and sampling code (detail::StepSampler) for that step, the
+// others are sampled on the output grid by the same Hermite interpolant, evaluated for all lanes.
 void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std::span<const int> live,
                  std::span<const double> safe_pitch, double t0, double t1, std::span<const double> grid,
                  LaneWorkspace& w) {
@@ -654,7 +657,7 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* 
   std::vector<double> safe;
   for (const Scenario* sc : scenarios) {
     runs.push_back(std::make_unique<Run>(*sc, nullptr));
-    safe.push_back(SafePitch(*sc));
+    safe.push_back(SafePitch(*sc, runs.back()->Events()));
   }
   std::vector<int> live;
   LaneWorkspace workspace;
