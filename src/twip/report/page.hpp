@@ -39,6 +39,9 @@ struct Page {
   nlohmann::json measured = nlohmann::json::object();
 };
 
+/// v to `digits` significant digits ("%.*g"), "n/a" for NaN, "inf"/"-inf": table cells.
+std::string Significant(double v, int digits = 4);
+
 /// The page as JSON: with_data includes the figures' points (at most max_points per series),
 /// without it only their ids and titles (for the JSON files next to the page).
 nlohmann::json PageJson(const Page& page, bool with_data, std::size_t max_points);

@@ -50,13 +50,7 @@ Table ClaimsTable(std::string title, const std::vector<Claim>& claims) {
   return t;
 }
 
-std::string G(double v, int digits = 4) {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string G(double v, int digits = 4) { return Significant(v, digits); }
 
 std::string Pct(double fraction, int digits = 2) { return G(100 * fraction, digits) + " %"; }
 
@@ -877,6 +871,14 @@ nlohmann::json PageJsonImpl(const Page& page, bool with_data, std::size_t max_po
 }
 
 }  // namespace
+
+std::string Significant(double v, int digits) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
 
 nlohmann::json PageJson(const Page& page, bool with_data, std::size_t max_points) {
   return PageJsonImpl(page, with_data, max_points);

@@ -2,30 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 
+#include "twip/sweep/sweep.hpp"
+
 namespace twip::report {
-namespace {
-
-std::string G(double v, int digits = 4) {
-  if (std::isnan(v)) return "—";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-}  // namespace
 
 FigureSeries RoaOutline(const sweep::RoaResult& r, bool (*selected)(const sweep::RoaCell&), std::string label,
                         int colour, int dash) {
@@ -75,7 +57,7 @@ Page RoaPage(const sweep::RoaResult& r, const sweep::RoaOptions& o, const std::s
   const bool unc = !o.uncertainty.empty();
   page.text = "Each grid cell is one closed-loop run from the initial pitch γ0 and pitch rate γ̇0 (the other "
               "initial values as in the scenario); it recovers when it ends without a terminal event and with "
-              "|γ(end)| ≤ " + G(o.final_pitch) + " rad. The outlines pass through the centres of the outermost "
+              "|γ(end)| ≤ " + Significant(o.final_pitch) + " rad. The outlines pass through the centres of the outermost "
               "recovered cells of each pitch-rate row.";
   Experiment e;
   e.id = "roa";
@@ -108,31 +90,32 @@ Page RoaPage(const sweep::RoaResult& r, const sweep::RoaOptions& o, const std::s
   for (const sweep::RoaCell& c : r.cells) recovered += c.recovered, all += unc && c.fraction >= 1.0;
   Table settings{"Grid and runs", {"quantity", "value"}, {}, -1};
   settings.rows.push_back({"grid", std::to_string(o.n) + " × " + std::to_string(o.rate_max > 0 ? o.n : 1) +
-                                       " cells, |γ0| ≤ " + G(o.gamma_max) + " rad, |γ̇0| ≤ " + G(o.rate_max) +
+                                       " cells, |γ0| ≤ " + Significant(o.gamma_max) + " rad, |γ̇0| ≤ " + Significant(o.rate_max) +
                                        " rad/s"});
   settings.rows.push_back({"cells recovered (nominal)", std::to_string(recovered) + " of " +
                                                             std::to_string(r.cells.size())});
   if (unc) {
     std::string keys;
-    for (const auto& [k, s] : o.uncertainty) keys += (keys.empty() ? "" : ", ") + k + " ± " + G(s);
+    for (const auto& [k, s] : o.uncertainty) keys += (keys.empty() ? "" : ", ") + k + " ± " + Significant(s);
     settings.rows.push_back({"parameter uncertainty", keys + " (" + std::to_string(o.samples) + " samples)"});
     settings.rows.push_back({"cells recovered for every sample", std::to_string(all)});
   }
   settings.rows.push_back({"closed-loop runs", std::to_string(r.runs) + (r.interrupted ? " (interrupted)" : "")});
-  settings.rows.push_back({"wall time", G(r.wall_time, 3) + " s"});
+  settings.rows.push_back({"wall time", Significant(r.wall_time, 3) + " s"});
   b.tables.push_back(settings);
 
-  Table edges{"Largest recoverable initial pitch at zero rate (bisection to " + G(o.tolerance) + " rad)",
+  Table edges{"Largest recoverable initial pitch at zero rate (bisection to " + Significant(o.tolerance) + " rad)",
               {"side", "recovers up to [rad]", "fails at [rad]"},
               {},
               -1};
-  edges.rows.push_back({"γ0 > 0", G(r.positive.recovered), G(r.positive.failed)});
-  edges.rows.push_back({"γ0 < 0", G(-r.negative.recovered), G(-r.negative.failed)});
+  edges.rows.push_back({"γ0 > 0", Significant(r.positive.recovered), Significant(r.positive.failed)});
+  edges.rows.push_back({"γ0 < 0", Significant(-r.negative.recovered), Significant(-r.negative.failed)});
   if (unc && !r.sample_positive.empty()) {
     std::vector<double> v;
     for (const sweep::RoaEdge& s : r.sample_positive) v.push_back(s.recovered);
-    edges.rows.push_back({"γ0 > 0, parameter samples: 5 / 50 / 95 %",
-                          G(Quantile(v, 0.05)) + " / " + G(Quantile(v, 0.5)) + " / " + G(Quantile(v, 0.95)), ""});
+    std::sort(v.begin(), v.end());
+    const auto q = [&](double p) { return Significant(sweep::Quantile(v, p)); };
+    edges.rows.push_back({"γ0 > 0, parameter samples: 5 / 50 / 95 %", q(0.05) + " / " + q(0.5) + " / " + q(0.95), ""});
   }
   b.tables.push_back(edges);
   e.blocks.push_back(std::move(b));

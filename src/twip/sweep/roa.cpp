@@ -22,12 +22,6 @@ namespace twip::sweep {
 
 namespace {
 
-std::string Shortest(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 // The resolved value of a numeric scenario field, from the canonical TOML of the scenario.
 double NominalValue(const Scenario& sc, const std::string& key) {
   if (const std::string why = CheckOverrideKey(key); !why.empty())

@@ -67,13 +67,13 @@ double NormalCdf(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
 // ---------------------------------------------------------------------------------------------
 // Values
 
-namespace {
-
 std::string Shortest(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
+
+namespace {
 
 std::string QuoteToml(std::string_view s) {
   std::string out = "\"";

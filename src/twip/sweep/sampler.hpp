@@ -68,6 +68,8 @@ struct Value {
 
 /// The value as a TOML value: floats in shortest round-trip form, integers as integers, strings
 /// quoted, booleans true/false.
+/// The shortest text that reads back as v ("0.1", "1e-05"): CSV cells and messages.
+std::string Shortest(double v);
 std::string TomlText(const Value& v);
 /// The value as a CSV field: numbers as in TomlText, strings quoted when they need it.
 std::string CsvText(const Value& v);

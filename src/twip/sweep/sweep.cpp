@@ -25,12 +25,6 @@ namespace twip::sweep {
 
 namespace {
 
-std::string Shortest(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 std::string CsvField(std::string_view s) {
   std::string clean;
   clean.reserve(s.size());
