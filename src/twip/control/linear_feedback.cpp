@@ -1,9 +1,11 @@
 #include "twip/control/linear_feedback.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "twip/control/lqr.hpp"
 #include "twip/linear/linearize.hpp"
@@ -59,6 +61,44 @@ Eigen::MatrixXd PlaceDecoupled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   return 0.5 * T * Kvw;  // u = T^-1 (tau_v, tau_w) = -(T/2) Kvw z
 }
 
+// The LQR or discrete LQR design of (A, B, Q, R[, dt]), remembered for the last few inputs of
+// this thread: a scenario's controller is designed once when the file is read (to reject a bad
+// design with the file's line) and again when its run starts, and a Riccati solve is ~4 % of a
+// sweep's instructions. Inputs are compared exactly, so a hit returns what a solve would.
+LqrResult CachedRiccatiDesign(ControllerKind kind, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                              const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R, double dt) {
+  struct Entry {
+    ControllerKind kind;
+    Eigen::MatrixXd A, B, Q, R;
+    double dt;
+    LqrResult result;
+  };
+  constexpr std::size_t kEntries = 16;  // a lane group's runs (8) are read, then started
+  thread_local std::vector<Entry> cache;
+  thread_local std::size_t oldest = 0;
+  const auto same = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+    return x.rows() == y.rows() && x.cols() == y.cols() && x == y;
+  };
+  for (const Entry& e : cache)
+    if (e.kind == kind && e.dt == dt && same(e.A, A) && same(e.B, B) && same(e.Q, Q) && same(e.R, R))
+      return e.result;
+  LqrResult r;
+  if (kind == ControllerKind::kLqr) {
+    r = Lqr(A, B, Q, R);
+  } else {
+    const DiscreteSystem ds = DiscretizeZoh(A, B, dt);
+    r = Dlqr(ds.Ad, ds.Bd, Q, R);
+  }
+  Entry e{kind, A, B, Q, R, dt, r};
+  if (cache.size() < kEntries) {
+    cache.push_back(std::move(e));
+  } else {
+    cache[oldest] = std::move(e);
+    oldest = (oldest + 1) % kEntries;
+  }
+  return r;
+}
+
 }  // namespace
 
 DesignModel UprightDesignModel(const Params& p, const std::optional<drive::MotorParams>& voltage_motor) {
@@ -106,16 +146,9 @@ LinearFeedbackController::LinearFeedbackController(const ControllerSpec& spec, c
     const Eigen::MatrixXd Q = Diagonal(spec.linear.q, "q", n);
     const Eigen::MatrixXd R = Diagonal(spec.linear.r, "r", 2);
     if (R.diagonal().minCoeff() <= 0) throw std::invalid_argument("r must be positive definite (every entry > 0)");
-    if (kind == ControllerKind::kLqr) {
-      const LqrResult r = Lqr(A, B, Q, R);
-      K_ = r.K;
-      poles_ = r.closed_loop_poles;
-    } else {
-      const DiscreteSystem ds = DiscretizeZoh(A, B, dt_);
-      const LqrResult r = Dlqr(ds.Ad, ds.Bd, Q, R);
-      K_ = r.K;
-      poles_ = r.closed_loop_poles;
-    }
+    const LqrResult r = CachedRiccatiDesign(kind, A, B, Q, R, dt_);
+    K_ = r.K;
+    poles_ = r.closed_loop_poles;
   }
   // Bandwidth check: the fastest continuous closed-loop pole must sit below the Nyquist rate.
   double fastest = 0;
@@ -131,15 +164,20 @@ LinearFeedbackController::LinearFeedbackController(const ControllerSpec& spec, c
 }
 
 InputValues LinearFeedbackController::Compute(double, const State& x, const ReferenceValues& ref) {
-  Eigen::VectorXd z(K_.cols());
-  z.head<6>() << Xi(p_, x) - ref.xi, x.theta() - ref.theta, x.gamma() - ref.gamma, x.u() - ref.u,
-      x.theta_dot() - ref.theta_dot, x.gamma_dot() - ref.gamma_dot;
+  // At most 7 entries on the stack: this runs at every tick of every run of a sweep, where a
+  // heap vector and Eigen's general matrix-vector product cost 5 % of the time.
+  std::array<double, 7> z{Xi(p_, x) - ref.xi, x.theta() - ref.theta, x.gamma() - ref.gamma, x.u() - ref.u,
+                          x.theta_dot() - ref.theta_dot, x.gamma_dot() - ref.gamma_dot, 0.0};
   if (integral_ != IntegralAction::kNone) {
     last_dzeta_ = dt_ * (integral_ == IntegralAction::kPosition ? z[0] : z[3]);
     z[6] = zeta_ + last_dzeta_;
   }
-  const Eigen::Vector2d u = -K_ * z;
-  return {u[0], u[1]};
+  double u1 = 0, u2 = 0;  // u = -K z
+  for (Eigen::Index j = 0; j < K_.cols(); ++j) {
+    u1 += K_(0, j) * z[static_cast<std::size_t>(j)];
+    u2 += K_(1, j) * z[static_cast<std::size_t>(j)];
+  }
+  return {-u1, -u2};
 }
 
 void LinearFeedbackController::Applied(const InputValues& commanded, const InputValues& applied) {

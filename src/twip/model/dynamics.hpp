@@ -218,14 +218,15 @@ AccelerationsT<S> CalcAccelerations(const Params& p, Variant variant, const Stat
 
 /// Time derivative of the state, x' = f(x, tau): kinematics (x' = u cos theta, y' = u sin theta,
 /// rolling constraints (8)) and the accelerations of CalcAccelerations.
-template <class S, class K>
-StateT<S> CalcTimeDerivatives(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
-                              const InputT<S>& in,
-                              const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
+///
+/// WriteTimeDerivatives writes the same into xd, any writable 9-vector expression (a segment of a
+/// longer state), so that a caller with a bigger state does not copy a temporary.
+template <class S, class K, class Out>
+void WriteTimeDerivatives(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
+                          const InputT<S>& in, const GeneralizedForcesT<S>& q_ext, Out&& xd) {
   const auto [sc_gamma, sc_theta] = SinCos2(x.gamma(), x.theta());  // both in one pass
   const AccelerationsT<S> a = detail::Accelerations(k, variant, x, in, sc_gamma, q_ext);
   const WheelRatesT<S> w = CalcWheelRates(k, x);
-  StateT<S> xd;
   xd[kX] = x.u() * sc_theta.c;
   xd[kY] = x.u() * sc_theta.s;
   xd[kTheta] = x.theta_dot();
@@ -235,6 +236,13 @@ StateT<S> CalcTimeDerivatives(const ModelConstantsT<K>& k, Variant variant, cons
   xd[kU] = a.u_dot;
   xd[kThetaDot] = a.theta_ddot;
   xd[kGammaDot] = a.gamma_ddot;
+}
+template <class S, class K>
+StateT<S> CalcTimeDerivatives(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
+                              const InputT<S>& in,
+                              const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
+  StateT<S> xd{typename StateT<S>::NoInit{}};
+  WriteTimeDerivatives(k, variant, x, in, q_ext, xd);
   return xd;
 }
 template <class S>

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -40,6 +41,20 @@ struct LaneTypes<8> {
   typedef double V __attribute__((vector_size(64)));
   typedef std::uint64_t U __attribute__((vector_size(64)));
 };
+
+// The OR of all lanes: the halves ORed down to one lane. Lane tests below are built on it with
+// integer operations, not comparisons: a vector comparison needs AVX-512DQ to become a vector
+// again, and GCC splits it into one scalar comparison per lane without (that cost 80 % more
+// time per RK4 step of 8 lanes than the vector work it guards).
+inline std::uint64_t OrLanes(LaneTypes<2>::U m) { return m[0] | m[1]; }
+inline std::uint64_t OrLanes(LaneTypes<4>::U m) {
+  return OrLanes(LaneTypes<2>::U(__builtin_shufflevector(m, m, 0, 1) | __builtin_shufflevector(m, m, 2, 3)));
+}
+inline std::uint64_t OrLanes(LaneTypes<8>::U m) {
+  return OrLanes(LaneTypes<4>::U(__builtin_shufflevector(m, m, 0, 1, 2, 3) |
+                                 __builtin_shufflevector(m, m, 4, 5, 6, 7)));
+}
+inline constexpr std::uint64_t kAbsMask = 0x7fffffffffffffffULL;
 }  // namespace detail
 
 template <int W>
@@ -71,26 +86,28 @@ struct Lanes {
 /// Whether every lane is zero (the scalar test `x == 0` of code that skips a term).
 template <int W>
 inline bool AllZero(const Lanes<W>& x) {
-  for (int i = 0; i < W; ++i)
-    if (x.v[i] != 0) return false;
-  return true;
+  using U = typename Lanes<W>::U;
+  return detail::OrLanes(std::bit_cast<U>(x.v) & detail::kAbsMask) == 0;  // +0 and -0
 }
 
 /// Whether every lane is finite.
 template <int W>
 inline bool AllFinite(const Lanes<W>& x) {
-  // x - x is 0 for finite x and NaN for inf/NaN: one vector operation, then a lane test.
-  const typename Lanes<W>::V d = x.v - x.v;
-  for (int i = 0; i < W; ++i)
-    if (d[i] != 0) return false;
-  return true;
+  // x - x is +0 for finite x and NaN for inf/NaN.
+  using U = typename Lanes<W>::U;
+  return detail::OrLanes(std::bit_cast<U>(x.v - x.v)) == 0;
 }
 
 /// sin and cos of every lane: exactly SinCos(double) lane by lane (trig.hpp).
 template <int W>
 inline SinCosT<Lanes<W>> SinCos(const Lanes<W>& x) {
-  bool fast = true;
-  for (int i = 0; i < W; ++i) fast = fast && std::abs(x.v[i]) <= kSinCosFastLimit;
+  using U = typename Lanes<W>::U;
+  // |x| <= limit as unsigned integers (non-negative doubles order as their bits; NaN is above
+  // every finite number, so it takes the lane-by-lane path as SinCos(double) does): the
+  // difference limit - |x| wraps around to a set top bit where |x| is larger.
+  constexpr std::uint64_t kLimitBits = std::bit_cast<std::uint64_t>(kSinCosFastLimit);
+  const U over = kLimitBits - (std::bit_cast<U>(x.v) & detail::kAbsMask);
+  const bool fast = (detail::OrLanes(over) >> 63) == 0;
   SinCosT<Lanes<W>> r;
   if (fast) {
     detail::SinCosKernel<typename Lanes<W>::V, typename Lanes<W>::U>(x.v, r.s.v, r.c.v);

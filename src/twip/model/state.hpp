@@ -34,6 +34,10 @@ class StateT : public Eigen::Matrix<Scalar, kStateSize, 1> {
  public:
   using Base = Eigen::Matrix<Scalar, kStateSize, 1>;
   StateT() : Base(Base::Zero()) {}
+  /// Tag of the constructor that leaves the entries uninitialised (for code that writes every
+  /// entry next: zeroing 9 SIMD lanes first showed in the integrators' inner loop).
+  struct NoInit {};
+  explicit StateT(NoInit) {}
   template <class Other>
   StateT(const Eigen::MatrixBase<Other>& other) : Base(other) {}  // NOLINT: implicit by design
   template <class Other>

@@ -8,6 +8,8 @@
 // SimulateClosedLoopLanes (closed_loop.hpp).
 #pragma once
 
+#include <array>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -33,9 +35,15 @@ struct TorquePlantLanes {
   void SetLane(int i, const ModelConstants& robot, const Input& torques);
 };
 
-/// Lane i of v, and the reverse.
-TorquePlantVec<double> GetLane(const LaneVec& v, int i);
-void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x);
+/// Lane i of v, and the reverse (inline: the lane driver calls them for every lane of every segment).
+inline TorquePlantVec<double> GetLane(const LaneVec& v, int i) {
+  TorquePlantVec<double> x;
+  for (int j = 0; j < kTorquePlantSize; ++j) x[j] = v[j][i];
+  return x;
+}
+inline void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x) {
+  for (int j = 0; j < kTorquePlantSize; ++j) v[j].set(i, x[j]);
+}
 
 /// dz/dt of every lane (CalcTorquePlantTimeDerivatives, no external forces).
 void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz);
@@ -45,6 +53,37 @@ void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneV
 /// `non_finite` is 0 if x_out and f_out are finite in lane i, NaN otherwise.
 void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
                              double h, LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite);
+
+/// A run of steps of a lane segment (the closed loop's lane driver): step k goes from t_k to
+/// t_{k+1}, t_k = t0 + k h, except that a step ending within 1e-9 h of t1 ends at t1.
+struct LaneStepPlan {
+  double t0 = 0, h = 0, t1 = 0;  ///< the segment [s]
+  long k = 0;                     ///< the first step to take
+  double t = 0;                   ///< its start (t_k, exactly as the caller has it) [s]
+  double watch_t = 0;             ///< hand back the step that reaches this time [s]
+  std::array<bool, kLaneCount> watch{};  ///< lanes whose pitch and finiteness are watched
+  LaneScalar pitch_bound = 0.0;   ///< hand back a step that ends with !(|pitch| < bound) [rad]
+};
+
+/// What Rk4StepsTorquePlantLanes did: `quiet_steps` steps that needed no look (their sizes
+/// between smallest and largest), then the step from t to t_new, the k-th, which ends at t1
+/// (`landed`), reaches watch_t, or leaves a watched lane non-finite (`non_finite` as in
+/// Rk4StepTorquePlantLanes) or at or beyond its pitch bound.
+struct LaneSteps {
+  long quiet_steps = 0;
+  double smallest = std::numeric_limits<double>::infinity(), largest = 0;  ///< [s]
+  long k = 0;
+  double t = 0, t_new = 0;  ///< [s]
+  bool landed = false;
+  LaneScalar non_finite = 0.0;
+};
+
+/// Rk4StepTorquePlantLanes from xb[cur], fb[cur] (the state and f at plan.t), step after step,
+/// each one's end written to the other buffer and cur switched to it, until a step needs the
+/// caller's look (LaneSteps). The same steps, to the bit, as one Rk4StepTorquePlantLanes call
+/// per step; the vector state stays in the kernel between steps.
+LaneSteps Rk4StepsTorquePlantLanes(const TorquePlantLanes& plant, const LaneStepPlan& plan,
+                                   std::array<LaneVec, 2>& xb, std::array<LaneVec, 2>& fb, int& cur);
 
 /// The step's cubic Hermite interpolant (detail::HermiteInterpolant) at t in [step.t0, step.t1],
 /// every lane.

@@ -29,12 +29,21 @@ bool SameInstant(double a, double b) {
 }
 
 // A periodic schedule k * period, k = 0, 1, ... (no accumulated rounding).
-struct Periodic {
-  double period = kInf;
-  long k = 0;
-  double Next() const { return std::isfinite(period) ? static_cast<double>(k) * period : kInf; }
-  bool Due(double t) const { return SameInstant(Next(), t) || Next() < t; }
-  void Advance() { ++k; }
+class Periodic {
+ public:
+  Periodic() = default;
+  explicit Periodic(double period) : period_(period), next_(std::isfinite(period) ? 0.0 : kInf) {}
+  double Next() const { return next_; }
+  bool Due(double t) const { return next_ <= t || SameInstant(next_, t); }
+  void Advance() {
+    ++k_;
+    if (std::isfinite(period_)) next_ = static_cast<double>(k_) * period_;
+  }
+
+ private:
+  double period_ = kInf;
+  long k_ = 0;
+  double next_ = kInf;  // k_ * period_, kept (it is read several times per instant)
 };
 
 InputValues Clamp(const InputValues& v, double limit) {
@@ -203,9 +212,9 @@ class LoopRun {
     plant_.slope_direction = dist_.slope_direction;
     if (dist_.push) plant_.push = *dist_.push;
     limit_ = cs_.output == InputQuantity::kVoltage ? motor->V_max : cs_.torque_limit;
-    tick_.period = 1.0 / cs_.rate;
-    imu_.period = estimation_.ImuPeriod();
-    enc_.period = estimation_.EncoderPeriod();
+    tick_ = Periodic(1.0 / cs_.rate);
+    imu_ = Periodic(estimation_.ImuPeriod());
+    enc_ = Periodic(estimation_.EncoderPeriod());
     if (dist_.push) push_start_ = dist_.push->t, push_end_ = dist_.push->t + dist_.push->duration;
     if (dist_.payload) payload_time_ = dist_.payload->t;
 
@@ -236,13 +245,7 @@ class LoopRun {
   bool Done() const { return stopped_ || !(t_ < sc_.duration && !SameInstant(t_, sc_.duration)); }
 
   /// The next instant after t() where something happens (the end of the next segment) [s].
-  double NextInstant() const {
-    double t_next = std::min({tick_.Next(), imu_.Next(), enc_.Next(), push_start_, push_end_, payload_time_,
-                              sc_.duration});
-    if (!pending_.empty()) t_next = std::min(t_next, pending_.front().t);
-    if (!(t_next > t_)) t_next = std::nextafter(t_, kInf);  // guard; instants are processed at t
-    return t_next;
-  }
+  double NextInstant() const { return next_instant_; }
 
   /// The output times inside (t(), t_next) (those at t_next are recorded after its instant).
   const std::vector<double>& SegmentGrid(double t_next) {
@@ -361,6 +364,10 @@ class LoopRun {
     loop_.accel_pitch = m.accel_pitch;
     loop_.encoder1 = m.encoder1;
     loop_.encoder2 = m.encoder2;
+    next_instant_ = std::min({tick_.Next(), imu_.Next(), enc_.Next(), push_start_, push_end_, payload_time_,
+                              sc_.duration});
+    if (!pending_.empty()) next_instant_ = std::min(next_instant_, pending_.front().t);
+    if (!(next_instant_ > now)) next_instant_ = std::nextafter(now, kInf);  // guard; instants are processed at t
   }
 
   const Scenario& sc_;
@@ -376,6 +383,7 @@ class LoopRun {
   Periodic tick_, imu_, enc_;  // schedules
   std::deque<Pending> pending_;  // delayed commands
   double push_start_ = kInf, push_end_ = kInf, payload_time_ = kInf;
+  double next_instant_ = kInf;  // NextInstant(), set by each Instant
   sim::OdeOptions opt_;
   std::vector<sim::OdeEvent<M>> events_;
   SimulationResult res_;
@@ -433,6 +441,8 @@ struct LaneWorkspace {
   sim::detail::HermiteStep<M> lane;                    // one lane, for its events
   int cur = 0;                                         // xb[cur], fb[cur]: the current point
   bool loaded = false;                                 // the lanes hold the runs' robots
+  std::array<int, sim::kLaneCount> twin_of;            // an idle lane: the live lane it copies
+  LaneWorkspace() { twin_of.fill(-1); }
 };
 
 // Lane i is 0 if every component of lane i of v is finite, NaN otherwise.
@@ -474,14 +484,20 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   }
   // A lane whose run has ended would go on integrating a fallen robot, whose angles may grow
   // past SinCos's fast range (or become inf) and slow every lane down: it follows the first
-  // live lane instead.
+  // live lane instead, as its twin (same robot, state and torques, so the same numbers: copied
+  // once, then only the torques of each segment).
   std::array<bool, sim::kLaneCount> is_live{};
   for (int i : live) is_live[i] = true;
+  const Run& lead = *runs[live[0]];
   for (int i = 0; i < sim::kLaneCount; ++i) {
     if (is_live[i]) continue;
-    const Run& r = *runs[live[0]];
-    plant.SetLane(i, r.plant().k, Input{});
-    sim::SetLane(xb[cur], i, sim::GetLane(xb[cur], live[0]));
+    if (w.twin_of[i] != live[0]) {
+      plant.SetLane(i, lead.plant().k, Input{lead.plant().held.ch1, lead.plant().held.ch2});
+      sim::SetLane(xb[cur], i, sim::GetLane(xb[cur], live[0]));
+      w.twin_of[i] = live[0];
+    }
+    plant.tau.tau1.set(i, lead.plant().held.ch1);
+    plant.tau.tau2.set(i, lead.plant().held.ch2);
   }
   std::array<sim::OdeResult<M>, sim::kLaneCount>& res = w.res;
   std::array<bool, sim::kLaneCount> running{};
@@ -522,15 +538,30 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   long k = 0;
   int n_running = 0;
   for (int i : live) n_running += running[i];
+  sim::LaneStepPlan plan;
+  plan.t0 = t0, plan.h = h, plan.t1 = t1;
   while (t < t1 && n_running > 0) {
-    double t_new = t0 + static_cast<double>(k + 1) * h;
-    const bool land = t_new >= t1 - 1e-9 * h;
-    if (land) t_new = t1;
-    const LaneVec &x0 = xb[cur], &f0 = fb[cur];
-    LaneVec &x1 = xb[1 - cur], &f1 = fb[1 - cur];
-    cur = 1 - cur;
-    sim::LaneScalar bad;
-    sim::Rk4StepTorquePlantLanes(plant, x0, f0, t_new - t, x1, f1, bad);
+    // The steps that need no look run in the kernel; this loop takes the one that does.
+    plan.k = k, plan.t = t;
+    plan.watch_t = next < grid.size() ? grid[next] : std::numeric_limits<double>::infinity();
+    for (int i = 0; i < sim::kLaneCount; ++i) {
+      plan.watch[i] = running[i];
+      plan.pitch_bound.set(i, running[i] ? std::max(safe_pitch[i], 0.0) : 0.0);
+    }
+    const sim::LaneSteps quiet = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    seg.rhs_evaluations += 4 * quiet.quiet_steps;
+    seg.steps_accepted += quiet.quiet_steps;
+    if (quiet.quiet_steps > 0) {
+      seg.smallest_step = std::min(seg.smallest_step, quiet.smallest);
+      seg.largest_step = std::max(seg.largest_step, quiet.largest);
+    }
+    k = quiet.k;
+    t = quiet.t;
+    const double t_new = quiet.t_new;
+    const bool land = quiet.landed;
+    const LaneVec &x0 = xb[1 - cur], &f0 = fb[1 - cur];
+    const LaneVec &x1 = xb[cur], &f1 = fb[cur];
+    const sim::LaneScalar& bad = quiet.non_finite;
     std::size_t last = next;  // grid points in (t, t_new]
     while (last < grid.size() && grid[last] <= t_new) ++last;
     seg.rhs_evaluations += 4;

@@ -24,7 +24,7 @@ inline void CalcTorquePlantTimeDerivatives(const ModelConstantsT<K>& k, Variant 
                                            const TorquePlantVec<S>& z, TorquePlantVec<S>& dz) {
   const StateT<S> q = z.template head<kStateSize>();
   const WheelRatesT<S> w = CalcWheelRates(k, q);
-  dz.template head<kStateSize>() = CalcTimeDerivatives(k, variant, q, tau, q_ext);
+  WriteTimeDerivatives(k, variant, q, tau, q_ext, dz.template head<kStateSize>());
   dz[kStateSize] = tau.tau1 * (w.phi1_dot - q.gamma_dot()) + tau.tau2 * (w.phi2_dot - q.gamma_dot());
 }
 
