@@ -6,7 +6,10 @@
 1. SciPy: the port of the equations (twip_scipy.py, checked against twip's RHS to 1e-12), Table 6
    case, 100 s: solve_ivp RK45 vs twip DOPRI5 at the same rtol (atol 1e-12 both), and a
    fixed-step RK4 loop in numpy vs twip RK4 (1 ms). Both errors are measured against a twip
-   DOPRI5 reference at rtol 1e-13, so "same rtol" can be seen to be "same accuracy".
+   DOPRI5 reference at rtol 1e-13. At the same rtol twip's error comes out smaller than
+   SciPy's (step-size control details), so each SciPy run is also compared at equal error: twip
+   at the loosest rtol of a grid (8 per decade, from SciPy's rtol up) whose error is still at
+   most SciPy's.
 2. MuJoCo (if built): the same robot (twip_mujoco.cpp), Euler at 1 ms, 100 s vs twip RK4 at 1 ms,
    and the time the chassis takes to fall from 0.05 rad to horizontal with zero torque in both.
 Ratios are of simulated seconds per wall second (speed-ups of twip), all from this run.
@@ -67,6 +70,21 @@ def main():
         rows.append((f"DOPRI5 vs SciPy RK45, rtol {rtol:g}", tw["wall_s"], sp["wall_s"], ratio,
                      f"steps {tw['steps']} vs {sp['steps']}; error {scipy_rows[-1]['twip_error']:.1e}"
                      f" vs {scipy_rows[-1]['scipy_error']:.1e}"))
+        # Equal error: the loosest twip rtol (grid of 8 per decade) still at most SciPy's error.
+        target = scipy_rows[-1]["scipy_error"]
+        loosest = rtol
+        for j in range(1, 17):
+            r = rtol * 10 ** (j / 8)
+            quick = run_json(peer, "solve", "dopri5", r, T_END, 0)
+            if err_vs(ref["x_final"], quick["x_final"]) > target:
+                break
+            loosest = r
+        tq = run_json(peer, "solve", "dopri5", loosest, T_END)
+        eq = {"twip_rtol": loosest, "twip": tq, "twip_error": err_vs(ref["x_final"], tq["x_final"]),
+              "speedup": sp["wall_s"] / tq["wall_s"]}
+        scipy_rows[-1]["equal_error"] = eq
+        rows.append((f"  the same at equal error", tq["wall_s"], sp["wall_s"], eq["speedup"],
+                     f"twip rtol {loosest:.3g}: steps {tq['steps']}, error {eq['twip_error']:.1e}"))
     res["scipy_rk45"] = scipy_rows
     tw = run_json(peer, "solve", "rk4", 1e-3, T_END)
     np_rk4 = twip_scipy.time_numpy_rk4(1e-3, 10.0)  # 10 s suffice for the rate

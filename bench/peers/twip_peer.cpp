@@ -2,8 +2,9 @@
 //   twip_peer rhs                      reads "x0..x8 tau1 tau2 [variant]" lines, prints x' (%.17g)
 //   twip_peer solve rk4 H T            Table 6 initial state, zero torque, RK4 step H for T [s]
 //   twip_peer solve dopri5 RTOL T      the same with DOPRI5, rtol RTOL, atol min(1e-12, RTOL/100)
+//   twip_peer solve ... T WALL         repeat for WALL [s] of wall time instead of 1 (0: solve 3 times)
 //   twip_peer fall GAMMA0 GAMMA1       zero torque from rest at pitch GAMMA0: time to reach GAMMA1
-// `solve` repeats the solve until 1 s of wall time has passed and prints one JSON object: the
+// `solve` repeats the solve until 1 s (or WALL) of wall time has passed and prints one JSON object: the
 // best wall time of one solve, steps, evaluations and the final state.
 #include <algorithm>
 #include <chrono>
@@ -60,7 +61,7 @@ int PrintRhs() {
   return 0;
 }
 
-int Solve(const std::string& method, double param, double t_end) {
+int Solve(const std::string& method, double param, double t_end, double min_wall) {
   const Rhs f{ModelConstants(Table5())};
   sim::OdeOptions opt;
   if (method == "rk4") {
@@ -82,7 +83,7 @@ int Solve(const std::string& method, double param, double t_end) {
     const auto t1 = std::chrono::steady_clock::now();
     best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
     ++runs;
-  } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 1.0 ||
+  } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < min_wall ||
            runs < 3);
   std::printf("{\"method\": \"%s\", \"param\": %.17g, \"t_end\": %.17g, \"wall_s\": %.9g, "
               "\"runs\": %d, \"status\": \"%s\", \"steps\": %ld, \"rejected\": %ld, "
@@ -116,11 +117,11 @@ int Fall(double gamma0, double gamma1) {
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "rhs") == 0) return PrintRhs();
-  if (argc == 5 && std::strcmp(argv[1], "solve") == 0)
-    return Solve(argv[2], std::atof(argv[3]), std::atof(argv[4]));
+  if ((argc == 5 || argc == 6) && std::strcmp(argv[1], "solve") == 0)
+    return Solve(argv[2], std::atof(argv[3]), std::atof(argv[4]), argc == 6 ? std::atof(argv[5]) : 1.0);
   if (argc == 4 && std::strcmp(argv[1], "fall") == 0)
     return Fall(std::atof(argv[2]), std::atof(argv[3]));
   std::fprintf(stderr,
-               "usage: twip_peer rhs | solve rk4|dopri5 H|RTOL T | fall GAMMA0 GAMMA1\n");
+               "usage: twip_peer rhs | solve rk4|dopri5 H|RTOL T [WALL] | fall GAMMA0 GAMMA1\n");
   return 2;
 }

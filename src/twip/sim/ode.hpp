@@ -230,8 +230,8 @@ class DormandPrince54 {
     f(t_eval, x_, k1_);
     t_prev_ = t;
     h_prev_ = 0;
-    dense_[0] = x_;
-    for (int i = 1; i < 5; ++i) dense_[i].setZero();
+    x_prev_ = x_;
+    dense_valid_ = false;
   }
   template <class F>
   void Reset(F&& f, double t, const Vec<N>& x) {
@@ -292,33 +292,45 @@ class DormandPrince54 {
   /// Accepts the last trial step: it becomes the current point, k7 becomes the next k1 (FSAL)
   /// and the dense output now covers [t_prev(), t()].
   void Accept() {
-    constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
-                     d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
-                     d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
-    const double h = h_trial_;
-    // dopri5's rcont1..5: x(theta) = r1 + th*(r2 + (1-th)*(r3 + th*(r4 + (1-th)*r5))).
-    dense_[0] = x_;
-    dense_[1] = x_new_ - x_;
-    dense_[2] = h * k1_ - dense_[1];
-    dense_[3] = dense_[1] - h * k7_ - dense_[2];
-    dense_[4] = h * (d1 * k1_ + d3 * k3_ + d4 * k4_ + d5 * k5_ + d6 * k6_ + d7 * k7_);
+    // The dense output's coefficients are computed on the first Interpolate (most steps of a
+    // solve have no output time or event in them); the stages stay as they are until the next
+    // TryStep, and the step's first stage is kept in k7_ (swapped with the new k1).
+    x_prev_ = x_;
+    k1_.swap(k7_);
+    dense_valid_ = false;
     t_prev_ = t_;
-    h_prev_ = h;
+    h_prev_ = h_trial_;
     t_ = t_trial_;
     x_ = x_new_;
-    k1_ = k7_;
   }
 
   /// Dense output at t in [t_prev(), t()] of the last accepted step (exact end values at the
-  /// ends). Before the first Accept it returns x().
+  /// ends), until the next TryStep (whose stages overwrite the step's). Before the first Accept
+  /// it returns x().
   void Interpolate(double t, Vec<N>& out) const {
     if (t == t_ || h_prev_ == 0) {
       out = x_;
       return;
     }
     if (t == t_prev_) {
-      out = dense_[0];
+      out = x_prev_;
       return;
+    }
+    if (!dense_valid_) {
+      // dopri5's rcont1..5: x(theta) = r1 + th*(r2 + (1-th)*(r3 + th*(r4 + (1-th)*r5))); the
+      // step's k1 is in k7_, its k7 in k1_ (Accept).
+      constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
+                       d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
+                       d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+      const double h = h_prev_;
+      const Vec<N>& k1 = k7_;
+      const Vec<N>& k7 = k1_;
+      dense_[0] = x_prev_;
+      dense_[1] = x_ - x_prev_;
+      dense_[2] = h * k1 - dense_[1];
+      dense_[3] = dense_[1] - h * k7 - dense_[2];
+      dense_[4] = h * (d1 * k1 + d3 * k3_ + d4 * k4_ + d5 * k5_ + d6 * k6_ + d7 * k7);
+      dense_valid_ = true;
     }
     const double th = (t - t_prev_) / h_prev_;
     const double th1 = 1.0 - th;
@@ -338,9 +350,10 @@ class DormandPrince54 {
  private:
   double rtol_, atol_;
   double t_ = 0, t_prev_ = 0, h_prev_ = 0, t_trial_ = 0, h_trial_ = 0;
-  Vec<N> x_ = Vec<N>::Zero(), x_new_ = Vec<N>::Zero(), xs_;
+  Vec<N> x_ = Vec<N>::Zero(), x_new_ = Vec<N>::Zero(), x_prev_ = Vec<N>::Zero(), xs_;
   Vec<N> k1_ = Vec<N>::Zero(), k2_, k3_, k4_, k5_, k6_, k7_ = Vec<N>::Zero();
-  Vec<N> dense_[5];
+  mutable Vec<N> dense_[5];          // of the last accepted step, when dense_valid_
+  mutable bool dense_valid_ = false;
 };
 
 namespace detail {
@@ -672,7 +685,8 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
   }
   h = std::min(h, options.max_step);
 
-  double facold = 1e-4;
+  const double kLogFacoldMin = std::log(1e-4);
+  double log_facold = kLogFacoldMin;  // log of dopri5's facold
   bool rejected = false;
   bool last_nonfinite = false;
   while (true) {
@@ -699,8 +713,11 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
       h = hh * kFacMin;
       continue;
     }
-    const double fac11 = std::pow(err, kExpo);
+    // dopri5's err^expo1 and facold^beta, as exponentials of logarithms: one log per step (the
+    // old one is kept) and one exp, where two pow calls were 12 % of a step of the robot.
+    const double log_err = std::log(err);  // -inf for err = 0: fac = 0, as pow gives
     if (err > 1) {
+      const double fac11 = std::exp(kExpo * log_err);
       ++stats.steps_rejected;
       last_nonfinite = false;
       rejected = true;
@@ -708,12 +725,12 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
       continue;
     }
     // Accepted.
-    double fac = fac11 / std::pow(facold, kBeta);
+    double fac = std::exp(kExpo * log_err - kBeta * log_facold);  // fac11 / facold^beta
     fac = std::clamp(fac / kSafety, 1.0 / kFacMax, 1.0 / kFacMin);
     double h_new = hh / fac;
     if (land) h_new = std::max(h_new, h);  // a step cut short by a stop says little about h
     if (rejected) h_new = std::min(h_new, hh);
-    facold = std::max(err, 1e-4);
+    log_facold = std::max(log_err, kLogFacoldMin);  // facold = max(err, 1e-4)
     rejected = false;
     last_nonfinite = false;
 
