@@ -233,12 +233,27 @@ TEST(ClosedLoopLanes, FewerRunsThanLanesAndTrueState) {
   ExpectLanesEqualScalar(scs);
 }
 
+TEST(ClosedLoopLanes, PayloadFromTheStartEqualsScalarRuns) {
+  // The controller designed on the nominal robot, a payload it does not know about on the plant
+  // (examples/sweep_grid.toml): the payload is in the lane's robot from the start.
+  std::vector<Scenario> scs = Variations(
+      "balance_lqr.toml", {"disturbance.payload_time=0", "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
+  for (const Scenario& sc : scs) ASSERT_TRUE(CanRunInLanes(sc));
+  ExpectLanesEqualScalar(scs);
+  // The payload changes the runs (else this would not test it).
+  const Scenario plain = Load("balance_lqr.toml", {"simulation.duration=2"});
+  const Scenario loaded = Load("balance_lqr.toml", {"simulation.duration=2", "disturbance.payload_time=0",
+                                                    "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
+  EXPECT_GT(std::abs(SimulateClosedLoop(plain).closed_loop->energy_drawn - SimulateClosedLoop(loaded).closed_loop->energy_drawn), 1e-3);
+}
+
 TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
   const Scenario lqr = Load("balance_lqr.toml");
   EXPECT_TRUE(CanRunInLanes(lqr));
   EXPECT_FALSE(CanRunInLanes(Load("disturbances.toml")));
   EXPECT_FALSE(CanRunInLanes(Load("balance_lqr_voltage.toml")));
   EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"simulation.integrator=dopri5"})));
+  EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"})));
   const Scenario other_rate = Load("balance_lqr.toml", {"controller.rate=250"});
   EXPECT_FALSE(SameTimeLine(lqr, other_rate));
   EXPECT_TRUE(SameTimeLine(lqr, Load("balance_lqr.toml", {"robot.m_ch=5"})));

@@ -100,6 +100,13 @@ assert [int(r["index"]) for r in rows] == list(range(117))
 assert rows[0]["disturbance.payload_mass"] == "0" and rows[12]["disturbance.payload_mass"] == "0"
 assert rows[13]["disturbance.payload_mass"] == "0.5" and rows[12]["initial.gamma"] == "0.6"
 EOF
+# Its payload is there from t = 0, so its runs go in lanes too, with the same bytes.
+"$twip" sweep "$src/examples/sweep_grid.toml" --no-lanes -o "$tmp/grid_nolanes" -q
+check "grid example: runs.csv identical without lanes" cmp "$tmp/grid/runs.csv" "$tmp/grid_nolanes/runs.csv"
+check "grid example: every run in lanes" $py - "$tmp/grid/summary.json" <<'EOF'
+import json, sys
+assert json.load(open(sys.argv[1]))["lanes"]["runs"] == 117
+EOF
 
 # ---- SIGINT: a clean stop ---------------------------------------------------------------------------
 "$twip" sweep "$sweep" --runs 100000 --threads 2 -o "$tmp/int" -q &

@@ -655,7 +655,10 @@ namespace twip {
 bool CanRunInLanes(const Scenario& sc) {
   if (!sc.closed_loop || sc.integrator != IntegratorKind::kRk4) return false;
   const control::ClosedLoopSpec& cl = *sc.closed_loop;
-  return cl.controller.output == InputQuantity::kTorque && !cl.disturbance.push && !cl.disturbance.payload &&
+  // A payload there from t = 0 is part of the robot before the lanes are loaded (the first
+  // instant puts it on); one that comes later would change a lane's robot in mid-run.
+  const bool payload_from_start = !cl.disturbance.payload || SameInstant(0, cl.disturbance.payload->t);
+  return cl.controller.output == InputQuantity::kTorque && !cl.disturbance.push && payload_from_start &&
          cl.disturbance.slope == 0;
 }
 

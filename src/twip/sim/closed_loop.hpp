@@ -26,8 +26,9 @@ namespace twip {
 SimulationResult SimulateClosedLoop(const Scenario& scenario);
 
 /// Whether SimulateClosedLoopLanes can run the scenario: a closed loop with torque output
-/// integrated by RK4, without push, payload or slope (the plant of every lane is then
-/// sim::CalcTorquePlantTimeDerivatives without loads).
+/// integrated by RK4, without push or slope and with no payload or one there from t = 0 (the
+/// plant of every lane is then sim::CalcTorquePlantTimeDerivatives without loads, its robot fixed
+/// for the run).
 bool CanRunInLanes(const Scenario& scenario);
 
 /// Whether two scenarios have the same time line (the same instants: controller rate, delay,
