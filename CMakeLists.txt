@@ -88,6 +88,7 @@ add_library(twip_lib
   src/twip/control/lqr.cpp
   src/twip/control/estimation.cpp
   src/twip/sim/closed_loop.cpp
+  src/twip/sim/closed_loop_lanes.cpp
   src/twip/sim/batch.cpp
   src/twip/report/report.cpp
   src/twip/report/figures.cpp

@@ -38,7 +38,9 @@ def make_rhs(p=P, modified=True, tau1=0.0, tau2=0.0):
     sin, cos = math.sin, math.cos
 
     def f(t, y):
-        _, _, th, ga, _, _, u, td, gd = y
+        # Python floats: arithmetic on numpy scalars would make SciPy's side 2x slower than it
+        # need be (1.7 vs 3.6 us per call here), and the comparison is against SciPy at its best.
+        _, _, th, ga, _, _, u, td, gd = y.tolist()
         s, c = sin(ga), cos(ga)
         w1 = (u - l * td) * inv_r
         w2 = (u + l * td) * inv_r

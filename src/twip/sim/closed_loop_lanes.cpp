@@ -1,0 +1,314 @@
+// The closed loop of up to 8 runs with their plants in SIMD lanes (SimulateClosedLoopLanes): the
+// runs' loops are LoopRun (loop_run.hpp, the code of a single run), the plants' steps the lane
+// kernels of sim/batch.hpp.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "twip/sim/batch.hpp"
+#include "twip/sim/closed_loop.hpp"
+#include "twip/sim/loop_run.hpp"
+
+namespace twip {
+namespace {
+
+using sim_detail::kInf;
+using sim_detail::LoopRun;
+using sim_detail::SameInstant;
+
+// |pitch| below which no terminal event of the run can fire, with a margin for the rounding of
+// the events' own functions: the pitch limit, and a quarter turn if the chassis can touch the
+// floor (its clearance r_w + extent cos(gamma) is positive for |gamma| < pi/2).
+double SafePitch(const Scenario& sc, std::span<const sim::OdeEvent<kStateSize + 1>> events) {
+  for (const auto& e : events)  // a new terminal event needs its bound here
+    if (e.name != "pitch_limit" && e.name != "floor_contact")
+      throw std::logic_error("SafePitch: no pitch bound for the event '" + e.name + "'");
+  double safe = kInf;
+  if (sc.pitch_limit) safe = std::min(safe, *sc.pitch_limit);
+  if (sc.floor_contact && sc.params.chassis_extent > sc.params.r_w) safe = std::min(safe, std::numbers::pi / 2);
+  return safe * (1 - 1e-9) - 1e-9;
+}
+
+// LaneSegment's arrays, kept from segment to segment (zeroing ~10 kB per segment showed).
+struct LaneWorkspace {
+  static constexpr int M = LoopRun<kStateSize>::M;
+  sim::TorquePlantLanes plant;
+  std::array<sim::LaneVec, 2> xb, fb;                  // the step's start and end, swapped by index
+  sim::detail::HermiteInterpolant<sim::LaneVec> step;  // all lanes
+  sim::LaneVec xs;                                     // interpolated at a grid point
+  std::array<sim::OdeResult<M>, sim::kLaneCount> res;  // each lane's segment
+  sim::detail::HermiteStep<M> lane;                    // one lane, for its events
+  int cur = 0;                                         // xb[cur], fb[cur]: the current point
+  bool loaded = false;                                 // the lanes hold the runs' robots
+  std::array<int, sim::kLaneCount> twin_of;            // an idle lane: the live lane it copies
+  LaneWorkspace() { twin_of.fill(-1); }
+};
+
+// Lane i is 0 if every component of lane i of v is finite, NaN otherwise.
+sim::LaneScalar NonFinite(const sim::LaneVec& v) {
+  sim::LaneScalar bad = 0.0;
+  for (int j = 0; j < sim::kTorquePlantSize; ++j) bad += v[j] - v[j];
+  return bad;
+}
+
+// Integrates the plants of the runs that are not done from their common t() to t_next, as
+// SolveOde's RK4 would for each on its own, and hands each its segment's outcome.
+//
+// Per step: the kernel of sim/batch.hpp for all lanes; a lane whose |pitch| leaves SafePitch
+// goes through SolveOde's own event and sampling code (detail::StepSampler) for that step, the
+// others are sampled on the output grid by the same Hermite interpolant, evaluated for all lanes.
+void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std::span<const int> live,
+                 std::span<const double> safe_pitch, double t0, double t1, std::span<const double> grid,
+                 LaneWorkspace& w) {
+  using Run = LoopRun<kStateSize>;
+  constexpr int M = Run::M;
+  using V = Run::V;
+  using sim::LaneVec;
+  const double h = runs[live[0]]->options().step;
+
+  sim::TorquePlantLanes& plant = w.plant;
+  plant.variant = runs[live[0]]->plant().variant;
+  std::array<LaneVec, 2>& xb = w.xb;
+  std::array<LaneVec, 2>& fb = w.fb;
+  int& cur = w.cur;
+  // The robots and their states stay in the lanes from segment to segment (lanes have no
+  // payload, and instants do not move the plant); only the held torques change.
+  if (!w.loaded) {
+    for (int i = 0; i < sim::kLaneCount; ++i) {
+      const Run& r = *runs[static_cast<std::size_t>(i) < runs.size() ? static_cast<std::size_t>(i) : 0];
+      plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
+      sim::SetLane(xb[cur], i, r.z());
+    }
+    w.loaded = true;
+  }
+  // A lane whose run has ended would go on integrating a fallen robot, whose angles may grow
+  // past SinCos's fast range (or become inf) and slow every lane down: it follows the first
+  // live lane instead, as its twin (same robot, state and torques, so the same numbers: copied
+  // once, then only the torques of each segment).
+  std::array<bool, sim::kLaneCount> is_live{};
+  for (int i : live) is_live[i] = true;
+  const Run& lead = *runs[live[0]];
+  for (int i = 0; i < sim::kLaneCount; ++i) {
+    if (is_live[i]) continue;
+    if (w.twin_of[i] != live[0]) {
+      plant.SetLane(i, lead.plant().k, Input{lead.plant().held.ch1, lead.plant().held.ch2});
+      sim::SetLane(xb[cur], i, sim::GetLane(xb[cur], live[0]));
+      w.twin_of[i] = live[0];
+    }
+    plant.tau.tau1.set(i, lead.plant().held.ch1);
+    plant.tau.tau2.set(i, lead.plant().held.ch2);
+  }
+  std::array<sim::OdeResult<M>, sim::kLaneCount>& res = w.res;
+  std::array<bool, sim::kLaneCount> running{};
+  for (int i : live) {
+    const Run& r = *runs[i];
+    res[i].status = sim::OdeStatus::kCompleted;
+    res[i].events.clear();
+    res[i].message.clear();
+    plant.tau.tau1.set(i, r.plant().held.ch1);
+    plant.tau.tau2.set(i, r.plant().held.ch2);
+    running[i] = true;
+  }
+  const auto end = [&](int i, sim::OdeStatus status, std::string message) {
+    res[i].status = status;
+    res[i].message = std::move(message);
+    running[i] = false;
+  };
+  std::size_t next = 0;
+  for (; next < grid.size() && grid[next] <= t0; ++next)
+    for (int i : live) runs[i]->Record(t0, runs[i]->z());
+  sim::CalcTorquePlantLanes(plant, xb[cur], fb[cur]);
+  const sim::LaneScalar bad_x0 = NonFinite(xb[cur]), bad_f0 = NonFinite(fb[cur]);
+  // Every running lane has taken the same steps: one set of counters, copied into a lane's
+  // result when it stops.
+  sim::OdeStats seg;
+  seg.rhs_evaluations = 1;
+  for (int i : live) {
+    if (bad_x0[i] != 0) end(i, sim::OdeStatus::kNonFinite, "non-finite initial state");
+    else if (bad_f0[i] != 0) end(i, sim::OdeStatus::kNonFinite, "non-finite f at t0");
+    if (!running[i]) res[i].t_final = t0, res[i].x_final = runs[i]->z(), res[i].stats = seg;
+  }
+
+  sim::detail::HermiteInterpolant<LaneVec>& step = w.step;
+  LaneVec& xs = w.xs;
+  sim::detail::HermiteStep<M>& lane = w.lane;
+  V x_lane;
+  double t = t0;
+  long k = 0;
+  int n_running = 0;
+  for (int i : live) n_running += running[i];
+  sim::LaneStepPlan plan;
+  plan.t0 = t0, plan.h = h, plan.t1 = t1;
+  while (t < t1 && n_running > 0) {
+    // The steps that need no look run in the kernel; this loop takes the one that does.
+    plan.k = k, plan.t = t;
+    plan.watch_t = next < grid.size() ? grid[next] : std::numeric_limits<double>::infinity();
+    for (int i = 0; i < sim::kLaneCount; ++i) {
+      plan.watch[i] = running[i];
+      plan.pitch_bound.set(i, running[i] ? std::max(safe_pitch[i], 0.0) : 0.0);
+    }
+    const sim::LaneSteps quiet = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    seg.rhs_evaluations += 4 * quiet.quiet_steps;
+    seg.steps_accepted += quiet.quiet_steps;
+    if (quiet.quiet_steps > 0) {
+      seg.smallest_step = std::min(seg.smallest_step, quiet.smallest);
+      seg.largest_step = std::max(seg.largest_step, quiet.largest);
+    }
+    k = quiet.k;
+    t = quiet.t;
+    const double t_new = quiet.t_new;
+    const bool land = quiet.landed;
+    const LaneVec &x0 = xb[1 - cur], &f0 = fb[1 - cur];
+    const LaneVec &x1 = xb[cur], &f1 = fb[cur];
+    const sim::LaneScalar& bad = quiet.non_finite;
+    std::size_t last = next;  // grid points in (t, t_new]
+    while (last < grid.size() && grid[last] <= t_new) ++last;
+    seg.rhs_evaluations += 4;
+    // Which lanes are near an event (they take SolveOde's sampler below), which are not.
+    std::array<bool, sim::kLaneCount> near{};
+    bool any_near = false;
+    for (int i : live) {
+      if (!running[i]) continue;
+      if (bad[i] != 0) {  // as SolveOde: the last accepted point, the step not counted
+        res[i].t_final = t;
+        res[i].x_final = sim::GetLane(x0, i);
+        res[i].stats = seg;
+        end(i, sim::OdeStatus::kNonFinite, "non-finite state or f in the step" + sim::detail::AtTime(t));
+        --n_running;
+        continue;
+      }
+      near[i] = !(std::abs(x1[kGamma][i]) < safe_pitch[i]);
+      any_near |= near[i];
+    }
+    sim::detail::CountStep(seg, t_new - t);
+    if (last > next) {
+      step.t0 = t, step.t1 = t_new;
+      step.x0 = x0, step.f0 = f0, step.x1 = x1, step.f1 = f1;
+      for (std::size_t g = next; g < last; ++g) {
+        sim::InterpolateLanes(step, grid[g], xs);
+        for (int i : live)
+          if (running[i] && !near[i]) runs[i]->Record(grid[g], sim::GetLane(xs, i));
+      }
+    }
+    for (int i : live) {
+      if (!any_near) break;
+      if (!running[i] || !near[i]) continue;
+      // Near an event: SolveOde's sampler on this lane alone.
+      lane = {t, t_new, sim::GetLane(x0, i), sim::GetLane(f0, i), sim::GetLane(x1, i), sim::GetLane(f1, i)};
+      auto observer = [&](double ts, const V& zs) { runs[i]->Record(ts, zs); };
+      sim::detail::StepSampler<M, decltype(observer)> sampler(grid.subspan(next, last - next), observer,
+                                                             runs[i]->Events(), t, lane.x0);
+      double t_stop = t;
+      if (sampler.OnStep(t, t_new, lane.x1, lane, res[i], &t_stop, &x_lane)) {
+        res[i].t_final = t_stop;
+        res[i].x_final = x_lane;
+        res[i].stats = seg;
+        end(i, sim::OdeStatus::kTerminalEvent, "terminal event '" + res[i].events.back().name + "'" +
+                                                   sim::detail::AtTime(t_stop));
+        --n_running;
+      }
+    }
+    next = last;
+    t = t_new;
+    if (land) break;
+    ++k;
+  }
+  for (int i : live) {
+    if (running[i]) res[i].t_final = t, res[i].x_final = sim::GetLane(xb[cur], i), res[i].stats = seg;
+    runs[i]->EndSegment(res[i]);
+  }
+}
+
+}  // namespace
+
+bool CanRunInLanes(const Scenario& sc) {
+  if (!sc.closed_loop || sc.integrator != IntegratorKind::kRk4) return false;
+  const control::ClosedLoopSpec& cl = *sc.closed_loop;
+  // A payload there from t = 0 is part of the robot before the lanes are loaded (the first
+  // instant puts it on); one that comes later would change a lane's robot in mid-run.
+  const bool payload_from_start = !cl.disturbance.payload || SameInstant(0, cl.disturbance.payload->t);
+  return cl.controller.output == InputQuantity::kTorque && !cl.disturbance.push && payload_from_start &&
+         cl.disturbance.slope == 0;
+}
+
+bool SameTimeLine(const Scenario& a, const Scenario& b) {
+  if (!a.closed_loop || !b.closed_loop) return false;
+  const control::ClosedLoopSpec& ca = *a.closed_loop;
+  const control::ClosedLoopSpec& cb = *b.closed_loop;
+  const auto imu_period = [](const control::ClosedLoopSpec& c) { return c.sensors.enabled ? 1 / c.sensors.imu.rate : kInf; };
+  const auto enc_period = [](const control::ClosedLoopSpec& c) {
+    return c.sensors.enabled ? 1 / c.sensors.encoders.rate : kInf;
+  };
+  return a.variant == b.variant && a.integrator == b.integrator && a.step == b.step && a.duration == b.duration &&
+         a.output_step == b.output_step && a.pitch_limit == b.pitch_limit && a.floor_contact == b.floor_contact &&
+         ca.controller.rate == cb.controller.rate && ca.controller.delay == cb.controller.delay &&
+         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb);
+}
+
+std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios) {
+  using Run = LoopRun<kStateSize>;
+  if (scenarios.empty()) return {};
+  if (scenarios.size() > static_cast<std::size_t>(sim::kLaneCount))
+    throw std::invalid_argument("SimulateClosedLoopLanes: more scenarios than lanes");
+  for (const Scenario* sc : scenarios) {
+    if (!CanRunInLanes(*sc)) throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' cannot run in lanes");
+    if (!SameTimeLine(*sc, *scenarios[0]))
+      throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' has another time line");
+  }
+  const sim::ScopedFlushDenormals flush_denormals;
+  std::vector<std::unique_ptr<Run>> runs;
+  std::vector<double> safe;
+  for (const Scenario* sc : scenarios) {
+    runs.push_back(std::make_unique<Run>(*sc, nullptr));
+    safe.push_back(SafePitch(*sc, runs.back()->Events()));
+  }
+  std::vector<int> live;
+  LaneWorkspace workspace;
+  while (true) {
+    live.clear();
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      if (!runs[i]->Done()) live.push_back(static_cast<int>(i));
+    if (live.empty()) break;
+    const Run& lead = *runs[live[0]];
+    const double t0 = lead.t(), t1 = lead.NextInstant();
+    std::span<const double> grid;
+    for (int i : live) {
+      // Same time line: the same instants and grid, to the bit (a mismatch is a bug here).
+      if (runs[i]->t() != t0 || runs[i]->NextInstant() != t1)
+        throw std::logic_error("SimulateClosedLoopLanes: the lanes' instants diverged");
+      grid = runs[i]->SegmentGrid(t1);
+    }
+    LaneSegment(runs, live, safe, t0, t1, grid, workspace);
+  }
+  std::vector<SimulationResult> out;
+  for (auto& r : runs) out.push_back(r->Finish());
+  return out;
+}
+
+std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<const Scenario* const> scenarios) {
+  std::vector<std::optional<SimulationResult>> out(scenarios.size());
+  std::vector<std::size_t> lanes;
+  for (std::size_t k = 0; k < scenarios.size() && lanes.size() < static_cast<std::size_t>(sim::kLaneCount); ++k) {
+    const Scenario* sc = scenarios[k];
+    if (sc && CanRunInLanes(*sc) && (lanes.empty() || SameTimeLine(*sc, *scenarios[lanes[0]]))) lanes.push_back(k);
+  }
+  if (lanes.size() < 2) return out;
+  std::vector<const Scenario*> batch;
+  for (std::size_t k : lanes) batch.push_back(scenarios[k]);
+  try {
+    std::vector<SimulationResult> res = SimulateClosedLoopLanes(batch);
+    for (std::size_t j = 0; j < lanes.size(); ++j) out[lanes[j]] = std::move(res[j]);
+  } catch (const std::exception&) {
+    for (auto& r : out) r.reset();
+  }
+  return out;
+}
+
+}  // namespace twip
