@@ -28,6 +28,9 @@ gtest_discover_tests(test_kane TEST_PREFIX "kane." DISCOVERY_TIMEOUT 60
 twip_test(test_scenario scenario_test.cpp)
 twip_test(test_ode ode_test.cpp)
 twip_test(test_batch batch_test.cpp)
+# Lanes<8> values in baseline code (the reference side of the comparison): GCC notes that their
+# calling convention would differ from AVX-512 code; they never cross into it (all inline).
+set_source_files_properties(batch_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 twip_test(test_simulate simulate_test.cpp)
 
 # The command line end to end: outputs, exit codes, nothing written on bad input.
