@@ -203,6 +203,18 @@ TWIP_FLATTEN inline void Rk4Step(F&& f, double t, const Vec<N>& x, double h, Vec
   x_out = x + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4);
 }
 
+namespace detail {
+
+/// Whether every entry of a and b is finite: x - x is 0 for finite x and NaN for inf/NaN, and a
+/// sum of zeros cannot overflow, so one vectorised sum and one test (Eigen's allFinite tests
+/// entry by entry: ~80 instructions per RK4 step for the two checks).
+template <int N>
+inline bool AllFinite(const Vec<N>& a, const Vec<N>& b) {
+  return !std::isnan(((a - a) + (b - b)).sum());
+}
+
+}  // namespace detail
+
 /// Dormand-Prince 5(4) stepper (Hairer, Norsett & Wanner, "Solving ODEs I", sec. II.5 and the
 /// dopri5 code): 7 stages, FSAL (the 7th stage of an accepted step is the 1st of the next, so a
 /// step costs 6 evaluations), an embedded 4th-order error estimate and the 4th-order continuous
@@ -285,7 +297,7 @@ class DormandPrince54 {
           (atol_ + rtol_ * x_.array().abs().max(x_new_.array().abs()));
     const double err = std::sqrt(xs_.squaredNorm() / N);
     // A non-finite candidate can hide behind a zero norm (inf in the scale), so flag it.
-    if (!x_new_.allFinite() || !k7_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+    if (!detail::AllFinite(x_new_, k7_)) return std::numeric_limits<double>::quiet_NaN();
     return err;
   }
 
@@ -621,7 +633,7 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
       step.f0 = step.f1;
       // Also f at the new point: the Hermite end slope and (FSAL-like) the next step's first stage.
       detail::Rk4StepWithSlope(rhs, t, step.x0, step.f0, t_new - t, t_end_eval, step.x1, step.f1);
-      if (!step.x1.allFinite() || !step.f1.allFinite())
+      if (!detail::AllFinite(step.x1, step.f1))
         return finish(OdeStatus::kNonFinite, "non-finite state or f in the step" +
                                                  detail::AtTime(t));
       step.t1 = t_new;
