@@ -12,7 +12,8 @@
    most SciPy's.
 2. MuJoCo (if built): the same robot (twip_mujoco.cpp), Euler at 1 ms, 100 s vs twip RK4 at 1 ms,
    and the time the chassis takes to fall from 0.05 rad to horizontal with zero torque in both.
-Ratios are of simulated seconds per wall second (speed-ups of twip), all from this run.
+Ratios are of simulated seconds per wall second (speed-ups of twip), all from this run; each
+side is the fastest of 3 alternating timings (best_of_pairs).
 """
 import json
 import math
@@ -32,6 +33,17 @@ T_END = 100.0
 def run_json(*cmd):
     out = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, check=True)
     return json.loads(out.stdout)
+
+
+def best_of_pairs(twip, peer, pairs=3):
+    """Times twip and its peer alternately, `pairs` times, and keeps the fastest of each: on a
+    shared machine whose speed drifts, both sides of a ratio then get its quiet moments."""
+    best_t = best_p = None
+    for _ in range(pairs):
+        t, p = twip(), peer()
+        best_t = t if best_t is None or t["wall_s"] < best_t["wall_s"] else best_t
+        best_p = p if best_p is None or p["wall_s"] < best_p["wall_s"] else best_p
+    return best_t, best_p
 
 
 def err_vs(ref, x):
@@ -60,8 +72,8 @@ def main():
     res["reference"] = ref
     scipy_rows = []
     for rtol in (1e-6, 1e-8, 1e-10):
-        tw = run_json(peer, "solve", "dopri5", rtol, T_END)
-        sp = twip_scipy.time_solve_ivp(rtol, 1e-12, T_END)
+        tw, sp = best_of_pairs(lambda: run_json(peer, "solve", "dopri5", rtol, T_END),
+                               lambda: twip_scipy.time_solve_ivp(rtol, 1e-12, T_END))
         ratio = sp["wall_s"] / tw["wall_s"]
         scipy_rows.append({"rtol": rtol, "atol": 1e-12, "twip": tw, "scipy": sp,
                            "twip_error": err_vs(ref["x_final"], tw["x_final"]),
@@ -86,8 +98,8 @@ def main():
         rows.append((f"  the same at equal error", tq["wall_s"], sp["wall_s"], eq["speedup"],
                      f"twip rtol {loosest:.3g}: steps {tq['steps']}, error {eq['twip_error']:.1e}"))
     res["scipy_rk45"] = scipy_rows
-    tw = run_json(peer, "solve", "rk4", 1e-3, T_END)
-    np_rk4 = twip_scipy.time_numpy_rk4(1e-3, 10.0)  # 10 s suffice for the rate
+    tw, np_rk4 = best_of_pairs(lambda: run_json(peer, "solve", "rk4", 1e-3, T_END),
+                               lambda: twip_scipy.time_numpy_rk4(1e-3, 10.0))  # 10 s suffice for the rate
     ratio = (np_rk4["wall_s"] / np_rk4["t_end"]) / (tw["wall_s"] / tw["t_end"])
     res["numpy_rk4"] = {"step": 1e-3, "twip": tw, "numpy": np_rk4, "speedup": ratio}
     rows.append(("RK4 1 ms vs numpy RK4 1 ms", tw["wall_s"],
@@ -96,7 +108,8 @@ def main():
 
     # ---- MuJoCo ----
     if os.path.exists(mujoco):
-        mj = run_json(mujoco, "run", T_END)
+        tw, mj = best_of_pairs(lambda: run_json(peer, "solve", "rk4", 1e-3, T_END),
+                               lambda: run_json(mujoco, "run", T_END))
         ratio = mj["wall_s"] / tw["wall_s"]
         fall_tw = run_json(peer, "fall", 0.05, math.pi / 2)
         fall_mj = run_json(mujoco, "fall", 0.05, math.pi / 2)

@@ -464,6 +464,10 @@ class StepSampler {
     for (; next_ < out_.size() && out_[next_] <= t0; ++next_) observer_(t0, x0);  // == t0
   }
 
+  /// Whether OnStep has anything to do for a step ending at t_new (an event to watch, an output
+  /// time reached): the solvers skip the call otherwise (most steps of a run without output).
+  bool Wants(double t_new) const { return !events_.empty() || (next_ < out_.size() && out_[next_] <= t_new); }
+
   /// Handles the accepted step (t_old, t_new] whose dense output is `interp(t, out)`. Returns
   /// true if a terminal event fired; then *t_stop/*x_stop is the event point.
   template <class Interp>
@@ -632,7 +636,8 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
       step.x0 = step.x1;
       step.f0 = step.f1;
       // Also f at the new point: the Hermite end slope and (FSAL-like) the next step's first stage.
-      detail::Rk4StepWithSlope(rhs, t, step.x0, step.f0, t_new - t, t_end_eval, step.x1, step.f1);
+      detail::Rk4StepWithSlope(f, t, step.x0, step.f0, t_new - t, t_end_eval, step.x1, step.f1);
+      stats.rhs_evaluations += 4;  // counted here, not in each call (rhs): one add per step
       if (!detail::AllFinite(step.x1, step.f1))
         return finish(OdeStatus::kNonFinite, "non-finite state or f in the step" +
                                                  detail::AtTime(t));
@@ -642,7 +647,7 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
       x = step.x1;
       result.t_final = t;
       result.x_final = x;
-      if (sampler.OnStep(step.t0, t_new, step.x1, step, result, &t_event, &x_event)) {
+      if (sampler.Wants(t_new) && sampler.OnStep(step.t0, t_new, step.x1, step, result, &t_event, &x_event)) {
         result.t_final = t_event;
         result.x_final = x_event;
         return finish(OdeStatus::kTerminalEvent, "terminal event '" + result.events.back().name +
@@ -752,7 +757,7 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
     result.t_final = t;
     result.x_final = dp.x();
     auto interp = [&dp](double tt, Vec<N>& out) { dp.Interpolate(tt, out); };
-    if (sampler.OnStep(dp.t_prev(), t, dp.x(), interp, result, &t_event, &x_event)) {
+    if (sampler.Wants(t) && sampler.OnStep(dp.t_prev(), t, dp.x(), interp, result, &t_event, &x_event)) {
       result.t_final = t_event;
       result.x_final = x_event;
       return finish(OdeStatus::kTerminalEvent, "terminal event '" + result.events.back().name +
