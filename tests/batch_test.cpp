@@ -149,6 +149,104 @@ TEST(Lanes, Rk4StepIsTheScalarStepLaneByLane) {
   });
 }
 
+// Rk4StepsTorquePlantLanes against one Rk4StepTorquePlantLanes call per step on the same time
+// line: the same bits, and it hands back exactly the first step that needs a look.
+TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
+  ForEachIsa([] {
+    const Case c = MakeCase(7);
+    sim::TorquePlantLanes plant;
+    std::array<LaneVec, 2> xb, fb;
+    for (int i = 0; i < kLaneCount; ++i) {
+      plant.SetLane(i, c.k[i], c.tau[i]);
+      sim::SetLane(xb[0], i, c.z[i]);
+      xb[0][kGamma].set(i, 0.1 * i);  // lane i starts at pitch 0.1 i [rad]
+    }
+    sim::CalcTorquePlantLanes(plant, xb[0], fb[0]);
+    const std::array<LaneVec, 2> xb0 = xb, fb0 = fb;
+    sim::LaneStepPlan plan;
+    plan.t0 = 0.3, plan.h = 1e-3, plan.t1 = 0.35;  // 50 steps, the last one landing on t1
+    plan.t = plan.t0;
+    // The reference: single steps, as the driver took them before.
+    const auto single = [&](long k, double t, LaneVec& x, LaneVec& f, LaneScalar& bad) {
+      double t_new = plan.t0 + static_cast<double>(k + 1) * plan.h;
+      if (t_new >= plan.t1 - 1e-9 * plan.h) t_new = plan.t1;
+      LaneVec x1, f1;
+      sim::Rk4StepTorquePlantLanes(plant, x, f, t_new - t, x1, f1, bad);
+      x = x1, f = f1;
+      return t_new;
+    };
+    const auto expect_same = [](const LaneVec& a, const LaneVec& b) {
+      for (int j = 0; j < sim::kTorquePlantSize; ++j)
+        for (int i = 0; i < kLaneCount; ++i) ASSERT_EQ(Bits(a[j][i]), Bits(b[j][i])) << j << " " << i;
+    };
+    // 1. Nothing watched, no output time: it lands, all 50 steps.
+    int cur = 0;
+    plan.watch_t = std::numeric_limits<double>::infinity();
+    sim::LaneSteps r = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    EXPECT_TRUE(r.landed);
+    EXPECT_EQ(r.quiet_steps, 49);
+    EXPECT_EQ(r.t_new, plan.t1);
+    LaneVec x = xb0[0], f = fb0[0];
+    LaneScalar bad;
+    double t = plan.t0;
+    for (long k = 0; k < 50; ++k) t = single(k, t, x, f, bad);
+    EXPECT_EQ(r.t, plan.t0 + 49 * plan.h);
+    expect_same(xb[cur], x);
+    expect_same(fb[cur], f);
+    // 2. An output time inside step 12 (t in (0.312, 0.313]): that step is handed back.
+    xb = xb0, fb = fb0, cur = 0;
+    plan.watch_t = 0.3125;
+    r = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    EXPECT_FALSE(r.landed);
+    EXPECT_EQ(r.k, 12);
+    EXPECT_EQ(r.quiet_steps, 12);
+    EXPECT_LT(r.t, plan.watch_t);
+    EXPECT_GE(r.t_new, plan.watch_t);
+    // 3. A watched lane reaching its pitch bound: the first step that ends at or beyond it.
+    plan.watch_t = std::numeric_limits<double>::infinity();
+    const int lane = 3;
+    x = xb0[0], f = fb0[0], t = plan.t0;
+    double bound = 0;  // the lane's |pitch| at the end of step 20
+    for (long k = 0; k <= 20; ++k) t = single(k, t, x, f, bad);
+    bound = std::abs(x[kGamma][lane]);
+    ASSERT_NE(bound, std::abs(xb0[0][kGamma][lane]));  // the pitch moves
+    long first = -1;
+    // The first step whose end has |pitch| >= bound, from the single steps.
+    x = xb0[0], f = fb0[0], t = plan.t0;
+    for (long k = 0; k < 50; ++k) {
+      t = single(k, t, x, f, bad);
+      if (!(std::abs(x[kGamma][lane]) < bound)) {
+        first = k;
+        break;
+      }
+    }
+    ASSERT_GE(first, 0);
+    xb = xb0, fb = fb0, cur = 0;
+    plan.watch = {};
+    plan.watch[lane] = true;
+    plan.pitch_bound = std::numeric_limits<double>::infinity();
+    plan.pitch_bound.set(lane, bound);
+    r = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    EXPECT_EQ(r.k, first);
+    EXPECT_FALSE(r.landed);
+    expect_same(xb[cur], x);
+    // The same bound on an unwatched lane changes nothing: it lands.
+    xb = xb0, fb = fb0, cur = 0;
+    plan.watch = {};
+    EXPECT_TRUE(sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur).landed);
+    // 4. A non-finite watched lane is handed back after the first step, with its NaN flag.
+    xb = xb0, fb = fb0, cur = 0;
+    xb[0][kU].set(5, std::numeric_limits<double>::infinity());
+    plan.watch = {};
+    plan.watch[5] = true;
+    plan.pitch_bound = std::numeric_limits<double>::infinity();
+    r = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    EXPECT_EQ(r.k, 0);
+    EXPECT_TRUE(std::isnan(r.non_finite[5]));
+    EXPECT_EQ(r.non_finite[4], 0.0);
+  });
+}
+
 std::filesystem::path Example(const std::string& name) {
   return std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / name;
 }

@@ -42,10 +42,10 @@ struct LaneTypes<8> {
   typedef std::uint64_t U __attribute__((vector_size(64)));
 };
 
-// The OR of all lanes: the halves ORed down to one lane. Lane tests below are built on it with
-// integer operations, not comparisons: a vector comparison needs AVX-512DQ to become a vector
-// again, and GCC splits it into one scalar comparison per lane without (that cost 80 % more
-// time per RK4 step of 8 lanes than the vector work it guards).
+// The OR of all lanes: the halves ORed down to one lane. The lane tests below are integer
+// operations on the bits ORed this way, not comparisons: turning a vector comparison back into a
+// vector needs AVX-512DQ, and without it GCC makes one scalar comparison per lane (tried: the RK4
+// step of 8 lanes took 80 % longer; the per-lane loops it replaced cost ~10 %).
 inline std::uint64_t OrLanes(LaneTypes<2>::U m) { return m[0] | m[1]; }
 inline std::uint64_t OrLanes(LaneTypes<4>::U m) {
   return OrLanes(LaneTypes<2>::U(__builtin_shufflevector(m, m, 0, 1) | __builtin_shufflevector(m, m, 2, 3)));

@@ -34,8 +34,8 @@ class StateT : public Eigen::Matrix<Scalar, kStateSize, 1> {
  public:
   using Base = Eigen::Matrix<Scalar, kStateSize, 1>;
   StateT() : Base(Base::Zero()) {}
-  /// Tag of the constructor that leaves the entries uninitialised (for code that writes every
-  /// entry next: zeroing 9 SIMD lanes first showed in the integrators' inner loop).
+  /// Tag of the constructor that leaves the entries uninitialised, for code that writes every
+  /// entry next (CalcTimeDerivatives, also for states of SIMD lanes).
   struct NoInit {};
   explicit StateT(NoInit) {}
   template <class Other>

@@ -81,7 +81,7 @@ struct LaneSteps {
 /// Rk4StepTorquePlantLanes from xb[cur], fb[cur] (the state and f at plan.t), step after step,
 /// each one's end written to the other buffer and cur switched to it, until a step needs the
 /// caller's look (LaneSteps). The same steps, to the bit, as one Rk4StepTorquePlantLanes call
-/// per step; the vector state stays in the kernel between steps.
+/// per step, in one call of the kernel.
 LaneSteps Rk4StepsTorquePlantLanes(const TorquePlantLanes& plant, const LaneStepPlan& plan,
                                    std::array<LaneVec, 2>& xb, std::array<LaneVec, 2>& fb, int& cur);
 

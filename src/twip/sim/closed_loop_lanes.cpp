@@ -78,8 +78,8 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   std::array<LaneVec, 2>& xb = w.xb;
   std::array<LaneVec, 2>& fb = w.fb;
   int& cur = w.cur;
-  // The robots and their states stay in the lanes from segment to segment (lanes have no
-  // payload, and instants do not move the plant); only the held torques change.
+  // The robots and their states stay in the lanes from segment to segment (a lane's payload, if
+  // any, is on from t = 0, and instants do not move the plant); only the held torques change.
   if (!w.loaded) {
     for (int i = 0; i < sim::kLaneCount; ++i) {
       const Run& r = *runs[static_cast<std::size_t>(i) < runs.size() ? static_cast<std::size_t>(i) : 0];
