@@ -15,6 +15,7 @@
 #include "twip/sim/closed_loop.hpp"
 #include "twip/sim/ode.hpp"
 #include "twip/sim/simulate.hpp"
+#include "twip/sweep/sweep.hpp"
 
 namespace twip {
 namespace {
@@ -181,7 +182,11 @@ BENCHMARK(BM_Table6Run)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // One closed-loop run with sensors: examples/balance_lqr.toml (10 s, LQR at 200 Hz with IMU and
 // encoders at 500 Hz, Kalman estimator, RK4 at 0.5 ms) and the same on the true state.
+// Freed memory is kept, as the sweep commands do (sweep::KeepFreedMemory): otherwise glibc
+// unmaps the recorded samples after each iteration and faults them in again, and the 8 runs in
+// lanes measured 31-46 ms instead of 8.5 ms after the benchmarks before them.
 void BM_ClosedLoopRun(benchmark::State& st) {
+  sweep::KeepFreedMemory();
   const bool sensors = st.range(0) != 0;
   std::vector<std::string> sets;
   if (!sensors) sets = {"estimator.type=true_state", "sensors.enabled=false"};
@@ -197,6 +202,7 @@ BENCHMARK(BM_ClosedLoopRun)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 // The same run for 8 robots (chassis mass 3.6-4.3 kg) at once in SIMD lanes
 // (SimulateClosedLoopLanes); items/s = runs per second, to compare with 1 / BM_ClosedLoopRun.
 void BM_ClosedLoopRunLanes(benchmark::State& st) {
+  sweep::KeepFreedMemory();
   const bool sensors = st.range(0) != 0;
   std::vector<Scenario> scs;
   for (int i = 0; i < sim::kLaneCount; ++i) {
