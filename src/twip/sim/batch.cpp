@@ -22,10 +22,7 @@ inline void Step(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1,
                  LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite) {
   auto f = [&p](double, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); };
   detail::Rk4StepWithSlope(f, 0.0, x, k1, h, h, x_out, f_out);
-  // v - v is 0 for finite v and NaN for inf/NaN; a sum keeps any NaN.
-  LaneScalar bad = 0.0;
-  for (int j = 0; j < kTorquePlantSize; ++j) bad += (x_out[j] - x_out[j]) + (f_out[j] - f_out[j]);
-  non_finite = bad;
+  non_finite = NonFinite(x_out) + NonFinite(f_out);
 }
 
 inline void Interpolate(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) { step(t, out); }

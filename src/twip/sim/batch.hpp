@@ -45,6 +45,14 @@ inline void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x) {
   for (int j = 0; j < kTorquePlantSize; ++j) v[j].set(i, x[j]);
 }
 
+/// Lane i is 0 if every component of lane i of v is finite, NaN otherwise (v - v is 0 for finite
+/// v and NaN for inf/NaN; a sum keeps any NaN).
+inline LaneScalar NonFinite(const LaneVec& v) {
+  LaneScalar bad = 0.0;
+  for (int j = 0; j < kTorquePlantSize; ++j) bad += v[j] - v[j];
+  return bad;
+}
+
 /// dz/dt of every lane (CalcTorquePlantTimeDerivatives, no external forces).
 void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz);
 

@@ -51,13 +51,6 @@ struct LaneWorkspace {
   LaneWorkspace() { twin_of.fill(-1); }
 };
 
-// Lane i is 0 if every component of lane i of v is finite, NaN otherwise.
-sim::LaneScalar NonFinite(const sim::LaneVec& v) {
-  sim::LaneScalar bad = 0.0;
-  for (int j = 0; j < sim::kTorquePlantSize; ++j) bad += v[j] - v[j];
-  return bad;
-}
-
 // Integrates the plants of the runs that are not done from their common t() to t_next, as
 // SolveOde's RK4 would for each on its own, and hands each its segment's outcome.
 //
@@ -125,7 +118,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   for (; next < grid.size() && grid[next] <= t0; ++next)
     for (int i : live) runs[i]->Record(t0, runs[i]->z());
   sim::CalcTorquePlantLanes(plant, xb[cur], fb[cur]);
-  const sim::LaneScalar bad_x0 = NonFinite(xb[cur]), bad_f0 = NonFinite(fb[cur]);
+  const sim::LaneScalar bad_x0 = sim::NonFinite(xb[cur]), bad_f0 = sim::NonFinite(fb[cur]);
   // Every running lane has taken the same steps: one set of counters, copied into a lane's
   // result when it stops.
   sim::OdeStats seg;
