@@ -12,7 +12,7 @@ count() {  # kernel, iterations -> collected instructions
     sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
 }
 printf '%-8s %14s\n' kernel "instr/op"
-for k in rhs rk4 dopri5; do
+for k in rhs rk4 dopri5 lanes; do
   a=$(count "$k" "$n")
   b=$(count "$k" $((2 * n)))
   printf '%-8s %14.1f\n' "$k" "$(echo "($b - $a) / $n" | bc -l)"

@@ -1,13 +1,14 @@
 // Load-independent cost of the plant kernels: run one kernel N times, so that callgrind's
 // instruction count (bench/count_instructions.sh: the difference of two N) gives instructions
 // per operation. Not a benchmark by itself (no timing); not part of the test run.
-//   twip_count KERNEL N     KERNEL = rhs | rk4 | dopri5
+//   twip_count KERNEL N     KERNEL = rhs | rk4 | dopri5 | lanes (one RK4 step of 8 robots)
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <numbers>
 
 #include "twip/model/dynamics.hpp"
+#include "twip/sim/batch.hpp"
 #include "twip/sim/ode.hpp"
 
 namespace {
@@ -34,7 +35,7 @@ inline void Escape(T& v) {
 
 int main(int argc, char** argv) {
   if (argc != 3) {
-    std::fprintf(stderr, "usage: twip_count rhs|rk4|dopri5 N\n");
+    std::fprintf(stderr, "usage: twip_count rhs|rk4|dopri5|lanes N\n");
     return 2;
   }
   const char* kernel = argv[1];
@@ -69,6 +70,26 @@ int main(int argc, char** argv) {
       dp.Accept();
     }
     x = dp.x();
+  } else if (std::strcmp(kernel, "lanes") == 0) {
+    sim::TorquePlantLanes plant;
+    sim::LaneVec z, dz, z1, dz1;
+    for (int i = 0; i < sim::kLaneCount; ++i) {
+      Params pi = p;
+      pi.m_ch *= 1 + 0.05 * i;
+      plant.SetLane(i, ModelConstants(pi), in);
+      sim::Vec<sim::kTorquePlantSize> zi = sim::Vec<sim::kTorquePlantSize>::Zero();
+      zi.head<kStateSize>() = x;
+      sim::SetLane(z, i, zi);
+    }
+    sim::CalcTorquePlantLanes(plant, z, dz);
+    sim::LaneScalar bad;
+    for (long i = 0; i < n; ++i) {
+      sim::Rk4StepTorquePlantLanes(plant, z, dz, 1e-3, z1, dz1, bad);
+      z = z1;
+      dz = dz1;
+      Escape(z);
+    }
+    x[0] = z[0][0];
   } else {
     std::fprintf(stderr, "twip_count: unknown kernel '%s'\n", kernel);
     return 2;

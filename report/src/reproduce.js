@@ -51,12 +51,14 @@ export function buildReproduction(app, data, api) {
   }
   // A page without claims (the region-of-attraction map) has no verdict line.
   const claims = Object.values(counts).some((v) => v > 0);
+  // Nor, like the region-of-attraction map, a 3-D view to explain.
+  const has3d = rep.experiments.some((e) => e.view3d && e.runs.length);
   app.append(h('header', {}, h('h1', { text: rep.title }),
     h('p', { class: 'description', text: rep.source }),
     h('p', {}, h('code', { text: rep.command })),
     h('p', { class: 'description', text: rep.text }), claims ? summary : null,
-    h('p', { class: 'help', text: 'Plots: drag to zoom, Ctrl+wheel to zoom, Shift+drag to pan, double-click to reset. ' +
-      '3-D: drag to orbit, wheel to zoom, right-drag to pan.' })));
+    h('p', { class: 'help', text: 'Plots: drag to zoom, Ctrl+wheel to zoom, Shift+drag to pan, double-click to reset.' +
+      (has3d ? ' 3-D: drag to orbit, wheel to zoom, right-drag to pan.' : '') })));
 
   const views = [];
   rep.experiments.forEach((exp, ei) => {

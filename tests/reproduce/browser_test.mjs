@@ -53,6 +53,7 @@ try {
         canvases: document.querySelectorAll('.canvas3d canvas').length,
         runSections: document.querySelectorAll('details.run').length,
         title: document.title,
+        help: document.querySelector('header p.help')?.textContent ?? '',
       };
     });
     const name = `${rep.key}:`;
@@ -72,6 +73,8 @@ try {
     check(`${name} verdict counts equal reproduction.json`, VERDICTS.every((v) => counts[v] === json.verdicts[v]),
       `${JSON.stringify(counts)} vs ${JSON.stringify(json.verdicts)}`);
     check(`${name} 3-D views`, info.canvases === rep.views, `${info.canvases}, expected ${rep.views}`);
+    check(`${name} the help line names the 3-D controls only with a 3-D view`,
+      info.help.includes('3-D:') === (rep.views > 0) && info.help.startsWith('Plots:'), info.help);
     check(`${name} run tables`, info.runSections === rep.runs, String(info.runSections));
     // Point counts: run-based series have the full CSV length, and at most ~4000 are shown.
     const runRows = (json.run_folders || []).map((r) => csvRows(r.dir));

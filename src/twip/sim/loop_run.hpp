@@ -37,7 +37,8 @@ class Periodic {
   Periodic() = default;
   explicit Periodic(double period) : period_(period), next_(std::isfinite(period) ? 0.0 : kInf) {}
   double Next() const { return next_; }
-  bool Due(double t) const { return next_ <= t || SameInstant(next_, t); }
+  // A schedule that never fires (no sensor) is the common case: one comparison, not SameInstant.
+  bool Due(double t) const { return next_ <= t || (next_ != kInf && SameInstant(next_, t)); }
   void Advance() {
     ++k_;
     if (std::isfinite(period_)) next_ = static_cast<double>(k_) * period_;
@@ -182,6 +183,7 @@ class LoopRun {
     z_.template head<kStateSize>() = sc.initial;
     Instant(0);
     if (gi_ < grid_.size() && SameInstant(grid_[gi_], 0)) Record(0, z_), ++gi_;
+    done_ = !(0 < sc.duration && !SameInstant(0, sc.duration));
   }
   LoopRun(const LoopRun&) = delete;
   LoopRun& operator=(const LoopRun&) = delete;
@@ -191,7 +193,7 @@ class LoopRun {
   std::span<const sim::OdeEvent<M>> Events() const { return events_; }
   double t() const { return t_; }
   const V& z() const { return z_; }
-  bool Done() const { return stopped_ || !(t_ < sc_.duration && !SameInstant(t_, sc_.duration)); }
+  bool Done() const { return done_; }
 
   /// The next instant after t() where something happens (the end of the next segment) [s].
   double NextInstant() const { return next_instant_; }
@@ -230,11 +232,12 @@ class LoopRun {
       message_ = ode.message;
       for (const auto& e : ode.events) res_.events.push_back(sim_detail::DescribeEvent(sc_, e.name, e.t));
       if (res_.samples.empty() || res_.samples.back().t < t_) Record(t_, z_);
-      stopped_ = true;
+      done_ = true;
       return;
     }
     Instant(t_);
     if (gi_ < grid_.size() && SameInstant(grid_[gi_], t_)) Record(t_, z_), ++gi_;
+    done_ = !(t_ < sc_.duration && !SameInstant(t_, sc_.duration));
   }
 
   /// The result with its figures of merit.
@@ -346,7 +349,7 @@ class LoopRun {
   sim::OdeStats stats_;
   sim::OdeStatus status_ = sim::OdeStatus::kCompleted;
   std::string message_;
-  bool stopped_ = false;
+  bool done_ = false;  // Done(): stopped, or t() at the end (set where t() changes)
 };
 
 }  // namespace twip::sim_detail
