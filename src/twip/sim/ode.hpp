@@ -720,7 +720,10 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
     if (!(t_new > t))
       return finish(OdeStatus::kStepTooSmall, "step below the resolution of t" + detail::AtTime(t));
     const bool at_bp = land && stop < t1;
-    const double err = dp.TryStepTo(rhs, t_new, at_bp ? std::nextafter(stop, -kInf) : t_new);
+    // f itself, its 6 calls counted once per trial step, as RK4 does: the counter in memory
+    // incremented in each inlined call made a 100 s solve 4-6 % slower (timed interleaved).
+    const double err = dp.TryStepTo(f, t_new, at_bp ? std::nextafter(stop, -kInf) : t_new);
+    stats.rhs_evaluations += 6;
     const double hh = t_new - t;
 
     if (!std::isfinite(err)) {  // overflow or NaN in a stage: retreat as far as allowed
