@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
@@ -616,57 +617,66 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
     // Step ends at seg_start + k*h (no drift from summing h); the last step of a segment is
     // shortened to land on the stop, or stretched by up to 1e-9*h to avoid a sliver step.
     const double h = options.step;
-    detail::HermiteStep<N> step;
-    step.t1 = t0;
-    step.x1 = x0;
-    rhs(t0, x0, step.f1);
-    if (!step.f1.allFinite()) return finish(OdeStatus::kNonFinite, "non-finite f at t0");
+    // The step's start and end in two buffers, swapped by index (no copies per step); the
+    // result's final point is written where the solve returns.
+    std::array<Vec<N>, 2> xb{x0, x0}, fb;
+    int cur = 0;
+    const auto at = [&](double tt, const Vec<N>& xx) {
+      result.t_final = tt;
+      result.x_final = xx;
+    };
+    rhs(t0, x0, fb[0]);
+    if (!fb[0].allFinite()) return finish(OdeStatus::kNonFinite, "non-finite f at t0");
     double seg_start = t0;
     long k = 0;
     while (t < t1) {
-      if (stats.steps_accepted >= options.max_steps)
+      if (stats.steps_accepted >= options.max_steps) {
+        at(t, xb[cur]);
         return finish(OdeStatus::kTooManySteps, "max_steps reached" + detail::AtTime(t));
+      }
       const double stop = next_stop();
       double t_new = seg_start + static_cast<double>(k + 1) * h;
       const bool land = t_new >= stop - 1e-9 * h;
       if (land) t_new = stop;
       const bool at_bp = land && stop < t1;
       const double t_end_eval = at_bp ? std::nextafter(stop, -kInf) : t_new;
-      step.t0 = t;
-      step.x0 = step.x1;
-      step.f0 = step.f1;
+      const Vec<N>&x_start = xb[cur], &f_start = fb[cur];
+      Vec<N>&x_end = xb[1 - cur], &f_end = fb[1 - cur];
       // Also f at the new point: the Hermite end slope and (FSAL-like) the next step's first stage.
-      detail::Rk4StepWithSlope(f, t, step.x0, step.f0, t_new - t, t_end_eval, step.x1, step.f1);
+      detail::Rk4StepWithSlope(f, t, x_start, f_start, t_new - t, t_end_eval, x_end, f_end);
       stats.rhs_evaluations += 4;  // counted here, not in each call (rhs): one add per step
-      if (!detail::AllFinite(step.x1, step.f1))
-        return finish(OdeStatus::kNonFinite, "non-finite state or f in the step" +
-                                                 detail::AtTime(t));
-      step.t1 = t_new;
+      if (!detail::AllFinite(x_end, f_end)) {
+        at(t, x_start);
+        return finish(OdeStatus::kNonFinite, "non-finite state or f in the step" + detail::AtTime(t));
+      }
       detail::CountStep(stats, t_new - t);
+      const double t_start = t;
       t = t_new;
-      x = step.x1;
-      result.t_final = t;
-      result.x_final = x;
-      if (sampler.Wants(t_new) && sampler.OnStep(step.t0, t_new, step.x1, step, result, &t_event, &x_event)) {
-        result.t_final = t_event;
-        result.x_final = x_event;
-        return finish(OdeStatus::kTerminalEvent, "terminal event '" + result.events.back().name +
-                                                     "'" + detail::AtTime(t_event));
+      cur = 1 - cur;
+      if (sampler.Wants(t_new)) {
+        const detail::HermiteStep<N> step{t_start, t_new, x_start, f_start, x_end, f_end};
+        if (sampler.OnStep(t_start, t_new, x_end, step, result, &t_event, &x_event)) {
+          at(t_event, x_event);
+          return finish(OdeStatus::kTerminalEvent, "terminal event '" + result.events.back().name +
+                                                       "'" + detail::AtTime(t_event));
+        }
       }
       if (land) {
         seg_start = t;
         k = 0;
         if (at_bp) {
           advance_breakpoint(t);
-          rhs(std::nextafter(t, kInf), step.x1, step.f1);  // restart: right limit of f
-          if (!step.f1.allFinite())
-            return finish(OdeStatus::kNonFinite, "non-finite f after breakpoint" +
-                                                     detail::AtTime(t));
+          rhs(std::nextafter(t, kInf), xb[cur], fb[cur]);  // restart: right limit of f
+          if (!fb[cur].allFinite()) {
+            at(t, xb[cur]);
+            return finish(OdeStatus::kNonFinite, "non-finite f after breakpoint" + detail::AtTime(t));
+          }
         }
       } else {
         ++k;
       }
     }
+    at(t, xb[cur]);
     return finish(OdeStatus::kCompleted, "");
   }
 
