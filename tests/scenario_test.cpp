@@ -344,6 +344,68 @@ TEST(Scenario, ToTomlRoundTrip) {
   EXPECT_EQ(cases.back().description, "quote \" and\ttab");
 }
 
+// A template parsed once (sweeps, regions of attraction) gives for any overrides what a fresh
+// parse of the text gives: the same scenario (its canonical TOML, which spells out every field,
+// [controller] and the rest included) or the same error, also for an error in the text or in a
+// fixed override.
+TEST(Scenario, TemplateEqualsAFreshParse) {
+  const std::string text = ReadFile(kExamples / "balance_lqr.toml");
+  const std::string name = "balance_lqr.toml";
+  const std::vector<std::string> fixed = {"simulation.duration=3", "estimator.type=true_state",
+                                          "sensors.enabled=false"};
+  const auto with_fixed = [&](const std::vector<std::string>& o) {
+    std::vector<std::string> all = fixed;
+    all.insert(all.end(), o.begin(), o.end());
+    return all;
+  };
+  const ScenarioTemplate t(text, name, fixed, kExamples);
+  const std::vector<std::vector<std::string>> per_run = {
+      {}, {"robot.m_ch=4.5", "initial.gamma=0.3"}, {"controller.q=[1, 1, 20, 1, 0.1, 0.1]"},
+      {"model.variant=conventional", "events.pitch_limit=pi/3"}};
+  for (const auto& o : per_run) {
+    SCOPED_TRACE(o.empty() ? "no per-run override" : o.front());
+    EXPECT_EQ(ToToml(t.With(o)), ToToml(ParseScenario(text, name, with_fixed(o), kExamples)));
+  }
+  // With leaves the template as it was: the first case again after the others.
+  EXPECT_EQ(ToToml(t.With(per_run[0])), ToToml(ParseScenario(text, name, fixed, kExamples)));
+  EXPECT_NE(ToToml(t.With(per_run[1])), ToToml(t.With(per_run[0])));
+
+  const auto error_of = [](const ScenarioTemplate& tt, const std::vector<std::string>& o) {
+    try {
+      tt.With(o);
+    } catch (const ScenarioError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no ScenarioError from the template";
+    return ScenarioError("", -1, "", "");
+  };
+  const auto expect_same = [](const ScenarioError& a, const ScenarioError& b) {
+    EXPECT_EQ(a.file, b.file);
+    EXPECT_EQ(a.line, b.line);
+    EXPECT_EQ(a.key, b.key);
+    EXPECT_EQ(a.message, b.message);
+    EXPECT_EQ(a.override_text, b.override_text);
+    EXPECT_STREQ(a.what(), b.what());
+  };
+  // A bad per-run value; a bad value in the text itself, reached through an override; a bad
+  // fixed override (every With fails with it); a syntax error in the text.
+  const ScenarioError value = error_of(t, {"robot.m_ch=-1"});
+  EXPECT_EQ(value.file, "--set");
+  expect_same(value, ErrorOf(text, with_fixed({"robot.m_ch=-1"}), name, kExamples));
+  const std::string bad_text = text + "\n[checks]\nfriction_coefficient = -2\n";
+  const ScenarioTemplate bad_in_text(bad_text, name, fixed, kExamples);
+  const ScenarioError in_text = error_of(bad_in_text, {"initial.gamma=0.1"});
+  EXPECT_EQ(in_text.file, name);
+  expect_same(in_text, ErrorOf(bad_text, with_fixed({"initial.gamma=0.1"}), name, kExamples));
+  const ScenarioTemplate bad_fixed(text, name, std::vector<std::string>{"robot.nope=1"}, kExamples);
+  expect_same(error_of(bad_fixed, {}), ErrorOf(text, {"robot.nope=1"}, name, kExamples));
+  expect_same(error_of(bad_fixed, {"initial.gamma=0.1"}), ErrorOf(text, {"robot.nope=1"}, name, kExamples));
+  const std::string broken = kBase + "[initial\n";
+  const ScenarioError syntax = error_of(ScenarioTemplate(broken, "t.toml"), {});
+  EXPECT_EQ(syntax.line, 6);
+  expect_same(syntax, ErrorOf(broken));
+}
+
 // ---------------------------------------------------------------------------------------------
 // [motor] and voltage inputs
 

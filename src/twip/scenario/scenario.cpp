@@ -11,10 +11,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <system_error>
@@ -1312,24 +1314,27 @@ std::optional<double> ParsePiExpression(std::string_view text) {
   return value;
 }
 
-Scenario ParseScenario(std::string_view toml_text, std::string_view source_name,
-                       std::span<const std::string> overrides,
-                       const std::filesystem::path& base_dir) {
-  Context ctx(source_name);
-  toml::table root;
+namespace {
+
+toml::table ParseText(std::string_view toml_text, std::string_view source_name) {
   try {
-    root = toml::parse(toml_text, source_name);
+    return toml::parse(toml_text, source_name);
   } catch (const toml::parse_error& e) {
     const int line = static_cast<int>(e.source().begin.line);
     throw ScenarioError(std::string(source_name), line, KeyAtLine(toml_text, line),
                         "TOML syntax error at column " + std::to_string(e.source().begin.column) +
                             ": " + std::string(e.description()));
   }
+}
+
+// ParseScenario after the text is parsed: the overrides, the key check, the tables.
+Scenario BuildScenario(toml::table& root, Context& ctx, std::span<const std::string> overrides,
+                       const std::filesystem::path& base_dir) {
   for (const std::string& o : overrides) ApplyOverride(root, ctx, o);
   CheckKeys(root, ctx);
 
   Scenario s;
-  s.source = std::string(source_name);
+  s.source = ctx.source();
   ReadScenarioTable(Section(ctx, root, "scenario"), s);
   ReadRobot(Section(ctx, root, "robot"), ctx, s);
   ReadMotor(Section(ctx, root, "motor"), ctx, s);
@@ -1341,6 +1346,63 @@ Scenario ParseScenario(std::string_view toml_text, std::string_view source_name,
   ReadChecks(Section(ctx, root, "checks"), s);
   ReadClosedLoop(root, ctx, s);
   return s;
+}
+
+}  // namespace
+
+Scenario ParseScenario(std::string_view toml_text, std::string_view source_name,
+                       std::span<const std::string> overrides,
+                       const std::filesystem::path& base_dir) {
+  Context ctx(source_name);
+  toml::table root = ParseText(toml_text, source_name);
+  return BuildScenario(root, ctx, overrides, base_dir);
+}
+
+// The parsed text with the fixed overrides applied, or what that threw (rethrown by With, so
+// that every scenario made from the template fails as ParseScenario would). The text and the
+// fixed overrides are kept for the errors of With (see there).
+struct ScenarioTemplate::Parsed {
+  explicit Parsed(std::string_view source_name) : ctx(source_name) {}
+  std::string text, source_name;
+  std::vector<std::string> fixed;
+  toml::table root;
+  Context ctx;
+  std::filesystem::path base_dir;
+  std::exception_ptr error;
+};
+
+ScenarioTemplate::ScenarioTemplate(std::string_view toml_text, std::string_view source_name,
+                                   std::span<const std::string> fixed_overrides,
+                                   const std::filesystem::path& base_dir) {
+  auto p = std::make_shared<Parsed>(source_name);
+  p->text = std::string(toml_text);
+  p->source_name = std::string(source_name);
+  p->fixed.assign(fixed_overrides.begin(), fixed_overrides.end());
+  p->base_dir = base_dir;
+  try {
+    p->root = ParseText(toml_text, source_name);
+    for (const std::string& o : fixed_overrides) ApplyOverride(p->root, p->ctx, o);
+  } catch (...) {
+    p->error = std::current_exception();
+  }
+  parsed_ = std::move(p);
+}
+
+Scenario ScenarioTemplate::With(std::span<const std::string> overrides) const {
+  const Parsed& p = *parsed_;
+  if (p.error) std::rethrow_exception(p.error);
+  try {
+    toml::table root = p.root;  // a copy: ~30 k instructions against ~400 k for a parse
+    Context ctx = p.ctx;
+    return BuildScenario(root, ctx, overrides, p.base_dir);
+  } catch (...) {
+    // toml++ does not copy a node's source region, so an error found in the copy has lost its
+    // line (and, where several keys are wrong, which comes first). Line numbers only matter for
+    // errors, so the text is parsed afresh to throw exactly ParseScenario's error.
+    std::vector<std::string> all = p.fixed;
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    return ParseScenario(p.text, p.source_name, all, p.base_dir);
+  }
 }
 
 std::string CheckOverrideKey(std::string_view key) { return OverrideKeyProblem(key); }

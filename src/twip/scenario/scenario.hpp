@@ -44,6 +44,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -128,6 +129,23 @@ Scenario LoadScenario(const std::filesystem::path& path,
 Scenario ParseScenario(std::string_view toml_text, std::string_view source_name,
                        std::span<const std::string> overrides = {},
                        const std::filesystem::path& base_dir = {});
+
+/// A scenario text parsed once, for many scenarios that differ in overrides (a sweep's runs, a
+/// region of attraction's cells): With(o) gives what ParseScenario(toml_text, source_name,
+/// fixed_overrides followed by o, base_dir) gives, the same Scenario or the same ScenarioError,
+/// without parsing the text again (a scenario that fails is parsed afresh, for the error's line).
+/// Thread-safe With.
+class ScenarioTemplate {
+ public:
+  ScenarioTemplate(std::string_view toml_text, std::string_view source_name,
+                   std::span<const std::string> fixed_overrides = {},
+                   const std::filesystem::path& base_dir = {});
+  Scenario With(std::span<const std::string> overrides) const;
+
+ private:
+  struct Parsed;
+  std::shared_ptr<const Parsed> parsed_;
+};
 
 /// Why the dotted KEY ("table.key") cannot be given as an override (`--set KEY=VALUE`, a sweep
 /// parameter): the same message ParseScenario's error would carry; "" when the key is valid.

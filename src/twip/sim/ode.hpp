@@ -609,7 +609,6 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
   if (t1 == t0) return finish(OdeStatus::kCompleted, "");
 
   double t = t0;
-  Vec<N> x = x0;
   double t_event = t0;
   Vec<N> x_event;
 
@@ -640,8 +639,10 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
       if (land) t_new = stop;
       const bool at_bp = land && stop < t1;
       const double t_end_eval = at_bp ? std::nextafter(stop, -kInf) : t_new;
-      const Vec<N>&x_start = xb[cur], &f_start = fb[cur];
-      Vec<N>&x_end = xb[1 - cur], &f_end = fb[1 - cur];
+      const Vec<N>& x_start = xb[cur];
+      const Vec<N>& f_start = fb[cur];
+      Vec<N>& x_end = xb[1 - cur];
+      Vec<N>& f_end = fb[1 - cur];
       // Also f at the new point: the Hermite end slope and (FSAL-like) the next step's first stage.
       detail::Rk4StepWithSlope(f, t, x_start, f_start, t_new - t, t_end_eval, x_end, f_end);
       stats.rhs_evaluations += 4;  // counted here, not in each call (rhs): one add per step

@@ -42,8 +42,7 @@ class Runner {
  public:
   Runner(std::string_view text, const std::string& source, const std::filesystem::path& base_dir,
          std::span<const std::string> overrides, double final_pitch)
-      : text_(text), source_(source), base_dir_(base_dir), overrides_(overrides.begin(), overrides.end()),
-        final_pitch_(final_pitch) {}
+      : template_(text, source, overrides, base_dir), final_pitch_(final_pitch) {}
 
   int Run(double gamma, double rate, const std::vector<std::string>& extra) const {
     const Job job{gamma, rate, &extra};
@@ -61,13 +60,12 @@ class Runner {
     std::vector<std::optional<Scenario>> scs(jobs.size());
     std::vector<const Scenario*> ptrs(jobs.size(), nullptr);
     for (std::size_t j = 0; j < jobs.size(); ++j) {
-      std::vector<std::string> o = overrides_;
-      o.insert(o.end(), jobs[j].extra->begin(), jobs[j].extra->end());
+      std::vector<std::string> o = *jobs[j].extra;
       o.push_back("initial.gamma=" + TomlText(Value::Float(jobs[j].gamma)));
       o.push_back("initial.gamma_dot=" + TomlText(Value::Float(jobs[j].rate)));
       runs_.fetch_add(1);
       try {
-        scs[j] = ParseScenario(text_, source_, o, base_dir_);
+        scs[j] = template_.With(o);
         ptrs[j] = &*scs[j];
       } catch (const std::exception&) {
       }
@@ -95,9 +93,7 @@ class Runner {
     return std::abs(r.samples.back().x.gamma()) <= final_pitch_ ? 1 : 0;
   }
 
-  std::string text_, source_;
-  std::filesystem::path base_dir_;
-  std::vector<std::string> overrides_;
+  ScenarioTemplate template_;  // the scenario text, parsed once with the fixed overrides
   double final_pitch_;
   mutable std::atomic<std::int64_t> runs_{0};
 };

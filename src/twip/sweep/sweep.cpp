@@ -177,6 +177,7 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)), runs_(spec_.runs)
                         spec_.scenario.string() + " has no [controller]: a sweep runs closed-loop scenarios");
   }
   voltage_ = probe.input_quantity == InputQuantity::kVoltage;
+  template_.emplace(base_text_, spec_.scenario.string(), spec_.set, spec_.scenario.parent_path());
   // The metric columns: those of a probe run of one output step.
   probe.duration = probe.output_step;
   const SimulationResult r = Simulate(probe);
@@ -218,10 +219,15 @@ std::string SweepPlan::CsvHeader() const {
   return h + ",message\n";
 }
 
-std::vector<std::string> SweepPlan::Overrides(std::int64_t index) const {
-  const std::vector<Value> values = SampleRun(spec_, index);
-  std::vector<std::string> o = spec_.set;
+std::vector<std::string> SweepPlan::ParameterOverrides(const std::vector<Value>& values) const {
+  std::vector<std::string> o;
   for (std::size_t j = 0; j < values.size(); ++j) o.push_back(spec_.parameters[j].key + "=" + TomlText(values[j]));
+  return o;
+}
+
+std::vector<std::string> SweepPlan::Overrides(std::int64_t index) const {
+  std::vector<std::string> o = spec_.set;
+  for (std::string& v : ParameterOverrides(SampleRun(spec_, index))) o.push_back(std::move(v));
   return o;
 }
 
@@ -238,10 +244,8 @@ SweepPlan::Prepared SweepPlan::Prepare(std::int64_t index) const {
   p.index = index;
   try {
     p.values = SampleRun(spec_, index);
-    std::vector<std::string> overrides = spec_.set;
-    for (std::size_t j = 0; j < p.values.size(); ++j)
-      overrides.push_back(spec_.parameters[j].key + "=" + TomlText(p.values[j]));
-    p.scenario = ParseScenario(base_text_, spec_.scenario.string(), overrides, spec_.scenario.parent_path());
+    // The scenario text was parsed once, with the [sweep] set overrides (template_).
+    p.scenario = template_->With(ParameterOverrides(p.values));
   } catch (const std::exception& e) {
     p.scenario.reset();
     p.error = e.what();

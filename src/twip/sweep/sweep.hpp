@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "twip/scenario/scenario.hpp"
 #include "twip/sim/batch.hpp"
 #include "twip/sim/simulate.hpp"
 #include "twip/sweep/sampler.hpp"
@@ -95,10 +96,12 @@ class SweepPlan {
   Prepared Prepare(std::int64_t index) const;
   RunRecord MakeRecord(const Prepared& p, const SimulationResult* res, std::string error) const;
   RunRecord RunOnItsOwn(const Prepared& p) const;
+  std::vector<std::string> ParameterOverrides(const std::vector<Value>& values) const;
 
   SweepSpec spec_;
   std::int64_t runs_ = 0;
   std::string base_text_;
+  std::optional<ScenarioTemplate> template_;  // base_text_ parsed, with spec_.set applied
   std::vector<Metric> metrics_;
   bool voltage_ = false;
   bool lanes_ = true;
