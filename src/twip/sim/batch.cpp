@@ -6,6 +6,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -14,48 +15,148 @@
 namespace twip::sim {
 namespace {
 
-inline void Rhs(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) {
-  CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, GeneralizedForcesT<LaneScalar>{}, z, dz);
+template <class L>
+inline void Rhs(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& z, TorquePlantVec<L>& dz) {
+  CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, GeneralizedForcesT<L>{}, z, dz);
 }
 
-inline void Step(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,
-                 LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite) {
-  auto f = [&p](double, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); };
+template <class L>
+inline void Step(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& x, const TorquePlantVec<L>& k1,
+                 double h, TorquePlantVec<L>& x_out, TorquePlantVec<L>& f_out, L& non_finite) {
+  auto f = [&p](double, const TorquePlantVec<L>& z, TorquePlantVec<L>& dz) { Rhs(p, z, dz); };
   detail::Rk4StepWithSlope(f, 0.0, x, k1, h, h, x_out, f_out);
   non_finite = NonFinite(x_out) + NonFinite(f_out);
 }
 
 inline void Interpolate(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) { step(t, out); }
 
-inline void Steps(const TorquePlantLanes& p, const LaneStepPlan& plan, std::array<LaneVec, 2>& xb,
-                  std::array<LaneVec, 2>& fb, int& cur, LaneSteps& out) {
-  using U = LaneScalar::U;
+// The kLaneCount lanes as G groups of L (L::kWidth * G == kLaneCount), for instruction sets whose
+// registers hold fewer than 8 doubles: there one 8-lane value spans several registers and the
+// RK4 step's ~60 live values spilled far more (8 lanes at once took 1110 ns a step on the x86-64
+// baseline and 557 ns on AVX2; in groups of 2 and 4, 604 and 421 ns). Each group is stepped by
+// the same lane-wise operations, so the results are the same bits.
+template <class L, int G>
+struct Groups {
+  static constexpr int W = L::kWidth;
+  static_assert(W * G == kLaneCount);
+  std::array<TorquePlantLanesT<L>, G> plant;
+  std::array<std::array<TorquePlantVec<L>, 2>, G> xb, fb;
+
+  template <class A, class B>
+  static void Copy(const A& from, int from_lane, B& to, int to_lane, int n) {
+    std::memcpy(reinterpret_cast<double*>(&to.v) + to_lane, reinterpret_cast<const double*>(&from.v) + from_lane,
+                sizeof(double) * static_cast<std::size_t>(n));
+  }
+  void SetPlant(const TorquePlantLanes& p) {
+    using K8 = ModelConstantsT<LaneScalar>;
+    using KL = ModelConstantsT<L>;
+    for (int g = 0; g < G; ++g) {
+      for (std::size_t m = 0; m < K8::kMembers.size(); ++m) Copy(p.k.*K8::kMembers[m], g * W, plant[g].k.*KL::kMembers[m], 0, W);
+      Copy(p.tau.tau1, g * W, plant[g].tau.tau1, 0, W);
+      Copy(p.tau.tau2, g * W, plant[g].tau.tau2, 0, W);
+      plant[g].variant = p.variant;
+    }
+  }
+  static void Split(const LaneVec& v, std::array<std::array<TorquePlantVec<L>, 2>, G>& to, int slot) {
+    for (int g = 0; g < G; ++g)
+      for (int j = 0; j < kTorquePlantSize; ++j) Copy(v[j], g * W, to[g][slot][j], 0, W);
+  }
+  static void Merge(const std::array<std::array<TorquePlantVec<L>, 2>, G>& from, int slot, LaneVec& v) {
+    for (int g = 0; g < G; ++g)
+      for (int j = 0; j < kTorquePlantSize; ++j) Copy(from[g][slot][j], 0, v[j], g * W, W);
+  }
+};
+
+// Rk4StepsTorquePlantLanes on G groups of lanes L, each with its own double buffer xb[g], fb[g]
+// (the current point in slot cur).
+template <class L, int G>
+inline void Steps(const std::array<const TorquePlantLanesT<L>*, G>& p, const LaneStepPlan& plan,
+                  const std::array<std::array<TorquePlantVec<L>, 2>*, G>& xb,
+                  const std::array<std::array<TorquePlantVec<L>, 2>*, G>& fb, int& cur, LaneSteps& out) {
+  using U = typename L::U;
+  constexpr int W = L::kWidth;
   constexpr std::uint64_t kTop = std::uint64_t{1} << 63;
-  U watch;
-  for (int i = 0; i < kLaneCount; ++i) watch[i] = plan.watch[i] ? ~std::uint64_t{0} : 0;
-  const U bound = std::bit_cast<U>(plan.pitch_bound.v) & twip::detail::kAbsMask;
+  std::array<U, G> watch, bound;
+  for (int g = 0; g < G; ++g) {
+    L b;
+    for (int i = 0; i < W; ++i) {
+      watch[g][i] = plan.watch[g * W + i] ? ~std::uint64_t{0} : 0;
+      b.set(i, plan.pitch_bound[g * W + i]);
+    }
+    bound[g] = std::bit_cast<U>(b.v) & twip::detail::kAbsMask;
+  }
+  std::array<L, G> bad;
   out = LaneSteps{};
   double t = plan.t;
   for (long k = plan.k;; ++k) {
     double t_new = plan.t0 + static_cast<double>(k + 1) * plan.h;
     const bool land = t_new >= plan.t1 - 1e-9 * plan.h;
     if (land) t_new = plan.t1;
-    const LaneVec &x0 = xb[cur], &f0 = fb[cur];
-    LaneVec &x1 = xb[1 - cur], &f1 = fb[1 - cur];
+    std::uint64_t trouble = 0;
+    for (int g = 0; g < G; ++g) {
+      std::array<TorquePlantVec<L>, 2>& x = *xb[g];
+      std::array<TorquePlantVec<L>, 2>& f = *fb[g];
+      Step(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
+      // Non-negative doubles order as their bits: |pitch| - bound wraps around to a set top bit
+      // where |pitch| < bound, and NaN is above every bound (as !(|pitch| < bound)).
+      const U pitch = std::bit_cast<U>(x[1 - cur][kGamma].v) & twip::detail::kAbsMask;
+      const U lanes = (std::bit_cast<U>(bad[g].v) & twip::detail::kAbsMask) | (~(pitch - bound[g]) & kTop);
+      trouble |= twip::detail::OrLanes(lanes & watch[g]);
+    }
     cur = 1 - cur;
-    Step(p, x0, f0, t_new - t, x1, f1, out.non_finite);
-    // Non-negative doubles order as their bits: |pitch| - bound wraps around to a set top bit
-    // where |pitch| < bound, and NaN is above every bound (as !(|pitch| < bound)).
-    const U pitch = std::bit_cast<U>(x1[kGamma].v) & twip::detail::kAbsMask;
-    const U trouble = (std::bit_cast<U>(out.non_finite.v) & twip::detail::kAbsMask) | (~(pitch - bound) & kTop);
-    if (land || t_new >= plan.watch_t || twip::detail::OrLanes(trouble & watch) != 0) {
+    if (land || t_new >= plan.watch_t || trouble != 0) {
       out.k = k, out.t = t, out.t_new = t_new, out.landed = land;
+      for (int g = 0; g < G; ++g)
+        for (int i = 0; i < W; ++i) out.non_finite.set(g * W + i, bad[g][i]);
       return;
     }
     ++out.quiet_steps;
     out.smallest = std::min(out.smallest, t_new - t);
     out.largest = std::max(out.largest, t_new - t);
     t = t_new;
+  }
+}
+
+// The 8 lanes in place (one group), or split into G groups of L and merged back.
+template <class L, int G>
+inline void StepsIn(const TorquePlantLanes& p, const LaneStepPlan& plan, std::array<LaneVec, 2>& xb,
+                    std::array<LaneVec, 2>& fb, int& cur, LaneSteps& out) {
+  if constexpr (G == 1) {
+    Steps<LaneScalar, 1>({&p}, plan, {&xb}, {&fb}, cur, out);
+  } else {
+    Groups<L, G> gr;
+    gr.SetPlant(p);
+    Groups<L, G>::Split(xb[cur], gr.xb, cur);
+    Groups<L, G>::Split(fb[cur], gr.fb, cur);
+    std::array<const TorquePlantLanesT<L>*, G> pp;
+    std::array<std::array<TorquePlantVec<L>, 2>*, G> xp, fp;
+    for (int g = 0; g < G; ++g) pp[g] = &gr.plant[g], xp[g] = &gr.xb[g], fp[g] = &gr.fb[g];
+    Steps<L, G>(pp, plan, xp, fp, cur, out);
+    // Both slots: the caller reads the handed-back step's start and end (a call takes a step).
+    for (int slot = 0; slot < 2; ++slot) {
+      Groups<L, G>::Merge(gr.xb, slot, xb[slot]);
+      Groups<L, G>::Merge(gr.fb, slot, fb[slot]);
+    }
+  }
+}
+
+template <class L, int G>
+inline void StepIn(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h, LaneVec& x_out,
+                   LaneVec& f_out, LaneScalar& non_finite) {
+  if constexpr (G == 1) {
+    Step(p, x, k1, h, x_out, f_out, non_finite);
+  } else {
+    Groups<L, G> gr;
+    gr.SetPlant(p);
+    Groups<L, G>::Split(x, gr.xb, 0);
+    Groups<L, G>::Split(k1, gr.fb, 0);
+    for (int g = 0; g < G; ++g) {
+      L bad;
+      Step(gr.plant[g], gr.xb[g][0], gr.fb[g][0], h, gr.xb[g][1], gr.fb[g][1], bad);
+      for (int i = 0; i < L::kWidth; ++i) non_finite.set(g * L::kWidth + i, bad[i]);
+    }
+    Groups<L, G>::Merge(gr.xb, 1, x_out);
+    Groups<L, G>::Merge(gr.fb, 1, f_out);
   }
 }
 
@@ -69,11 +170,11 @@ struct Kernels {
   void (*steps)(const TorquePlantLanes&, const LaneStepPlan&, std::array<LaneVec, 2>&, std::array<LaneVec, 2>&, int&,
                 LaneSteps&);
 };
-#define TWIP_LANE_KERNELS(NAME, ...)                                                                   \
+#define TWIP_LANE_KERNELS(NAME, L, G, ...)                                                            \
   __VA_ARGS__ void Rhs##NAME(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); } \
   __VA_ARGS__ void Step##NAME(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,   \
                               LaneVec& x_out, LaneVec& f_out, LaneScalar& bad) {                      \
-    Step(p, x, k1, h, x_out, f_out, bad);                                                             \
+    StepIn<L, G>(p, x, k1, h, x_out, f_out, bad);                                                     \
   }                                                                                                    \
   __VA_ARGS__ void Interpolate##NAME(const detail::HermiteInterpolant<LaneVec>& st, double t, LaneVec& out) { \
     Interpolate(st, t, out);                                                                           \
@@ -81,15 +182,17 @@ struct Kernels {
   __VA_ARGS__ void Steps##NAME(const TorquePlantLanes& p, const LaneStepPlan& plan,                   \
                                std::array<LaneVec, 2>& xb, std::array<LaneVec, 2>& fb, int& cur,      \
                                LaneSteps& out) {                                                      \
-    Steps(p, plan, xb, fb, cur, out);                                                                  \
+    StepsIn<L, G>(p, plan, xb, fb, cur, out);                                                         \
   }                                                                                                    \
   constexpr Kernels k##NAME{Rhs##NAME, Step##NAME, Interpolate##NAME, Steps##NAME};
 
-TWIP_LANE_KERNELS(Generic, [[gnu::flatten]])
+// The steps in groups as wide as the target's registers: 2 doubles (x86-64 baseline, SSE2),
+// 4 (AVX2), 8 (AVX-512).
+TWIP_LANE_KERNELS(Generic, Lanes<2>, 4, [[gnu::flatten]])
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TWIP_LANES_X86 1
-TWIP_LANE_KERNELS(Avx2, [[gnu::target("avx2"), gnu::flatten]])
-TWIP_LANE_KERNELS(Avx512, [[gnu::target("avx512f"), gnu::flatten]])
+TWIP_LANE_KERNELS(Avx2, Lanes<4>, 2, [[gnu::target("avx2"), gnu::flatten]])
+TWIP_LANE_KERNELS(Avx512, LaneScalar, 1, [[gnu::target("avx512f"), gnu::flatten]])
 #endif
 #undef TWIP_LANE_KERNELS
 
@@ -120,14 +223,6 @@ const Kernels& ActiveKernels() {
 }
 
 }  // namespace
-
-void TorquePlantLanes::SetLane(int i, const ModelConstants& robot, const Input& torques) {
-  using KL = ModelConstantsT<LaneScalar>;
-  for (std::size_t m = 0; m < ModelConstants::kMembers.size(); ++m)
-    (k.*KL::kMembers[m]).set(i, robot.*ModelConstants::kMembers[m]);
-  tau.tau1.set(i, torques.tau1);
-  tau.tau2.set(i, torques.tau2);
-}
 
 void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz) {
   ActiveKernels().rhs(plant, z, dz);

@@ -2,9 +2,10 @@
 // one RK4 step, every lane bit for bit the step the scalar code takes for that lane's robot.
 //
 // The kernels are the scalar ones (CalcTorquePlantTimeDerivatives, detail::Rk4StepWithSlope)
-// instantiated for Lanes<kLaneCount> and compiled three times: for AVX-512, for AVX2 and for the
-// x86-64 baseline; the best one the CPU has is chosen at run time (no -march=native needed, and
-// the binary still runs on a CPU without AVX). The closed loop's lane driver is
+// instantiated for Lanes and compiled three times: for AVX-512 (the 8 lanes in one register), for
+// AVX2 (stepped as 2 groups of 4 lanes) and for the x86-64 baseline (4 groups of 2); the best one
+// the CPU has is chosen at run time (no -march=native needed, and the binary still runs on a CPU
+// without AVX). The closed loop's lane driver is
 // SimulateClosedLoopLanes (closed_loop.hpp).
 #pragma once
 
@@ -25,15 +26,25 @@ inline constexpr int kLaneCount = 8;
 using LaneScalar = Lanes<kLaneCount>;
 using LaneVec = TorquePlantVec<LaneScalar>;
 
-/// The torque plant of kLaneCount robots: each lane's constants and held torques, one variant.
-struct TorquePlantLanes {
-  ModelConstantsT<LaneScalar> k;
+/// The torque plant of L::kWidth robots: each lane's constants and held torques, one variant.
+template <class L>
+struct TorquePlantLanesT {
+  ModelConstantsT<L> k;
   Variant variant = Variant::kModified;
-  InputT<LaneScalar> tau;
+  InputT<L> tau;
 
   /// Sets lane i to robot k with held torques tau [N m].
-  void SetLane(int i, const ModelConstants& robot, const Input& torques);
+  void SetLane(int i, const ModelConstants& robot, const Input& torques) {
+    using KL = ModelConstantsT<L>;
+    for (std::size_t m = 0; m < ModelConstants::kMembers.size(); ++m)
+      (k.*KL::kMembers[m]).set(i, robot.*ModelConstants::kMembers[m]);
+    tau.tau1.set(i, torques.tau1);
+    tau.tau2.set(i, torques.tau2);
+  }
 };
+/// The plants of kLaneCount robots (the kernels may step them in narrower groups, bit for bit
+/// the same).
+using TorquePlantLanes = TorquePlantLanesT<LaneScalar>;
 
 /// Lane i of v, and the reverse (inline: the lane driver calls them for every lane of every segment).
 inline TorquePlantVec<double> GetLane(const LaneVec& v, int i) {
@@ -47,8 +58,9 @@ inline void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x) {
 
 /// Lane i is 0 if every component of lane i of v is finite, NaN otherwise (v - v is 0 for finite
 /// v and NaN for inf/NaN; a sum keeps any NaN).
-inline LaneScalar NonFinite(const LaneVec& v) {
-  LaneScalar bad = 0.0;
+template <class L>
+inline L NonFinite(const TorquePlantVec<L>& v) {
+  L bad = 0.0;
   for (int j = 0; j < kTorquePlantSize; ++j) bad += v[j] - v[j];
   return bad;
 }

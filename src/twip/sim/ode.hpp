@@ -391,28 +391,33 @@ TWIP_FLATTEN inline void Rk4StepWithSlope(F& f, double t, const X& x, const X& k
   f(t_end_eval, x_out, f_out);
 }
 
-/// Cubic Hermite interpolant through (t0, x0, f0) and (t1, x1, f1); X as in Rk4StepWithSlope.
+/// The cubic Hermite interpolant through (t0, x0, f0) and (t1, x1, f1) at t (exact end values at
+/// the ends); X as in Rk4StepWithSlope.
+template <class X>
+void HermiteValue(double t0, double t1, const X& x0, const X& f0, const X& x1, const X& f1, double t,
+                  X& out) {
+  if (t == t1) {
+    out = x1;
+    return;
+  }
+  if (t == t0) {
+    out = x0;
+    return;
+  }
+  const double h = t1 - t0;
+  const double th = (t - t0) / h;
+  // (1-th) x0 + th x1 + th (th-1) [(1-2th)(x1-x0) + (th-1) h f0 + th h f1]
+  out = (1.0 - th) * x0 + th * x1 +
+        (th * (th - 1.0)) * ((1.0 - 2.0 * th) * (x1 - x0) + ((th - 1.0) * h) * f0 + (th * h) * f1);
+}
+
+/// HermiteValue of a step whose ends it holds.
 template <class X>
 struct HermiteInterpolant {
   double t0 = 0, t1 = 0;
   X x0, f0, x1, f1;
 
-  void operator()(double t, X& out) const {
-    if (t == t1) {
-      out = x1;
-      return;
-    }
-    if (t == t0) {
-      out = x0;
-      return;
-    }
-    const double h = t1 - t0;
-    const double th = (t - t0) / h;
-    // (1-th) x0 + th x1 + th (th-1) [(1-2th)(x1-x0) + (th-1) h f0 + th h f1]
-    out = (1.0 - th) * x0 + th * x1 +
-          (th * (th - 1.0)) * ((1.0 - 2.0 * th) * (x1 - x0) + ((th - 1.0) * h) * f0 +
-                               (th * h) * f1);
-  }
+  void operator()(double t, X& out) const { HermiteValue(t0, t1, x0, f0, x1, f1, t, out); }
 };
 template <int N>
 using HermiteStep = HermiteInterpolant<Vec<N>>;
@@ -654,8 +659,10 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
       const double t_start = t;
       t = t_new;
       cur = 1 - cur;
-      if (sampler.Wants(t_new)) {
-        const detail::HermiteStep<N> step{t_start, t_new, x_start, f_start, x_end, f_end};
+      if (sampler.Wants(t_new)) {  // every step when there are events: the ends by reference
+        const auto step = [&](double tt, Vec<N>& out) {
+          detail::HermiteValue(t_start, t_new, x_start, f_start, x_end, f_end, tt, out);
+        };
         if (sampler.OnStep(t_start, t_new, x_end, step, result, &t_event, &x_event)) {
           at(t_event, x_event);
           return finish(OdeStatus::kTerminalEvent, "terminal event '" + result.events.back().name +
