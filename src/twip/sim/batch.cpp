@@ -42,6 +42,18 @@ struct Groups {
   std::array<TorquePlantLanesT<L>, G> plant;
   std::array<std::array<TorquePlantVec<L>, 2>, G> xb, fb;
 
+  // The plant, and the state x and slope f into buffer slot `slot` of every group.
+  Groups(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& f, int slot) {
+    SetPlant(p);
+    Split(x, xb, slot);
+    Split(f, fb, slot);
+  }
+  // Buffer slot `slot` of every group back into x and f.
+  void Store(int slot, LaneVec& x, LaneVec& f) const {
+    Merge(xb, slot, x);
+    Merge(fb, slot, f);
+  }
+
   template <class A, class B>
   static void Copy(const A& from, int from_lane, B& to, int to_lane, int n) {
     std::memcpy(reinterpret_cast<double*>(&to.v) + to_lane, reinterpret_cast<const double*>(&from.v) + from_lane,
@@ -124,19 +136,13 @@ inline void StepsIn(const TorquePlantLanes& p, const LaneStepPlan& plan, std::ar
   if constexpr (G == 1) {
     Steps<LaneScalar, 1>({&p}, plan, {&xb}, {&fb}, cur, out);
   } else {
-    Groups<L, G> gr;
-    gr.SetPlant(p);
-    Groups<L, G>::Split(xb[cur], gr.xb, cur);
-    Groups<L, G>::Split(fb[cur], gr.fb, cur);
+    Groups<L, G> gr(p, xb[cur], fb[cur], cur);
     std::array<const TorquePlantLanesT<L>*, G> pp;
     std::array<std::array<TorquePlantVec<L>, 2>*, G> xp, fp;
     for (int g = 0; g < G; ++g) pp[g] = &gr.plant[g], xp[g] = &gr.xb[g], fp[g] = &gr.fb[g];
     Steps<L, G>(pp, plan, xp, fp, cur, out);
     // Both slots: the caller reads the handed-back step's start and end (a call takes a step).
-    for (int slot = 0; slot < 2; ++slot) {
-      Groups<L, G>::Merge(gr.xb, slot, xb[slot]);
-      Groups<L, G>::Merge(gr.fb, slot, fb[slot]);
-    }
+    for (int slot = 0; slot < 2; ++slot) gr.Store(slot, xb[slot], fb[slot]);
   }
 }
 
@@ -146,17 +152,13 @@ inline void StepIn(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k
   if constexpr (G == 1) {
     Step(p, x, k1, h, x_out, f_out, non_finite);
   } else {
-    Groups<L, G> gr;
-    gr.SetPlant(p);
-    Groups<L, G>::Split(x, gr.xb, 0);
-    Groups<L, G>::Split(k1, gr.fb, 0);
+    Groups<L, G> gr(p, x, k1, 0);
     for (int g = 0; g < G; ++g) {
       L bad;
       Step(gr.plant[g], gr.xb[g][0], gr.fb[g][0], h, gr.xb[g][1], gr.fb[g][1], bad);
       for (int i = 0; i < L::kWidth; ++i) non_finite.set(g * L::kWidth + i, bad[i]);
     }
-    Groups<L, G>::Merge(gr.xb, 1, x_out);
-    Groups<L, G>::Merge(gr.fb, 1, f_out);
+    gr.Store(1, x_out, f_out);
   }
 }
 
