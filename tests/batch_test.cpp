@@ -48,9 +48,12 @@ TEST(Lanes, SinCosIsTheScalarSinCosLaneByLane) {
   const double specials[] = {0.0, -0.0, 1e-300, std::numbers::pi / 4, 1e5, 1e5 + 1, -3e7,
                              std::numeric_limits<double>::infinity(),
                              std::numeric_limits<double>::quiet_NaN()};
+  // Half the rounds with small angles: mostly every lane below kSinCosQuarterLimit (no reduction),
+  // sometimes one lane above it (the full kernel for all).
+  std::uniform_real_distribution<double> small(-0.8, 0.8);
   for (int round = 0; round < 2000; ++round) {
     LaneScalar x;
-    for (int i = 0; i < kLaneCount; ++i) x.set(i, angle(rng));
+    for (int i = 0; i < kLaneCount; ++i) x.set(i, round < 1000 ? angle(rng) : small(rng));
     if (round < 9) x.set(round % kLaneCount, specials[round]);  // also the std::sin fallback
     const SinCosT<LaneScalar> r = SinCos(x);
     for (int i = 0; i < kLaneCount; ++i) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <bit>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -202,6 +203,32 @@ TEST(SinCos, WithinOneUlpOfLibmOnRandomArguments) {
   EXPECT_LE(worst_s, 1.0);
   EXPECT_LE(worst_c, 1.0);
   std::cout << "max distance to libm: sin " << worst_s << " ulp, cos " << worst_c << " ulp\n";
+}
+
+// Below kSinCosQuarterLimit SinCos skips the reduction; that must change no bit.
+TEST(SinCos, SmallArgumentsSkipTheReductionBitForBit) {
+  const auto bits = [](double d) { return std::bit_cast<std::uint64_t>(d); };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> d(-kSinCosQuarterLimit, kSinCosQuarterLimit);
+  std::vector<double> xs = {0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e-160, -1e-8, kSinCosQuarterLimit,
+                            -kSinCosQuarterLimit, std::nextafter(kSinCosQuarterLimit, 0.0)};
+  for (int i = 0; i < 1'000'000; ++i) xs.push_back(d(rng));
+  for (const double x : xs) {
+    double s_full, c_full, s_small, c_small;
+    detail::SinCosKernel<double, std::uint64_t>(x, s_full, c_full);
+    detail::SinCosSmall(x, s_small, c_small);
+    ASSERT_EQ(bits(s_small), bits(s_full)) << x;
+    ASSERT_EQ(bits(c_small), bits(c_full)) << x;
+    // The public paths: one angle, and two in one pass (small with small, small with large).
+    ASSERT_EQ(bits(SinCos(x).s), bits(s_full)) << x;
+    const auto [a, b] = SinCos2(x, 3.0 + x);
+    ASSERT_EQ(bits(a.s), bits(s_full)) << x;
+    ASSERT_EQ(bits(a.c), bits(c_full)) << x;
+    ASSERT_EQ(bits(b.s), bits(SinCos(3.0 + x).s)) << x;
+    const auto [p, q] = SinCos2(x, -x);
+    ASSERT_EQ(bits(p.c), bits(c_full)) << x;
+    ASSERT_EQ(bits(q.s), bits(SinCos(-x).s)) << x;
+  }
 }
 
 TEST(SinCos, SpecialArguments) {

@@ -105,11 +105,13 @@ inline SinCosT<Lanes<W>> SinCos(const Lanes<W>& x) {
   // |x| <= limit as unsigned integers (non-negative doubles order as their bits; NaN is above
   // every finite number, so it takes the lane-by-lane path as SinCos(double) does): the
   // difference limit - |x| wraps around to a set top bit where |x| is larger.
+  constexpr std::uint64_t kSmallBits = std::bit_cast<std::uint64_t>(kSinCosQuarterLimit);
   constexpr std::uint64_t kLimitBits = std::bit_cast<std::uint64_t>(kSinCosFastLimit);
-  const U over = kLimitBits - (std::bit_cast<U>(x.v) & detail::kAbsMask);
-  const bool fast = (detail::OrLanes(over) >> 63) == 0;
+  const U abs_bits = std::bit_cast<U>(x.v) & detail::kAbsMask;
   SinCosT<Lanes<W>> r;
-  if (fast) {
+  if ((detail::OrLanes(kSmallBits - abs_bits) >> 63) == 0) {  // all lanes need no reduction
+    detail::SinCosSmall(x.v, r.s.v, r.c.v);
+  } else if ((detail::OrLanes(kLimitBits - abs_bits) >> 63) == 0) {
     detail::SinCosKernel<typename Lanes<W>::V, typename Lanes<W>::U>(x.v, r.s.v, r.c.v);
   } else {
     for (int i = 0; i < W; ++i) {

@@ -4,7 +4,8 @@
 // that is two sincos calls of ~24 ns latency each, most of an evaluation. SinCos(double) is an
 // inline sincos without branches on the fast path: Cody-Waite reduction by pi/2 with a three-part
 // constant into a head r and a tail y, then the fdlibm/FreeBSD minimax kernels k_sin.c, k_cos.c
-// on [-pi/4, pi/4] (error below 1 ulp). The reduction is exact enough for |x| <=
+// on [-pi/4, pi/4] (error below 1 ulp). Below kSinCosQuarterLimit the reduction is the identity
+// and is skipped (same bits). The reduction is exact enough for |x| <=
 // kSinCosFastLimit (n = round(2x/pi) < 2^20: every n*P_i below is exact, without FMA); beyond
 // that, and for inf/NaN, it calls std::sin/std::cos. Against glibc over 10^7 random arguments in
 // |x| <= 1e5: never more than 1 ulp apart, and 97 % identical (tests/perf_test.cpp checks 1 ulp).
@@ -35,11 +36,35 @@ inline SinCosT<S> SinCos(const S& x) {
 
 /// Largest |x| for the inline reduction; beyond it SinCos(double) calls std::sin / std::cos.
 inline constexpr double kSinCosFastLimit = 1e5;
+/// Largest |x| [rad] that needs no reduction: below pi/4 with a margin, so that round(2x/pi) = 0
+/// whatever the rounding of 2x/pi (0.785 * 2/pi = 0.49975).
+inline constexpr double kSinCosQuarterLimit = 0.785;
 
 namespace detail {
 
+/// sin and cos of r + y for |r| <= pi/4, y the tail of a reduced argument (FreeBSD msun k_sin.c,
+/// k_cos.c). D = double or a GCC/Clang vector of doubles.
+template <class D>
+inline void SinCosQuarter(D r, D y, D& sin_r, D& cos_r) {
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const D z = r * r;
+  const D w = z * z;
+  const D v = z * r;
+  const D rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+  sin_r = r - ((z * (0.5 * y - v * rs) - y) - v * S1);
+  const D rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+  const D hz = 0.5 * z;
+  const D one_minus_hz = 1.0 - hz;
+  cos_r = one_minus_hz + (((1.0 - one_minus_hz) - hz) + (z * rc - r * y));
+}
+
 /// The kernel of SinCos for |x| <= kSinCosFastLimit, on one double (D = double, U = uint64_t) or on
-/// two at once (D, U = 2-lane GCC/Clang vectors: one pass of SSE2 for both). No branches.
+/// several at once (D, U = GCC/Clang vectors: one pass of SSE2 for two). No branches.
 template <class D, class U>
 inline void SinCosKernel(D x, D& sin_x, D& cos_x) {
   // n = round(x * 2/pi) by the 1.5*2^52 trick (round to nearest, no SSE4.1 needed); its low bits
@@ -65,22 +90,8 @@ inline void SinCosKernel(D x, D& sin_x, D& cos_x) {
   const D bb = hi - t;
   const D e = (t - (hi - bb)) - (p2 + bb);
   const D y = ((hi - r) - p3) + e;
-  // Kernels on |r| <= pi/4 with the tail y (FreeBSD msun k_sin.c, k_cos.c).
-  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
-                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
-                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
-                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
-                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  const D z = r * r;
-  const D w = z * z;
-  const D v = z * r;
-  const D rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-  const D sin_r = r - ((z * (0.5 * y - v * rs) - y) - v * S1);
-  const D rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-  const D hz = 0.5 * z;
-  const D one_minus_hz = 1.0 - hz;
-  const D cos_r = one_minus_hz + (((1.0 - one_minus_hz) - hz) + (z * rc - r * y));
+  D sin_r, cos_r;
+  SinCosQuarter(r, y, sin_r, cos_r);
   // Quadrant q: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s); selected and negated bitwise.
   const U odd = U{} - (q & 1);  // all ones in odd quadrants
   const U us = std::bit_cast<U>(sin_r);
@@ -91,13 +102,28 @@ inline void SinCosKernel(D x, D& sin_x, D& cos_x) {
   cos_x = std::bit_cast<D>(((us & odd) | (uc & ~odd)) ^ sign_c);
 }
 
+/// SinCosKernel for |x| <= kSinCosQuarterLimit, without the reduction: there n = 0, so the
+/// reduction gives r = x and y = +0 exactly (x - 0*P1 - 0*P2 - 0*P3, and a zero tail), and the
+/// quadrant is the first. The same bits as SinCosKernel, about 40 % fewer operations, and the
+/// reduction's ~20 cycles are off the critical path of a balancing robot's evaluation (its pitch
+/// and heading are small). tests/perf_test.cpp checks the equality bit for bit.
+template <class D>
+inline void SinCosSmall(D x, D& sin_x, D& cos_x) {
+  SinCosQuarter(x, D{}, sin_x, cos_x);
+}
+
 }  // namespace detail
 
 /// sin and cos of x [rad], within 1 ulp of the correctly rounded values (see the file comment).
 inline SinCosT<double> SinCos(double x) {
-  if (!(std::abs(x) <= kSinCosFastLimit)) return {std::sin(x), std::cos(x)};  // also inf/NaN
   SinCosT<double> r;
-  detail::SinCosKernel<double, std::uint64_t>(x, r.s, r.c);
+  if (std::abs(x) <= kSinCosQuarterLimit) {
+    detail::SinCosSmall(x, r.s, r.c);
+  } else if (std::abs(x) <= kSinCosFastLimit) {
+    detail::SinCosKernel<double, std::uint64_t>(x, r.s, r.c);
+  } else {  // also inf/NaN
+    r = {std::sin(x), std::cos(x)};
+  }
   return r;
 }
 
@@ -111,10 +137,14 @@ inline std::pair<SinCosT<S>, SinCosT<S>> SinCos2(const S& a, const S& b) {
 /// Clang): bit for bit the values of SinCos(a), SinCos(b), at about half the instructions.
 inline std::pair<SinCosT<double>, SinCosT<double>> SinCos2(double a, double b) {
 #if defined(__GNUC__)
+  typedef double D2 __attribute__((vector_size(16)));
+  typedef std::uint64_t U2 __attribute__((vector_size(16)));
+  D2 s, c;
+  if (std::abs(a) <= kSinCosQuarterLimit && std::abs(b) <= kSinCosQuarterLimit) {
+    detail::SinCosSmall(D2{a, b}, s, c);
+    return {{s[0], c[0]}, {s[1], c[1]}};
+  }
   if (std::abs(a) <= kSinCosFastLimit && std::abs(b) <= kSinCosFastLimit) {
-    typedef double D2 __attribute__((vector_size(16)));
-    typedef std::uint64_t U2 __attribute__((vector_size(16)));
-    D2 s, c;
     detail::SinCosKernel<D2, U2>(D2{a, b}, s, c);
     return {{s[0], c[0]}, {s[1], c[1]}};
   }
