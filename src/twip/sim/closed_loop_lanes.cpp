@@ -213,10 +213,11 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     if (land) break;
     ++k;
   }
-  for (int i : live) {
+  // Two passes: EndSegment reading a result just written (two 8-byte stores read back as one
+  // 16-byte load) stalled on store forwarding, 3 % of a sweep's time.
+  for (int i : live)
     if (running[i]) res[i].t_final = t, res[i].x_final = sim::GetLane(xb[cur], i), res[i].stats = seg;
-    runs[i]->EndSegment(res[i]);
-  }
+  for (int i : live) runs[i]->EndSegment(res[i]);
 }
 
 }  // namespace
