@@ -296,16 +296,21 @@ class LoopRun {
     }
     if (tick_.Due(now)) {
       const State x_hat = estimation_.Estimate(x);
+      const control::ReferenceValues ref = reference_.At(now, x_hat);
+      const InputValues command = controller_->Compute(now, x_hat, ref);
+      const InputValues applied = Clamp(command, limit_);
+      controller_->Applied(command, applied);
+      // Into the loop's view after the calls: copying a result the callee has just stored (as
+      // 8-byte stores, read back 16 bytes at a time) stalled on store forwarding, 2 % of a sweep.
       loop_.estimate = x_hat;
-      loop_.ref = reference_.At(now, x_hat);
-      loop_.command = controller_->Compute(now, x_hat, loop_.ref);
-      loop_.applied = Clamp(loop_.command, limit_);
-      controller_->Applied(loop_.command, loop_.applied);
-      const bool saturated = loop_.applied.ch1 != loop_.command.ch1 || loop_.applied.ch2 != loop_.command.ch2;
+      loop_.ref = ref;
+      loop_.command = command;
+      loop_.applied = applied;
+      const bool saturated = applied.ch1 != command.ch1 || applied.ch2 != command.ch2;
       if (cs_.delay > 0) {
-        pending_.push_back({now + cs_.delay, loop_.applied, saturated});
+        pending_.push_back({now + cs_.delay, applied, saturated});
       } else {
-        plant_.held = loop_.applied;
+        plant_.held = applied;
         held_saturated_ = saturated;
       }
       ++summary_.ticks;
