@@ -89,6 +89,28 @@ void Rk4StepLoop(benchmark::State& st, const F& f) {
 }
 void BM_Rk4Step(benchmark::State& st) { Rk4StepLoop(st, Rhs{ModelConstants(Table5())}); }
 BENCHMARK(BM_Rk4Step);
+
+// The same near upright (pitch 0.1 rad, heading 0.2 rad), where SinCos needs no reduction, as in
+// a balancing robot's run; restarted every 128 steps (0.128 s: the pitch stays below 0.17 rad, the heading below 0.24).
+void BM_Rk4StepUpright(benchmark::State& st) {
+  const sim::ScopedFlushDenormals ftz;
+  const Rhs f{ModelConstants(Table5())};
+  State x0;
+  x0.gamma() = 0.1;
+  x0.theta() = 0.2;
+  x0.u() = 0.5;
+  x0.theta_dot() = 0.3;
+  V9 x = x0;
+  double t = 0;
+  long n = 0;
+  for (auto _ : st) {
+    if ((++n & 127) == 0) x = x0, t = 0;
+    sim::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
+    t += 1e-3;
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_Rk4StepUpright);
 void BM_Rk4StepFromParams(benchmark::State& st) { Rk4StepLoop(st, RhsParams{&Table5()}); }
 BENCHMARK(BM_Rk4StepFromParams);
 

@@ -13,6 +13,7 @@
 // SinCos(S) for any other scalar (Eigen AutoDiff) is plain sin(x), cos(x) found by ADL.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -140,11 +141,14 @@ inline std::pair<SinCosT<double>, SinCosT<double>> SinCos2(double a, double b) {
   typedef double D2 __attribute__((vector_size(16)));
   typedef std::uint64_t U2 __attribute__((vector_size(16)));
   D2 s, c;
-  if (std::abs(a) <= kSinCosQuarterLimit && std::abs(b) <= kSinCosQuarterLimit) {
+  // The larger |angle| as bits (non-negative doubles order as their bits; NaN above all).
+  constexpr std::uint64_t kAbs = 0x7fffffffffffffffULL;
+  const std::uint64_t m = std::max(std::bit_cast<std::uint64_t>(a) & kAbs, std::bit_cast<std::uint64_t>(b) & kAbs);
+  if (m <= std::bit_cast<std::uint64_t>(kSinCosQuarterLimit)) {
     detail::SinCosSmall(D2{a, b}, s, c);
     return {{s[0], c[0]}, {s[1], c[1]}};
   }
-  if (std::abs(a) <= kSinCosFastLimit && std::abs(b) <= kSinCosFastLimit) {
+  if (m <= std::bit_cast<std::uint64_t>(kSinCosFastLimit)) {
     detail::SinCosKernel<D2, U2>(D2{a, b}, s, c);
     return {{s[0], c[0]}, {s[1], c[1]}};
   }
