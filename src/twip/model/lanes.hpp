@@ -17,6 +17,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "twip/model/trig.hpp"
 
@@ -114,11 +115,15 @@ inline SinCosT<Lanes<W>> SinCos(const Lanes<W>& x) {
   } else if ((detail::OrLanes(kLimitBits - abs_bits) >> 63) == 0) {
     detail::SinCosKernel<typename Lanes<W>::V, typename Lanes<W>::U>(x.v, r.s.v, r.c.v);
   } else {
+    // Through arrays: element stores into r itself would keep r in memory on every path.
+    alignas(64) double s[W], c[W];
     for (int i = 0; i < W; ++i) {
       const SinCosT<double> sc = SinCos(x.v[i]);
-      r.s.v[i] = sc.s;
-      r.c.v[i] = sc.c;
+      s[i] = sc.s;
+      c[i] = sc.c;
     }
+    std::memcpy(&r.s.v, s, sizeof s);
+    std::memcpy(&r.c.v, c, sizeof c);
   }
   return r;
 }

@@ -17,7 +17,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <utility>
 
 namespace twip {
 
@@ -128,15 +127,24 @@ inline SinCosT<double> SinCos(double x) {
   return r;
 }
 
+/// sin and cos of two angles (SinCos2). An aggregate, not a std::pair: its members are built
+/// in place from SinCos's results (pair's constructor copied them, through the stack for the
+/// 64-byte lanes: 4 % of a lane step).
+template <class S>
+struct SinCosPairT {
+  SinCosT<S> first;   ///< of the first angle
+  SinCosT<S> second;  ///< of the second angle
+};
+
 /// sin and cos of two angles: {SinCos(a), SinCos(b)}, for any scalar.
 template <class S>
-inline std::pair<SinCosT<S>, SinCosT<S>> SinCos2(const S& a, const S& b) {
+inline SinCosPairT<S> SinCos2(const S& a, const S& b) {
   return {SinCos(a), SinCos(b)};
 }
 
 /// The same for doubles, in one 2-wide pass where the compiler has vector extensions (GCC,
 /// Clang): bit for bit the values of SinCos(a), SinCos(b), at about half the instructions.
-inline std::pair<SinCosT<double>, SinCosT<double>> SinCos2(double a, double b) {
+inline SinCosPairT<double> SinCos2(double a, double b) {
 #if defined(__GNUC__)
   typedef double D2 __attribute__((vector_size(16)));
   typedef std::uint64_t U2 __attribute__((vector_size(16)));
