@@ -195,7 +195,11 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
     for (long k = 0; k < 50; ++k) t = single(k, t, x, f, bad);
     EXPECT_EQ(r.t, plan.t0 + 49 * plan.h);
     expect_same(xb[cur], x);
-    expect_same(fb[cur], f);
+    // The landing step leaves out its end slope; the caller's (CalcTorquePlantLanes) is the
+    // single step's.
+    LaneVec f_end;
+    sim::CalcTorquePlantLanes(plant, xb[cur], f_end);
+    expect_same(f_end, f);
     // 2. An output time inside step 12 (t in (0.312, 0.313]): that step is handed back.
     xb = xb0, fb = fb0, cur = 0;
     plan.watch_t = 0.3125;

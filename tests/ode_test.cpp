@@ -169,8 +169,60 @@ double Rk4OscillatorError(double h) {
   const OdeResult<2> r = SolveOde<2>(Oscillator(), 0.0, 10.0, Vec<2>{1.0, 0.0}, Rk4(h));
   EXPECT_EQ(r.status, OdeStatus::kCompleted);
   EXPECT_EQ(r.stats.steps_accepted, std::lround(10.0 / h));
-  EXPECT_EQ(r.stats.rhs_evaluations, 4 * r.stats.steps_accepted + 1);  // FSAL-like reuse
+  // f at t0, then 4 per step (the end slope is the next step's first stage), but 3 in the last:
+  // its end slope would serve only an output time or event inside it, and there are none.
+  EXPECT_EQ(r.stats.rhs_evaluations, 4 * r.stats.steps_accepted);
   return std::hypot(r.x_final[0] - std::cos(10.0), r.x_final[1] + std::sin(10.0));
+}
+
+// The last step's end slope is evaluated exactly when its dense output is needed inside it, and
+// a non-finite one is still an error there.
+TEST(SolveOde, Rk4LastStepSlopeOnlyForItsDenseOutput) {
+  const Vec<2> x0{1.0, 0.0};
+  const auto none = [](double, const Vec<2>&) {};
+  // An output time inside the last step (0.95 in (0.9, 1]): 4 per step and f at t0.
+  const std::vector<double> inside = {0.5, 0.95};
+  const OdeResult<2> a = SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Rk4(0.1), inside, none);
+  EXPECT_EQ(a.stats.rhs_evaluations, 4 * a.stats.steps_accepted + 1);
+  // Output times at step ends only (the last at t1 is the step's end point): one fewer.
+  const std::vector<double> ends = {0.5, 1.0};
+  std::vector<double> seen;
+  const OdeResult<2> b = SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Rk4(0.1), ends,
+                                     [&](double, const Vec<2>& x) { seen.push_back(x[0]); });
+  EXPECT_EQ(b.stats.rhs_evaluations, 4 * b.stats.steps_accepted);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[1], b.x_final[0]);
+  EXPECT_EQ(a.x_final, b.x_final);  // the steps are the same either way
+  // An event crossing inside the last step (x[0] = cos t falls through 0.6 at t = 0.9273):
+  // located on the dense output, so the slope is evaluated.
+  OdeEvent<2> ev;
+  ev.name = "down";
+  ev.g = [](double, const Vec<2>& x) { return x[0] - 0.6; };
+  ev.terminal = true;
+  const std::vector<OdeEvent<2>> events = {ev};
+  const OdeResult<2> c = SolveOde<2>(Oscillator(), 0.0, 0.95, x0, Rk4(0.1), {}, none, events);
+  ASSERT_EQ(c.status, OdeStatus::kTerminalEvent);
+  EXPECT_NEAR(c.t_final, std::acos(0.6), 1e-6);
+  EXPECT_EQ(c.stats.rhs_evaluations, 4 * c.stats.steps_accepted + 1);
+  // A slope that is not finite at the end of the last step (the oscillator's, but inf at the
+  // 4n+1-th evaluation, which is that slope) is reported as before when an output time inside the
+  // step needs it: at the step's start, the step not counted. Without one it is never evaluated.
+  const int n = 10;  // steps of 0.1 in [0, 1]
+  int calls = 0;
+  const auto last_slope_inf = [&](double t, const Vec<2>& x, Vec<2>& dx) {
+    Oscillator()(t, x, dx);
+    if (++calls == 4 * n + 1) dx[1] = std::numeric_limits<double>::infinity();
+  };
+  const OdeResult<2> d = SolveOde<2>(last_slope_inf, 0.0, 1.0, x0, Rk4(0.1), inside, none);
+  EXPECT_EQ(d.status, OdeStatus::kNonFinite);
+  EXPECT_EQ(calls, 4 * n + 1);
+  EXPECT_EQ(d.stats.steps_accepted, n - 1);
+  EXPECT_NEAR(d.t_final, 0.9, 1e-15);
+  calls = 0;
+  const OdeResult<2> e = SolveOde<2>(last_slope_inf, 0.0, 1.0, x0, Rk4(0.1), ends, none);
+  EXPECT_EQ(e.status, OdeStatus::kCompleted);
+  EXPECT_EQ(calls, 4 * n);
+  EXPECT_EQ(e.x_final, b.x_final);
 }
 
 TEST(SolveOde, Rk4IsFourthOrder) {
@@ -286,7 +338,9 @@ TEST(SolveOde, OutputValuesDoNotDependOnTheGrid) {
     const OdeResult<2> ra = SolveOde<2>(Oscillator(), 0.0, 10.0, Vec<2>{1.0, 0.0}, o, coarse, a);
     const OdeResult<2> rb = SolveOde<2>(Oscillator(), 0.0, 10.0, Vec<2>{1.0, 0.0}, o, dense, b);
     EXPECT_EQ(ra.stats.steps_accepted, rb.stats.steps_accepted);
-    EXPECT_EQ(ra.stats.rhs_evaluations, rb.stats.rhs_evaluations);
+    // The same evaluations, but one: 9.999 lies inside RK4's last step (9.94, 10], whose end
+    // slope only an output time or event inside it needs.
+    EXPECT_EQ(ra.stats.rhs_evaluations + (m == Method::kRk4 ? 1 : 0), rb.stats.rhs_evaluations);
     ASSERT_EQ(b.t.size(), dense.size());
     std::size_t j = 0;
     for (std::size_t i = 0; i < a.t.size(); ++i) {

@@ -28,6 +28,15 @@ inline void Step(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& x, cons
   non_finite = NonFinite(x_out) + NonFinite(f_out);
 }
 
+// The same without the end slope (a segment's last step: SolveOde's last step of a solve).
+template <class L>
+inline void StepFromSlope(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& x, const TorquePlantVec<L>& k1,
+                          double h, TorquePlantVec<L>& x_out, L& non_finite) {
+  auto f = [&p](double, const TorquePlantVec<L>& z, TorquePlantVec<L>& dz) { Rhs(p, z, dz); };
+  detail::Rk4StepFromSlope(f, 0.0, x, k1, h, h, x_out);
+  non_finite = NonFinite(x_out);
+}
+
 inline void Interpolate(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) { step(t, out); }
 
 // The kLaneCount lanes as G groups of L (L::kWidth * G == kLaneCount), for instruction sets whose
@@ -108,7 +117,8 @@ inline void Steps(const std::array<const TorquePlantLanesT<L>*, G>& p, const Lan
     for (int g = 0; g < G; ++g) {
       std::array<TorquePlantVec<L>, 2>& x = *xb[g];
       std::array<TorquePlantVec<L>, 2>& f = *fb[g];
-      Step(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
+      if (land) StepFromSlope(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], bad[g]);
+      else Step(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
       // Non-negative doubles order as their bits: |pitch| - bound wraps around to a set top bit
       // where |pitch| < bound, and NaN is above every bound (as !(|pitch| < bound)).
       const U pitch = std::bit_cast<U>(x[1 - cur][kGamma].v) & twip::detail::kAbsMask;

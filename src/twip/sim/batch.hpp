@@ -101,7 +101,10 @@ struct LaneSteps {
 /// Rk4StepTorquePlantLanes from xb[cur], fb[cur] (the state and f at plan.t), step after step,
 /// each one's end written to the other buffer and cur switched to it, until a step needs the
 /// caller's look (LaneSteps). The same steps, to the bit, as one Rk4StepTorquePlantLanes call
-/// per step, in one call of the kernel.
+/// per step, in one call of the kernel; but the step that lands on t1 leaves out the end slope
+/// (fb[cur] is then stale and `non_finite` is the state's only), as SolveOde's last step does:
+/// the caller computes it (CalcTorquePlantLanes) if an output time or event inside that step
+/// needs the dense output.
 LaneSteps Rk4StepsTorquePlantLanes(const TorquePlantLanes& plant, const LaneStepPlan& plan,
                                    std::array<LaneVec, 2>& xb, std::array<LaneVec, 2>& fb, int& cur);
 

@@ -137,6 +137,13 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   long k = 0;
   int n_running = 0;
   for (int i : live) n_running += running[i];
+  // Lanes whose landing-step slope was evaluated: one more evaluation than the shared counters.
+  std::array<bool, sim::kLaneCount> slope_counted{};
+  const auto stats_of = [&](int i) {
+    sim::OdeStats s = seg;
+    s.rhs_evaluations += slope_counted[i];
+    return s;
+  };
   sim::LaneStepPlan plan;
   plan.t0 = t0, plan.h = h, plan.t1 = t1;
   while (t < t1 && n_running > 0) {
@@ -159,11 +166,32 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     const double t_new = quiet.t_new;
     const bool land = quiet.landed;
     const LaneVec &x0 = xb[1 - cur], &f0 = fb[1 - cur];
-    const LaneVec &x1 = xb[cur], &f1 = fb[cur];
+    const LaneVec& x1 = xb[cur];
+    LaneVec& f1 = fb[cur];  // the landing step leaves it out, as SolveOde's last step
     const sim::LaneScalar& bad = quiet.non_finite;
     std::size_t last = next;  // grid points in (t, t_new]
     while (last < grid.size() && grid[last] <= t_new) ++last;
-    seg.rhs_evaluations += 4;
+    seg.rhs_evaluations += land ? 3 : 4;
+    // The landing step's end slope (the old torques'), for the lanes whose dense output needs it
+    // inside the step: evaluated once for all lanes, counted and checked for those lanes only.
+    bool have_f1 = !land;
+    sim::LaneScalar bad_f1 = 0.0;
+    const auto slope_for = [&](int i) {  // false: not finite, the lane has ended
+      if (!have_f1) {
+        sim::CalcTorquePlantLanes(plant, x1, f1);
+        bad_f1 = sim::NonFinite(f1);
+        have_f1 = true;
+      }
+      if (slope_counted[i]) return true;
+      slope_counted[i] = true;
+      if (bad_f1[i] == 0) return true;
+      res[i].t_final = t;
+      res[i].x_final = sim::GetLane(x0, i);
+      res[i].stats = stats_of(i);
+      end(i, sim::OdeStatus::kNonFinite, "non-finite state or f in the step" + sim::detail::AtTime(t));
+      --n_running;
+      return false;
+    };
     // Which lanes are near an event (they take SolveOde's sampler below), which are not.
     std::array<bool, sim::kLaneCount> near{};
     bool any_near = false;
@@ -180,6 +208,10 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
       near[i] = !(std::abs(x1[kGamma][i]) < safe_pitch[i]);
       any_near |= near[i];
     }
+    // An output time inside the landing step: every lane's dense output needs the slope.
+    if (land && last > next)
+      for (int i : live)
+        if (running[i]) slope_for(i);
     sim::detail::CountStep(seg, t_new - t);
     if (last > next) {
       step.t0 = t, step.t1 = t_new;
@@ -194,15 +226,17 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
       if (!any_near) break;
       if (!running[i] || !near[i]) continue;
       // Near an event: SolveOde's sampler on this lane alone.
-      lane = {t, t_new, sim::GetLane(x0, i), sim::GetLane(f0, i), sim::GetLane(x1, i), sim::GetLane(f1, i)};
+      lane = {t, t_new, sim::GetLane(x0, i), sim::GetLane(f0, i), sim::GetLane(x1, i), {}};
       auto observer = [&](double ts, const V& zs) { runs[i]->Record(ts, zs); };
       sim::detail::StepSampler<M, decltype(observer)> sampler(grid.subspan(next, last - next), observer,
                                                              runs[i]->Events(), t, lane.x0);
+      if (land && sampler.NeedsInterior(t_new, lane.x1) && !slope_for(i)) continue;
+      if (have_f1) lane.f1 = sim::GetLane(f1, i);
       double t_stop = t;
       if (sampler.OnStep(t, t_new, lane.x1, lane, res[i], &t_stop, &x_lane)) {
         res[i].t_final = t_stop;
         res[i].x_final = x_lane;
-        res[i].stats = seg;
+        res[i].stats = stats_of(i);
         end(i, sim::OdeStatus::kTerminalEvent, "terminal event '" + res[i].events.back().name + "'" +
                                                    sim::detail::AtTime(t_stop));
         --n_running;
@@ -216,7 +250,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   // Two passes: EndSegment reading a result just written (two 8-byte stores read back as one
   // 16-byte load) stalled on store forwarding, 3 % of a sweep's time.
   for (int i : live)
-    if (running[i]) res[i].t_final = t, res[i].x_final = sim::GetLane(xb[cur], i), res[i].stats = seg;
+    if (running[i]) res[i].t_final = t, res[i].x_final = sim::GetLane(xb[cur], i), res[i].stats = stats_of(i);
   for (int i : live) runs[i]->EndSegment(res[i]);
 }
 

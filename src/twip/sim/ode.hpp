@@ -371,14 +371,12 @@ class DormandPrince54 {
 
 namespace detail {
 
-/// RK4 with the first stage given (k1 = f(t, x)) and the end stage at t_end_eval, followed by
-/// f_out = f(t_end_eval, x_out), the slope at the new point (the Hermite end slope and the next
-/// step's first stage): 4 evaluations in one flattened function, so that the last one overlaps
-/// with the others. x_out, f_out must not alias x, k1. X is a Vec<N>, or a fixed-size vector of
-/// Lanes (model/lanes.hpp) for several systems at once (sim/batch.hpp).
+/// RK4 with the first stage given (k1 = f(t, x)) and the end stage at t_end_eval: x_out, from 3
+/// evaluations. x_out must not alias x, k1. X is a Vec<N>, or a fixed-size vector of Lanes
+/// (model/lanes.hpp) for several systems at once (sim/batch.hpp).
 template <class X, class F>
-TWIP_FLATTEN inline void Rk4StepWithSlope(F& f, double t, const X& x, const X& k1, double h,
-                                          double t_end_eval, X& x_out, X& f_out) {
+TWIP_FLATTEN inline void Rk4StepFromSlope(F& f, double t, const X& x, const X& k1, double h, double t_end_eval,
+                                          X& x_out) {
   X k2, k3, k4, xs;
   const double h2 = 0.5 * h;
   xs.noalias() = x + h2 * k1;
@@ -388,6 +386,15 @@ TWIP_FLATTEN inline void Rk4StepWithSlope(F& f, double t, const X& x, const X& k
   xs.noalias() = x + h * k3;
   f(t_end_eval, xs, k4);
   x_out.noalias() = x + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4);
+}
+
+/// Rk4StepFromSlope followed by f_out = f(t_end_eval, x_out), the slope at the new point (the
+/// Hermite end slope and the next step's first stage): 4 evaluations in one flattened function,
+/// so that the last one overlaps with the others. x_out, f_out must not alias x, k1.
+template <class X, class F>
+TWIP_FLATTEN inline void Rk4StepWithSlope(F& f, double t, const X& x, const X& k1, double h,
+                                          double t_end_eval, X& x_out, X& f_out) {
+  Rk4StepFromSlope(f, t, x, k1, h, t_end_eval, x_out);
   f(t_end_eval, x_out, f_out);
 }
 
@@ -474,6 +481,18 @@ class StepSampler {
   /// time reached): the solvers skip the call otherwise (most steps of a run without output).
   bool Wants(double t_new) const { return !events_.empty() || (next_ < out_.size() && out_[next_] <= t_new); }
 
+  /// Whether OnStep for the step ending at (t_new, x_new) will evaluate the step's dense output
+  /// anywhere but at its ends: an event crossing inside it, or an output time before t_new (the
+  /// dense output at t_new is x_new). Evaluates the events at x_new for the OnStep of the same
+  /// step, which must follow. An RK4 solve's last step computes its end slope (needed only by the
+  /// dense output) only then.
+  bool NeedsInterior(double t_new, const Vec<N>& x_new) {
+    EvaluateEvents(t_new, x_new);
+    for (std::size_t i = 0; i < events_.size(); ++i)
+      if (g_new_[i] != 0 && IsCrossing(g_old_[i], g_new_[i], events_[i].direction)) return true;
+    return next_ < out_.size() && out_[next_] < t_new;
+  }
+
   /// Handles the accepted step (t_old, t_new] whose dense output is `interp(t, out)`. Returns
   /// true if a terminal event fired; then *t_stop/*x_stop is the event point.
   template <class Interp>
@@ -482,10 +501,11 @@ class StepSampler {
     double t_limit = t_new;
     bool stop = false;
     if (!events_.empty()) {
+      if (!g_new_fresh_) EvaluateEvents(t_new, x_new);  // unless NeedsInterior did, for this step
+      g_new_fresh_ = false;
       pending_.clear();
       for (std::size_t i = 0; i < events_.size(); ++i) {
-        const double gn = events_[i].g(t_new, x_new);
-        g_new_[i] = gn;
+        const double gn = g_new_[i];
         if (!IsCrossing(g_old_[i], gn, events_[i].direction)) continue;
         double tr = t_new;
         if (gn != 0) {
@@ -526,7 +546,13 @@ class StepSampler {
   Observer& observer_;
   std::span<const OdeEvent<N>> events_;
   std::size_t next_ = 0;
+  void EvaluateEvents(double t_new, const Vec<N>& x_new) {
+    for (std::size_t i = 0; i < events_.size(); ++i) g_new_[i] = events_[i].g(t_new, x_new);
+    g_new_fresh_ = true;
+  }
+
   std::vector<double> g_old_, g_new_;
+  bool g_new_fresh_ = false;  // g_new_ holds this step's values (NeedsInterior, then OnStep)
   std::vector<std::pair<double, std::size_t>> pending_;
   Vec<N> x_tmp_;
 };
@@ -560,6 +586,9 @@ inline std::string AtTime(double t) {
 /// never evaluated at a breakpoint itself: the step ending there evaluates its last stage(s) at
 /// the double just below it and the restart at the double just above, so f sees its left and
 /// right limits whether it switches on `t < tb` or `t <= tb`.
+/// RK4 evaluates f at the end of each step (the next step's first stage), except at the end of
+/// the last: there only if an output time or an event crossing inside that step needs the dense
+/// output (so a non-finite f at t1 alone is not an error; the state at t1 is checked).
 /// Throws std::invalid_argument on inconsistent arguments (t1 < t0, unsorted or out-of-range
 /// output times, unsorted breakpoints, an event without g, bad options).
 template <int N, class F, class Observer>
@@ -648,12 +677,26 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
       const Vec<N>& f_start = fb[cur];
       Vec<N>& x_end = xb[1 - cur];
       Vec<N>& f_end = fb[1 - cur];
-      // Also f at the new point: the Hermite end slope and (FSAL-like) the next step's first stage.
-      detail::Rk4StepWithSlope(f, t, x_start, f_start, t_new - t, t_end_eval, x_end, f_end);
-      stats.rhs_evaluations += 4;  // counted here, not in each call (rhs): one add per step
-      if (!detail::AllFinite(x_end, f_end)) {
+      const auto non_finite = [&] {
         at(t, x_start);
         return finish(OdeStatus::kNonFinite, "non-finite state or f in the step" + detail::AtTime(t));
+      };
+      if (land && !at_bp) {
+        // The solve's last step: f at its end is the next step's first stage and the Hermite end
+        // slope; there is no next step, so only an output time or an event inside this step
+        // needs it (a closed loop's segment would throw it away: its next one has new inputs).
+        detail::Rk4StepFromSlope(f, t, x_start, f_start, t_new - t, t_end_eval, x_end);
+        stats.rhs_evaluations += 3;
+        if (!x_end.allFinite()) return non_finite();
+        if (sampler.Wants(t_new) && sampler.NeedsInterior(t_new, x_end)) {
+          rhs(t_end_eval, x_end, f_end);
+          if (!f_end.allFinite()) return non_finite();
+        }
+      } else {
+        // Also f at the new point: the Hermite end slope and (FSAL-like) the next step's first stage.
+        detail::Rk4StepWithSlope(f, t, x_start, f_start, t_new - t, t_end_eval, x_end, f_end);
+        stats.rhs_evaluations += 4;  // counted here, not in each call (rhs): one add per step
+        if (!detail::AllFinite(x_end, f_end)) return non_finite();
       }
       detail::CountStep(stats, t_new - t);
       const double t_start = t;
