@@ -91,7 +91,8 @@ void BM_Rk4Step(benchmark::State& st) { Rk4StepLoop(st, Rhs{ModelConstants(Table
 BENCHMARK(BM_Rk4Step);
 
 // The same near upright (pitch 0.1 rad, heading 0.2 rad), where SinCos needs no reduction, as in
-// a balancing robot's run; restarted every 128 steps (0.128 s: the pitch stays below 0.17 rad, the heading below 0.24).
+// a balancing robot's run; restarted every 128 steps (0.128 s: the pitch stays below 0.17 rad,
+// the heading below 0.24 rad).
 void BM_Rk4StepUpright(benchmark::State& st) {
   const sim::ScopedFlushDenormals ftz;
   const Rhs f{ModelConstants(Table5())};

@@ -542,15 +542,15 @@ class StepSampler {
   }
 
  private:
-  std::span<const double> out_;
-  Observer& observer_;
-  std::span<const OdeEvent<N>> events_;
-  std::size_t next_ = 0;
   void EvaluateEvents(double t_new, const Vec<N>& x_new) {
     for (std::size_t i = 0; i < events_.size(); ++i) g_new_[i] = events_[i].g(t_new, x_new);
     g_new_fresh_ = true;
   }
 
+  std::span<const double> out_;
+  Observer& observer_;
+  std::span<const OdeEvent<N>> events_;
+  std::size_t next_ = 0;
   std::vector<double> g_old_, g_new_;
   bool g_new_fresh_ = false;  // g_new_ holds this step's values (NeedsInterior, then OnStep)
   std::vector<std::pair<double, std::size_t>> pending_;
@@ -687,10 +687,10 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
         // needs it (a closed loop's segment would throw it away: its next one has new inputs).
         detail::Rk4StepFromSlope(f, t, x_start, f_start, t_new - t, t_end_eval, x_end);
         stats.rhs_evaluations += 3;
-        if (!x_end.allFinite()) return non_finite();
+        if (!detail::AllFinite(x_end, x_end)) return non_finite();
         if (sampler.Wants(t_new) && sampler.NeedsInterior(t_new, x_end)) {
           rhs(t_end_eval, x_end, f_end);
-          if (!f_end.allFinite()) return non_finite();
+          if (!detail::AllFinite(f_end, f_end)) return non_finite();
         }
       } else {
         // Also f at the new point: the Hermite end slope and (FSAL-like) the next step's first stage.
