@@ -226,12 +226,13 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
       if (!any_near) break;
       if (!running[i] || !near[i]) continue;
       // Near an event: SolveOde's sampler on this lane alone.
-      lane = {t, t_new, sim::GetLane(x0, i), sim::GetLane(f0, i), sim::GetLane(x1, i), {}};
+      lane.t0 = t, lane.t1 = t_new;
+      lane.x0 = sim::GetLane(x0, i), lane.f0 = sim::GetLane(f0, i), lane.x1 = sim::GetLane(x1, i);
       auto observer = [&](double ts, const V& zs) { runs[i]->Record(ts, zs); };
       sim::detail::StepSampler<M, decltype(observer)> sampler(grid.subspan(next, last - next), observer,
                                                              runs[i]->Events(), t, lane.x0);
       if (land && sampler.NeedsInterior(t_new, lane.x1) && !slope_for(i)) continue;
-      if (have_f1) lane.f1 = sim::GetLane(f1, i);
+      if (have_f1) lane.f1 = sim::GetLane(f1, i);  // else unused: no interior point in the step
       double t_stop = t;
       if (sampler.OnStep(t, t_new, lane.x1, lane, res[i], &t_stop, &x_lane)) {
         res[i].t_final = t_stop;
