@@ -10,8 +10,9 @@
    SciPy's (step-size control details), so each SciPy run is also compared at equal error: twip
    at the loosest rtol of a grid (8 per decade, from SciPy's rtol up) whose error is still at
    most SciPy's.
-2. MuJoCo (if built): the same robot (twip_mujoco.cpp), Euler at 1 ms, 100 s vs twip RK4 at 1 ms,
-   and the time the chassis takes to fall from 0.05 rad to horizontal with zero torque in both.
+2. MuJoCo (if built): the same robot (twip_mujoco.cpp), 100 s at 1 ms: MuJoCo's Euler (the goal's
+   peer) and MuJoCo's RK4 (the same method as twip's), each vs twip RK4 at 1 ms; and the time the
+   chassis takes to fall from 0.05 rad to horizontal with zero torque in both.
 Ratios are of simulated seconds per wall second (speed-ups of twip), all from this run; each
 side is the fastest of 3 alternating timings (best_of_pairs).
 """
@@ -111,16 +112,22 @@ def main():
         tw, mj = best_of_pairs(lambda: run_json(peer, "solve", "rk4", 1e-3, T_END),
                                lambda: run_json(mujoco, "run", T_END))
         ratio = mj["wall_s"] / tw["wall_s"]
+        tw4, mj4 = best_of_pairs(lambda: run_json(peer, "solve", "rk4", 1e-3, T_END),
+                                 lambda: run_json(mujoco, "run", T_END, "RK4"))
+        ratio4 = mj4["wall_s"] / tw4["wall_s"]
         fall_tw = run_json(peer, "fall", 0.05, math.pi / 2)
         fall_mj = run_json(mujoco, "fall", 0.05, math.pi / 2)
         res["mujoco"] = {"twip_rk4": tw, "mujoco_euler": mj, "speedup": ratio,
                          "mujoco_steps_per_s": mj["steps"] / mj["wall_s"],
                          "twip_steps_per_s": tw["steps"] / tw["wall_s"],
+                         "rk4": {"twip_rk4": tw4, "mujoco_rk4": mj4, "speedup": ratio4},
                          "fall_0.05_to_pi/2": {"twip_s": fall_tw["t"], "mujoco_s": fall_mj["t"],
                                                "twip_x": fall_tw["x"], "mujoco_x": fall_mj["x"]}}
         rows.append(("RK4 1 ms vs MuJoCo Euler 1 ms", tw["wall_s"], mj["wall_s"], ratio,
                      f"{mj['steps'] / mj['wall_s'] / 1e6:.2f} M steps/s MuJoCo, "
                      f"{tw['steps'] / tw['wall_s'] / 1e6:.2f} M steps/s twip"))
+        rows.append(("RK4 1 ms vs MuJoCo RK4 1 ms", tw4["wall_s"], mj4["wall_s"], ratio4,
+                     f"{mj4['steps'] / mj4['wall_s'] / 1e6:.3f} M steps/s MuJoCo, same method"))
     else:
         res["mujoco"] = None
 

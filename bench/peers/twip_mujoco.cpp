@@ -1,6 +1,7 @@
 // The same robot in MuJoCo (Debian's libmujoco-dev, C API), for bench/compare_peers.sh:
 //   twip_mujoco xml FILE             writes the MJCF model (Table 5 robot) to FILE
-//   twip_mujoco run T                Table 6 initial state, zero torque, Euler at 1 ms for T [s]
+//   twip_mujoco run T [INTEGRATOR]   Table 6 initial state, zero torque, 1 ms steps for T [s] with
+//                                    MuJoCo's Euler (semi-implicit, the default) or RK4
 //   twip_mujoco fall GAMMA0 GAMMA1   zero torque from rest at pitch GAMMA0: time to reach GAMMA1
 // The model is generated from twip's preset "ghaffari2015" (same numbers): a chassis body on a
 // free joint with the Table 5 mass and principal inertias about its centre of mass at h above the
@@ -99,9 +100,15 @@ void SetState(const mjModel* m, mjData* d, const twip::Params& p, double theta, 
   mj_forward(m, d);
 }
 
-int Run(double t_end) {
+int Run(double t_end, const std::string& integrator) {
   const twip::Params& p = twip::FindPreset("ghaffari2015")->params;
   mjModel* m = Load(RobotXml(p));
+  if (integrator == "RK4") {
+    m->opt.integrator = mjINT_RK4;
+  } else if (integrator != "Euler") {
+    std::fprintf(stderr, "twip_mujoco: integrator must be Euler or RK4, not '%s'\n", integrator.c_str());
+    return 2;
+  }
   mjData* d = mj_makeData(m);
   const long n = std::lround(t_end / m->opt.timestep);
   double best = 1e300;
@@ -122,10 +129,10 @@ int Run(double t_end) {
     ++runs;
   } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 1.0 ||
            runs < 3);
-  std::printf("{\"integrator\": \"Euler\", \"timestep\": %.17g, \"t_end\": %.17g, \"steps\": %ld, "
+  std::printf("{\"integrator\": \"%s\", \"timestep\": %.17g, \"t_end\": %.17g, \"steps\": %ld, "
               "\"wall_s\": %.9g, \"runs\": %d, \"mean_contacts\": %.6g, \"mujoco_version\": %d, "
               "\"x_final\": [%.9g, %.9g, %.9g]}\n",
-              m->opt.timestep, t_end, n, best, runs, static_cast<double>(contacts) / n,
+              integrator.c_str(), m->opt.timestep, t_end, n, best, runs, static_cast<double>(contacts) / n,
               mj_version(), d->qpos[0], d->qpos[1], d->qpos[2]);
   mj_deleteData(d);
   mj_deleteModel(m);
@@ -166,9 +173,10 @@ int main(int argc, char** argv) {
     std::ofstream(argv[2]) << RobotXml(twip::FindPreset("ghaffari2015")->params);
     return 0;
   }
-  if (argc == 3 && std::strcmp(argv[1], "run") == 0) return Run(std::atof(argv[2]));
+  if ((argc == 3 || argc == 4) && std::strcmp(argv[1], "run") == 0)
+    return Run(std::atof(argv[2]), argc == 4 ? argv[3] : "Euler");
   if (argc == 4 && std::strcmp(argv[1], "fall") == 0)
     return Fall(std::atof(argv[2]), std::atof(argv[3]));
-  std::fprintf(stderr, "usage: twip_mujoco xml FILE | run T | fall GAMMA0 GAMMA1\n");
+  std::fprintf(stderr, "usage: twip_mujoco xml FILE | run T [Euler|RK4] | fall GAMMA0 GAMMA1\n");
   return 2;
 }
