@@ -138,10 +138,10 @@ void BM_Rk4StepLanes(benchmark::State& st) {
     z.head<kStateSize>() = V9(Table6State());
     sim::SetLane(x, i, z);
   }
-  sim::CalcTorquePlantLanes(plant, x, k1);
+  sim::CalcPlantLanes(plant, x, k1);
   sim::LaneScalar bad;
   for (auto _ : st) {
-    sim::Rk4StepTorquePlantLanes(plant, x, k1, 1e-3, x_out, f_out, bad);
+    sim::Rk4StepPlantLanes(plant, x, k1, 1e-3, x_out, f_out, bad);
     x = x_out;
     k1 = f_out;
     benchmark::DoNotOptimize(x);

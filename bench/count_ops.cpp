@@ -81,10 +81,10 @@ int main(int argc, char** argv) {
       zi.head<kStateSize>() = x;
       sim::SetLane(z, i, zi);
     }
-    sim::CalcTorquePlantLanes(plant, z, dz);
+    sim::CalcPlantLanes(plant, z, dz);
     sim::LaneScalar bad;
     for (long i = 0; i < n; ++i) {
-      sim::Rk4StepTorquePlantLanes(plant, z, dz, 1e-3, z1, dz1, bad);
+      sim::Rk4StepPlantLanes(plant, z, dz, 1e-3, z1, dz1, bad);
       z = z1;
       dz = dz1;
       Escape(z);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "twip/drive/dc_motor.hpp"
 #include "twip/model/lanes.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/batch.hpp"
@@ -104,7 +105,7 @@ TEST(Lanes, TorquePlantRhsIsTheScalarRhsLaneByLane) {
           plant.SetLane(i, c.k[i], c.tau[i]);
           sim::SetLane(z, i, c.z[i]);
         }
-        sim::CalcTorquePlantLanes(plant, z, dz);
+        sim::CalcPlantLanes(plant, z, dz);
         for (int i = 0; i < kLaneCount; ++i) {
           sim::Vec<sim::kTorquePlantSize> want;
           sim::CalcTorquePlantTimeDerivatives(c.k[i], v, c.tau[i], GeneralizedForces{}, c.z[i], want);
@@ -125,12 +126,12 @@ TEST(Lanes, Rk4StepIsTheScalarStepLaneByLane) {
         plant.SetLane(i, c.k[i], c.tau[i]);
         sim::SetLane(x, i, c.z[i]);
       }
-      sim::CalcTorquePlantLanes(plant, x, k1);
+      sim::CalcPlantLanes(plant, x, k1);
       const double h = 1e-3 * (1 + 0.1 * static_cast<double>(seed));
       // 200 steps: rounding differences would grow and show.
       for (int n = 0; n < 200; ++n) {
         LaneScalar bad;
-        sim::Rk4StepTorquePlantLanes(plant, x, k1, h, x_out, f_out, bad);
+        sim::Rk4StepPlantLanes(plant, x, k1, h, x_out, f_out, bad);
         for (int i = 0; i < kLaneCount; ++i) ASSERT_EQ(bad[i], 0.0);
         x = x_out;
         k1 = f_out;
@@ -152,7 +153,84 @@ TEST(Lanes, Rk4StepIsTheScalarStepLaneByLane) {
   });
 }
 
-// Rk4StepsTorquePlantLanes against one Rk4StepTorquePlantLanes call per step on the same time
+// The voltage-driven plants (N = 9: currents algebraic; N = 11: currents as states) against the
+// public scalar functions of the driven plant, drive::CalcDrivenTimeDerivatives and
+// drive::CalcArmature on Params and MotorParams: eight robots and motors, voltages beyond the
+// supply limit in some lanes (clamped), a wheel-side back-EMF in others; the right-hand side and
+// 200 RK4 steps, bit for bit.
+template <int N>
+void ExpectDrivenLanesEqualScalar() {
+  constexpr int M = N + 1;
+  using Z = Eigen::Matrix<double, M, 1>;
+  ForEachIsa([] {
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      std::mt19937_64 rng(seed);
+      std::uniform_real_distribution<double> u(-1, 1);
+      std::array<Params, kLaneCount> p;
+      std::array<drive::MotorParams, kLaneCount> m;
+      std::array<drive::VoltageInput, kLaneCount> v;
+      std::array<Z, kLaneCount> z;
+      sim::DrivenPlantLanes<N> plant;
+      sim::LaneVecT<M> zl, dzl;
+      for (int i = 0; i < kLaneCount; ++i) {
+        p[i] = FindPreset("appendix-a")->params;
+        p[i].m_ch *= 1 + 0.3 * u(rng);
+        p[i].h *= 1 + 0.3 * u(rng);
+        if (i % 3 == 1) p[i].b_axle = 0.02 * (1 + u(rng));
+        m[i] = drive::FindMotorPreset("appendix-a")->params;
+        m[i].R *= 1 + 0.2 * u(rng);
+        m[i].K_t *= 1 + 0.2 * u(rng);
+        m[i].L = N == kStateSize ? 0.0 : 1e-3 * (1.5 + u(rng));
+        m[i].V_max = 6;
+        if (i % 4 == 3) m[i].back_emf_side = drive::BackEmfSide::kWheelSide;
+        v[i] = {8 * u(rng), 8 * u(rng)};  // beyond +-6 V in some lanes
+        for (int j = 0; j < M; ++j) z[i][j] = 2 * u(rng);
+        plant.SetLane(i, ModelConstants(p[i]), drive::MotorConstants(m[i]), drive::ApplyVoltageLimit(m[i], v[i]));
+        sim::SetLane(zl, i, z[i]);
+      }
+      const auto scalar_rhs = [&](int i, const Z& zi, Z& dz) {
+        const Eigen::Matrix<double, N, 1> x = zi.template head<N>();
+        dz.template head<N>() = drive::CalcDrivenTimeDerivatives<double, N>(p[i], m[i], Variant::kModified, x, v[i]);
+        const drive::ArmatureT<double> a = drive::CalcArmature<double, N>(p[i], m[i], x, v[i]);
+        dz[N] = a.v.V1 * a.i1 + a.v.V2 * a.i2;
+      };
+      sim::CalcPlantLanes(plant, zl, dzl);
+      for (int i = 0; i < kLaneCount; ++i) {
+        Z want;
+        scalar_rhs(i, z[i], want);
+        for (int j = 0; j < M; ++j) ASSERT_EQ(Bits(dzl[j][i]), Bits(want[j])) << "rhs lane " << i << " " << j;
+      }
+      const double h = 1e-4;
+      sim::LaneVecT<M> x_out, f_out;
+      for (int n = 0; n < 200; ++n) {
+        LaneScalar bad;
+        sim::Rk4StepPlantLanes(plant, zl, dzl, h, x_out, f_out, bad);
+        for (int i = 0; i < kLaneCount; ++i) ASSERT_EQ(bad[i], 0.0);
+        zl = x_out;
+        dzl = f_out;
+      }
+      for (int i = 0; i < kLaneCount; ++i) {
+        auto f = [&](double, const Z& zi, Z& dz) { scalar_rhs(i, zi, dz); };
+        Z xs = z[i], ks, xo, fo;
+        f(0, xs, ks);
+        for (int n = 0; n < 200; ++n) {
+          sim::detail::Rk4StepWithSlope(f, 0.0, xs, ks, h, h, xo, fo);
+          xs = xo;
+          ks = fo;
+        }
+        ASSERT_NE(Bits(xs[kGamma]), Bits(z[i][kGamma]));  // the state moved
+        for (int j = 0; j < M; ++j) ASSERT_EQ(Bits(zl[j][i]), Bits(xs[j])) << "step lane " << i << " " << j;
+      }
+    }
+  });
+}
+
+TEST(Lanes, VoltagePlantIsTheScalarDrivenPlantLaneByLane) { ExpectDrivenLanesEqualScalar<kStateSize>(); }
+TEST(Lanes, VoltagePlantWithCurrentsIsTheScalarDrivenPlantLaneByLane) {
+  ExpectDrivenLanesEqualScalar<drive::kDrivenStateSize>();
+}
+
+// Rk4StepsPlantLanes against one Rk4StepPlantLanes call per step on the same time
 // line: the same bits, and it hands back exactly the first step that needs a look.
 TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
   ForEachIsa([] {
@@ -164,7 +242,7 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
       sim::SetLane(xb[0], i, c.z[i]);
       xb[0][kGamma].set(i, 0.1 * i);  // lane i starts at pitch 0.1 i [rad]
     }
-    sim::CalcTorquePlantLanes(plant, xb[0], fb[0]);
+    sim::CalcPlantLanes(plant, xb[0], fb[0]);
     const std::array<LaneVec, 2> xb0 = xb, fb0 = fb;
     sim::LaneStepPlan plan;
     plan.t0 = 0.3, plan.h = 1e-3, plan.t1 = 0.35;  // 50 steps, the last one landing on t1
@@ -174,7 +252,7 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
       double t_new = plan.t0 + static_cast<double>(k + 1) * plan.h;
       if (t_new >= plan.t1 - 1e-9 * plan.h) t_new = plan.t1;
       LaneVec x1, f1;
-      sim::Rk4StepTorquePlantLanes(plant, x, f, t_new - t, x1, f1, bad);
+      sim::Rk4StepPlantLanes(plant, x, f, t_new - t, x1, f1, bad);
       x = x1, f = f1;
       return t_new;
     };
@@ -185,7 +263,7 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
     // 1. Nothing watched, no output time: it lands, all 50 steps.
     int cur = 0;
     plan.watch_t = std::numeric_limits<double>::infinity();
-    sim::LaneSteps r = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    sim::LaneSteps r = sim::Rk4StepsPlantLanes(plant, plan, xb, fb, cur);
     EXPECT_TRUE(r.landed);
     EXPECT_EQ(r.quiet_steps, 49);
     EXPECT_EQ(r.t_new, plan.t1);
@@ -195,15 +273,15 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
     for (long k = 0; k < 50; ++k) t = single(k, t, x, f, bad);
     EXPECT_EQ(r.t, plan.t0 + 49 * plan.h);
     expect_same(xb[cur], x);
-    // The landing step leaves out its end slope; the caller's (CalcTorquePlantLanes) is the
+    // The landing step leaves out its end slope; the caller's (CalcPlantLanes) is the
     // single step's.
     LaneVec f_end;
-    sim::CalcTorquePlantLanes(plant, xb[cur], f_end);
+    sim::CalcPlantLanes(plant, xb[cur], f_end);
     expect_same(f_end, f);
     // 2. An output time inside step 12 (t in (0.312, 0.313]): that step is handed back.
     xb = xb0, fb = fb0, cur = 0;
     plan.watch_t = 0.3125;
-    r = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    r = sim::Rk4StepsPlantLanes(plant, plan, xb, fb, cur);
     EXPECT_FALSE(r.landed);
     EXPECT_EQ(r.k, 12);
     EXPECT_EQ(r.quiet_steps, 12);
@@ -233,21 +311,21 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
     plan.watch[lane] = true;
     plan.pitch_bound = std::numeric_limits<double>::infinity();
     plan.pitch_bound.set(lane, bound);
-    r = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    r = sim::Rk4StepsPlantLanes(plant, plan, xb, fb, cur);
     EXPECT_EQ(r.k, first);
     EXPECT_FALSE(r.landed);
     expect_same(xb[cur], x);
     // The same bound on an unwatched lane changes nothing: it lands.
     xb = xb0, fb = fb0, cur = 0;
     plan.watch = {};
-    EXPECT_TRUE(sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur).landed);
+    EXPECT_TRUE(sim::Rk4StepsPlantLanes(plant, plan, xb, fb, cur).landed);
     // 4. A non-finite watched lane is handed back after the first step, with its NaN flag.
     xb = xb0, fb = fb0, cur = 0;
     xb[0][kU].set(5, std::numeric_limits<double>::infinity());
     plan.watch = {};
     plan.watch[5] = true;
     plan.pitch_bound = std::numeric_limits<double>::infinity();
-    r = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    r = sim::Rk4StepsPlantLanes(plant, plan, xb, fb, cur);
     EXPECT_EQ(r.k, 0);
     EXPECT_TRUE(std::isnan(r.non_finite[5]));
     EXPECT_EQ(r.non_finite[4], 0.0);
@@ -352,11 +430,38 @@ TEST(ClosedLoopLanes, PayloadFromTheStartEqualsScalarRuns) {
   EXPECT_GT(std::abs(SimulateClosedLoop(plain).closed_loop->energy_drawn - SimulateClosedLoop(loaded).closed_loop->energy_drawn), 1e-3);
 }
 
+TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
+  // LQR and PID on motor voltages, with the armature currents as states (L > 0, the examples)
+  // and without (L = 0), sensors, delay and the 12 V supply limit.
+  for (const char* ex : {"balance_lqr_voltage.toml", "balance_pid_voltage.toml"}) {
+    for (const char* inductance : {"", "motor.L=0"}) {
+      SCOPED_TRACE(std::string(ex) + " " + inductance);
+      std::vector<std::string> o = {"sensors.seed=5"};
+      if (*inductance) o.push_back(inductance);
+      std::vector<Scenario> scs = Variations(ex, o);
+      // These loops recover from every pitch of Variations: two lanes start falling fast.
+      for (int i : {0, 7}) {
+        std::vector<std::string> far = o;
+        far.insert(far.end(), {"simulation.duration=2", std::string("initial.gamma=") + (i ? "1.4" : "-1.4"),
+                               std::string("initial.gamma_dot=") + (i ? "8" : "-8")});
+        scs[i] = Load(ex, far);
+      }
+      for (const Scenario& sc : scs) ASSERT_TRUE(CanRunInLanes(sc));
+      ExpectLanesEqualScalar(scs);
+    }
+  }
+}
+
 TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
   const Scenario lqr = Load("balance_lqr.toml");
   EXPECT_TRUE(CanRunInLanes(lqr));
   EXPECT_FALSE(CanRunInLanes(Load("disturbances.toml")));
-  EXPECT_FALSE(CanRunInLanes(Load("balance_lqr_voltage.toml")));
+  // Torques, voltages with and without current states: three plants, never in one batch.
+  const Scenario volts = Load("balance_lqr_voltage.toml");
+  const Scenario volts_l0 = Load("balance_lqr_voltage.toml", {"motor.L=0"});
+  EXPECT_TRUE(CanRunInLanes(volts));
+  EXPECT_FALSE(SameTimeLine(volts, volts_l0));
+  EXPECT_FALSE(SameTimeLine(volts, Load("balance_lqr_voltage.toml", {"controller.output=torque", "motor.L=0"})));
   EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"simulation.integrator=dopri5"})));
   EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"})));
   const Scenario other_rate = Load("balance_lqr.toml", {"controller.rate=250"});

@@ -134,20 +134,48 @@ void CheckStateSize(const MotorParams& m) {
 }
 }  // namespace detail
 
-/// Voltages, back-EMF and currents at driven state x (N = DrivenStateSize(m)). With L > 0 the
-/// currents are x[kI1], x[kI2]; with L = 0 they are algebraic, i = (V - emf) / R.
-/// Throws std::invalid_argument if N does not match L.
-template <class S, int N>
-ArmatureT<S> CalcArmature(const Params& p, const MotorParams& m, const Eigen::Matrix<S, N, 1>& x,
-                          const VoltageInputT<S>& v) {
-  detail::CheckStateSize<N>(m);
+/// The motor constants of the driven plant's equations: one motor set (K = double), or one per
+/// robot in SIMD lanes (K = Lanes, sim/batch.hpp). Built from MotorParams; the voltage limit is
+/// not here (ApplyVoltageLimit acts on the input).
+template <class K>
+struct MotorConstantsT {
+  K L;               ///< armature inductance [H]
+  K R;               ///< armature resistance [Ohm]
+  K k_e;             ///< back-EMF per wheel-chassis rate: K_e n1 or K_e (`back_emf_side`) [V s/rad]
+  K torque_per_amp;  ///< wheel torque per armature current, n1 K_t [N m/A]
+
+  /// Every member, for code that copies them one by one (the lanes of a batch).
+  static constexpr std::array kMembers{&MotorConstantsT::L, &MotorConstantsT::R, &MotorConstantsT::k_e,
+                                       &MotorConstantsT::torque_per_amp};
+
+  MotorConstantsT() = default;
+  explicit MotorConstantsT(const MotorParams& m)
+      : L(m.L),
+        R(m.R),
+        k_e(m.back_emf_side == BackEmfSide::kMotorShaft ? m.K_e * m.n1 : m.K_e),
+        torque_per_amp(m.n1 * m.K_t) {}
+};
+using MotorConstants = MotorConstantsT<double>;
+
+/// The voltages as applied: each clamped to [-V_max, V_max] [V].
+template <class S>
+VoltageInputT<S> ApplyVoltageLimit(const MotorParams& m, const VoltageInputT<S>& v) {
+  return {detail::Clamp(v.V1, m.V_max), detail::Clamp(v.V2, m.V_max)};
+}
+
+/// Back-EMF and currents at driven state x (N = 9 or 11, matching L) under the applied voltages
+/// v_applied (ApplyVoltageLimit) [V]. With N = 11 the currents are x[kI1], x[kI2]; with N = 9
+/// they are algebraic, i = (V - emf) / R. The caller matches N with L (CalcArmature checks).
+template <class S, class K, int N>
+ArmatureT<S> CalcArmature(const ModelConstantsT<K>& k, const MotorConstantsT<K>& m,
+                          const Eigen::Matrix<S, N, 1>& x, const VoltageInputT<S>& v_applied) {
+  static_assert(N == kStateSize || N == kDrivenStateSize, "the driven state has 9 or 11 components");
   const StateT<S> q = x.template head<kStateSize>();
-  const WheelRatesT<S> w = CalcWheelRates(p, q);
-  const double k_e = m.back_emf_side == BackEmfSide::kMotorShaft ? m.K_e * m.n1 : m.K_e;
+  const WheelRatesT<S> w = CalcWheelRates(k, q);
   ArmatureT<S> a;
-  a.v = {detail::Clamp(v.V1, m.V_max), detail::Clamp(v.V2, m.V_max)};
-  a.emf1 = k_e * (w.phi1_dot - q.gamma_dot());
-  a.emf2 = k_e * (w.phi2_dot - q.gamma_dot());
+  a.v = v_applied;
+  a.emf1 = m.k_e * (w.phi1_dot - q.gamma_dot());
+  a.emf2 = m.k_e * (w.phi2_dot - q.gamma_dot());
   if constexpr (N == kDrivenStateSize) {
     a.i1 = x[kI1];
     a.i2 = x[kI2];
@@ -158,10 +186,40 @@ ArmatureT<S> CalcArmature(const Params& p, const MotorParams& m, const Eigen::Ma
   return a;
 }
 
+/// Voltages (clamped to +-V_max), back-EMF and currents at driven state x (N =
+/// DrivenStateSize(m)) under terminal voltages v [V]. Throws std::invalid_argument if N does not
+/// match L.
+template <class S, int N>
+ArmatureT<S> CalcArmature(const Params& p, const MotorParams& m, const Eigen::Matrix<S, N, 1>& x,
+                          const VoltageInputT<S>& v) {
+  detail::CheckStateSize<N>(m);
+  return CalcArmature(ModelConstants(p), MotorConstants(m), x, ApplyVoltageLimit(m, v));
+}
+
 /// Motor torques on the wheels, tau_i = n1 K_t i_i [N m] (before the plant's axle friction).
+template <class S, class K>
+InputT<S> CalcMotorTorques(const MotorConstantsT<K>& m, const ArmatureT<S>& a) {
+  return {m.torque_per_amp * a.i1, m.torque_per_amp * a.i2};
+}
 template <class S>
 InputT<S> CalcMotorTorques(const MotorParams& m, const ArmatureT<S>& a) {
-  return {m.n1 * m.K_t * a.i1, m.n1 * m.K_t * a.i2};
+  return CalcMotorTorques(MotorConstants(m), a);
+}
+
+/// Writes the time derivative of the driven state x (N = 9 or 11) into xd (any writable N-vector
+/// expression) given its armature a = CalcArmature(k, m, x, v_applied): the mechanics of
+/// twip::WriteTimeDerivatives driven by the motor torques, and for N = 11 the current rates
+/// di_i/dt = (V_i - R i_i - emf_i) / L [A/s].
+template <class S, class K, int N, class Out>
+void WriteDrivenTimeDerivatives(const ModelConstantsT<K>& k, const MotorConstantsT<K>& m, Variant variant,
+                                const Eigen::Matrix<S, N, 1>& x, const ArmatureT<S>& a,
+                                const GeneralizedForcesT<S>& q_ext, Out&& xd) {
+  const StateT<S> q = x.template head<kStateSize>();
+  WriteTimeDerivatives(k, variant, q, CalcMotorTorques(m, a), q_ext, xd.template head<kStateSize>());
+  if constexpr (N == kDrivenStateSize) {
+    xd[kI1] = (a.v.V1 - m.R * a.i1 - a.emf1) / m.L;
+    xd[kI2] = (a.v.V2 - m.R * a.i2 - a.emf2) / m.L;
+  }
 }
 
 /// Time derivative of the driven state x (N = DrivenStateSize(m): 11 with L > 0, 9 with L = 0)
@@ -175,15 +233,12 @@ Eigen::Matrix<S, N, 1> CalcDrivenTimeDerivatives(const Params& p, const MotorPar
                                                  Variant variant, const Eigen::Matrix<S, N, 1>& x,
                                                  const VoltageInputT<S>& v,
                                                  const GeneralizedForcesT<S>& q_ext = {}) {
-  const ArmatureT<S> a = CalcArmature(p, m, x, v);
-  const StateT<S> q = x.template head<kStateSize>();
+  detail::CheckStateSize<N>(m);
+  const ModelConstants k(p);
+  const MotorConstants mc(m);
+  const ArmatureT<S> a = CalcArmature(k, mc, x, ApplyVoltageLimit(m, v));
   Eigen::Matrix<S, N, 1> xd;
-  xd.template head<kStateSize>() =
-      CalcTimeDerivatives(p, variant, q, CalcMotorTorques(m, a), q_ext);
-  if constexpr (N == kDrivenStateSize) {
-    xd[kI1] = (a.v.V1 - m.R * a.i1 - a.emf1) / m.L;
-    xd[kI2] = (a.v.V2 - m.R * a.i2 - a.emf2) / m.L;
-  }
+  WriteDrivenTimeDerivatives(k, mc, variant, x, a, q_ext, xd);
   return xd;
 }
 

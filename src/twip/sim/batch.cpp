@@ -15,85 +15,112 @@
 namespace twip::sim {
 namespace {
 
+// The plants' time derivatives (no external forces: runs with loads stay out of the lanes).
 template <class L>
 inline void Rhs(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& z, TorquePlantVec<L>& dz) {
   CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, GeneralizedForcesT<L>{}, z, dz);
 }
+template <class L, int N>
+inline void Rhs(const DrivenPlantLanesT<L, N>& p, const DrivenPlantVec<L, N>& z, DrivenPlantVec<L, N>& dz) {
+  CalcDrivenPlantTimeDerivatives<L, L, N>(p.k, p.m, p.variant, p.v, GeneralizedForcesT<L>{}, z, dz);
+}
 
-template <class L>
-inline void Step(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& x, const TorquePlantVec<L>& k1,
-                 double h, TorquePlantVec<L>& x_out, TorquePlantVec<L>& f_out, L& non_finite) {
-  auto f = [&p](double, const TorquePlantVec<L>& z, TorquePlantVec<L>& dz) { Rhs(p, z, dz); };
+template <class P>
+inline void Step(const P& p, const typename P::Vec& x, const typename P::Vec& k1, double h,
+                 typename P::Vec& x_out, typename P::Vec& f_out, typename P::Vec::Scalar& non_finite) {
+  auto f = [&p](double, const typename P::Vec& z, typename P::Vec& dz) { Rhs(p, z, dz); };
   detail::Rk4StepWithSlope(f, 0.0, x, k1, h, h, x_out, f_out);
   non_finite = NonFinite(x_out) + NonFinite(f_out);
 }
 
 // The same without the end slope (a segment's last step: SolveOde's last step of a solve).
-template <class L>
-inline void StepFromSlope(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& x, const TorquePlantVec<L>& k1,
-                          double h, TorquePlantVec<L>& x_out, L& non_finite) {
-  auto f = [&p](double, const TorquePlantVec<L>& z, TorquePlantVec<L>& dz) { Rhs(p, z, dz); };
+template <class P>
+inline void StepFromSlope(const P& p, const typename P::Vec& x, const typename P::Vec& k1, double h,
+                          typename P::Vec& x_out, typename P::Vec::Scalar& non_finite) {
+  auto f = [&p](double, const typename P::Vec& z, typename P::Vec& dz) { Rhs(p, z, dz); };
   detail::Rk4StepFromSlope(f, 0.0, x, k1, h, h, x_out);
   non_finite = NonFinite(x_out);
 }
 
-inline void Interpolate(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) { step(t, out); }
+template <class V>
+inline void Interpolate(const detail::HermiteInterpolant<V>& step, double t, V& out) { step(t, out); }
 
-// The kLaneCount lanes as G groups of L (L::kWidth * G == kLaneCount), for instruction sets whose
-// registers hold fewer than 8 doubles: there one 8-lane value spans several registers and the
-// RK4 step's ~60 live values spilled far more (8 lanes at once took 1110 ns a step on the x86-64
-// baseline and 557 ns on AVX2; in groups of 2 and 4, 604 and 421 ns). Each group is stepped by
-// the same lane-wise operations, so the results are the same bits.
-template <class L, int G>
+// Copies lanes [from_lane, from_lane + n) of `from` into lanes [to_lane, to_lane + n) of `to`.
+template <class A, class B>
+inline void CopyLanes(const A& from, int from_lane, B& to, int to_lane, int n) {
+  std::memcpy(reinterpret_cast<double*>(&to.v) + to_lane, reinterpret_cast<const double*>(&from.v) + from_lane,
+              sizeof(double) * static_cast<std::size_t>(n));
+}
+template <class KA, class KB, class T>
+inline void CopyMembers(const T& members_a, const T& members_b, const KA& a, int from_lane, KB& b, int n) {
+  for (std::size_t m = 0; m < members_a.size(); ++m) CopyLanes(a.*members_a[m], from_lane, b.*members_b[m], 0, n);
+}
+// Lanes [lane0, lane0 + W) of an 8-lane plant as a plant of W lanes.
+template <class A, class B>
+inline void NarrowPlant(const TorquePlantLanesT<A>& from, int lane0, TorquePlantLanesT<B>& to) {
+  constexpr int W = B::kWidth;
+  for (std::size_t m = 0; m < ModelConstantsT<A>::kMembers.size(); ++m)
+    CopyLanes(from.k.*ModelConstantsT<A>::kMembers[m], lane0, to.k.*ModelConstantsT<B>::kMembers[m], 0, W);
+  CopyLanes(from.tau.tau1, lane0, to.tau.tau1, 0, W);
+  CopyLanes(from.tau.tau2, lane0, to.tau.tau2, 0, W);
+  to.variant = from.variant;
+}
+template <class A, class B, int N>
+inline void NarrowPlant(const DrivenPlantLanesT<A, N>& from, int lane0, DrivenPlantLanesT<B, N>& to) {
+  constexpr int W = B::kWidth;
+  for (std::size_t m = 0; m < ModelConstantsT<A>::kMembers.size(); ++m)
+    CopyLanes(from.k.*ModelConstantsT<A>::kMembers[m], lane0, to.k.*ModelConstantsT<B>::kMembers[m], 0, W);
+  for (std::size_t m = 0; m < drive::MotorConstantsT<A>::kMembers.size(); ++m)
+    CopyLanes(from.m.*drive::MotorConstantsT<A>::kMembers[m], lane0, to.m.*drive::MotorConstantsT<B>::kMembers[m], 0, W);
+  CopyLanes(from.v.V1, lane0, to.v.V1, 0, W);
+  CopyLanes(from.v.V2, lane0, to.v.V2, 0, W);
+  to.variant = from.variant;
+}
+
+// The kLaneCount lanes of plant P8 as G groups of L (L::kWidth * G == kLaneCount), for
+// instruction sets whose registers hold fewer than 8 doubles: there one 8-lane value spans
+// several registers and the RK4 step's ~60 live values spilled far more (8 lanes at once took
+// 1110 ns a step on the x86-64 baseline and 557 ns on AVX2; in groups of 2 and 4, 604 and 421 ns).
+// Each group is stepped by the same lane-wise operations, so the results are the same bits.
+template <class P8, class L, int G>
 struct Groups {
   static constexpr int W = L::kWidth;
+  static constexpr int M = P8::kSize;
   static_assert(W * G == kLaneCount);
-  std::array<TorquePlantLanesT<L>, G> plant;
-  std::array<std::array<TorquePlantVec<L>, 2>, G> xb, fb;
+  using P = typename P8::template Rebind<L>;
+  using V8 = typename P8::Vec;
+  using VL = typename P::Vec;
+  std::array<P, G> plant;
+  std::array<std::array<VL, 2>, G> xb, fb;
 
   // The plant, and the state x and slope f into buffer slot `slot` of every group.
-  Groups(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& f, int slot) {
-    SetPlant(p);
+  Groups(const P8& p, const V8& x, const V8& f, int slot) {
+    for (int g = 0; g < G; ++g) NarrowPlant(p, g * W, plant[g]);
     Split(x, xb, slot);
     Split(f, fb, slot);
   }
   // Buffer slot `slot` of every group back into x and f.
-  void Store(int slot, LaneVec& x, LaneVec& f) const {
+  void Store(int slot, V8& x, V8& f) const {
     Merge(xb, slot, x);
     Merge(fb, slot, f);
   }
-
-  template <class A, class B>
-  static void Copy(const A& from, int from_lane, B& to, int to_lane, int n) {
-    std::memcpy(reinterpret_cast<double*>(&to.v) + to_lane, reinterpret_cast<const double*>(&from.v) + from_lane,
-                sizeof(double) * static_cast<std::size_t>(n));
-  }
-  void SetPlant(const TorquePlantLanes& p) {
-    using K8 = ModelConstantsT<LaneScalar>;
-    using KL = ModelConstantsT<L>;
-    for (int g = 0; g < G; ++g) {
-      for (std::size_t m = 0; m < K8::kMembers.size(); ++m) Copy(p.k.*K8::kMembers[m], g * W, plant[g].k.*KL::kMembers[m], 0, W);
-      Copy(p.tau.tau1, g * W, plant[g].tau.tau1, 0, W);
-      Copy(p.tau.tau2, g * W, plant[g].tau.tau2, 0, W);
-      plant[g].variant = p.variant;
-    }
-  }
-  static void Split(const LaneVec& v, std::array<std::array<TorquePlantVec<L>, 2>, G>& to, int slot) {
+  static void Split(const V8& v, std::array<std::array<VL, 2>, G>& to, int slot) {
     for (int g = 0; g < G; ++g)
-      for (int j = 0; j < kTorquePlantSize; ++j) Copy(v[j], g * W, to[g][slot][j], 0, W);
+      for (int j = 0; j < M; ++j) CopyLanes(v[j], g * W, to[g][slot][j], 0, W);
   }
-  static void Merge(const std::array<std::array<TorquePlantVec<L>, 2>, G>& from, int slot, LaneVec& v) {
+  static void Merge(const std::array<std::array<VL, 2>, G>& from, int slot, V8& v) {
     for (int g = 0; g < G; ++g)
-      for (int j = 0; j < kTorquePlantSize; ++j) Copy(from[g][slot][j], 0, v[j], g * W, W);
+      for (int j = 0; j < M; ++j) CopyLanes(from[g][slot][j], 0, v[j], g * W, W);
   }
 };
 
-// Rk4StepsTorquePlantLanes on G groups of lanes L, each with its own double buffer xb[g], fb[g]
-// (the current point in slot cur).
-template <class L, int G>
-inline void Steps(const std::array<const TorquePlantLanesT<L>*, G>& p, const LaneStepPlan& plan,
-                  const std::array<std::array<TorquePlantVec<L>, 2>*, G>& xb,
-                  const std::array<std::array<TorquePlantVec<L>, 2>*, G>& fb, int& cur, LaneSteps& out) {
+// Rk4StepsPlantLanes on G groups of plants P (lanes P::Vec::Scalar), each with its own double
+// buffer xb[g], fb[g] (the current point in slot cur).
+template <class P, int G>
+inline void Steps(const std::array<const P*, G>& p, const LaneStepPlan& plan,
+                  const std::array<std::array<typename P::Vec, 2>*, G>& xb,
+                  const std::array<std::array<typename P::Vec, 2>*, G>& fb, int& cur, LaneSteps& out) {
+  using L = typename P::Vec::Scalar;
   using U = typename L::U;
   constexpr int W = L::kWidth;
   constexpr std::uint64_t kTop = std::uint64_t{1} << 63;
@@ -115,8 +142,8 @@ inline void Steps(const std::array<const TorquePlantLanesT<L>*, G>& p, const Lan
     if (land) t_new = plan.t1;
     std::uint64_t trouble = 0;
     for (int g = 0; g < G; ++g) {
-      std::array<TorquePlantVec<L>, 2>& x = *xb[g];
-      std::array<TorquePlantVec<L>, 2>& f = *fb[g];
+      std::array<typename P::Vec, 2>& x = *xb[g];
+      std::array<typename P::Vec, 2>& f = *fb[g];
       if (land) StepFromSlope(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], bad[g]);
       else Step(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
       // Non-negative doubles order as their bits: |pitch| - bound wraps around to a set top bit
@@ -140,29 +167,30 @@ inline void Steps(const std::array<const TorquePlantLanesT<L>*, G>& p, const Lan
 }
 
 // The 8 lanes in place (one group), or split into G groups of L and merged back.
-template <class L, int G>
-inline void StepsIn(const TorquePlantLanes& p, const LaneStepPlan& plan, std::array<LaneVec, 2>& xb,
-                    std::array<LaneVec, 2>& fb, int& cur, LaneSteps& out) {
+template <class P8, class L, int G>
+inline void StepsIn(const P8& p, const LaneStepPlan& plan, std::array<typename P8::Vec, 2>& xb,
+                    std::array<typename P8::Vec, 2>& fb, int& cur, LaneSteps& out) {
   if constexpr (G == 1) {
-    Steps<LaneScalar, 1>({&p}, plan, {&xb}, {&fb}, cur, out);
+    Steps<P8, 1>({&p}, plan, {&xb}, {&fb}, cur, out);
   } else {
-    Groups<L, G> gr(p, xb[cur], fb[cur], cur);
-    std::array<const TorquePlantLanesT<L>*, G> pp;
-    std::array<std::array<TorquePlantVec<L>, 2>*, G> xp, fp;
+    using Gr = Groups<P8, L, G>;
+    Gr gr(p, xb[cur], fb[cur], cur);
+    std::array<const typename Gr::P*, G> pp;
+    std::array<std::array<typename Gr::VL, 2>*, G> xp, fp;
     for (int g = 0; g < G; ++g) pp[g] = &gr.plant[g], xp[g] = &gr.xb[g], fp[g] = &gr.fb[g];
-    Steps<L, G>(pp, plan, xp, fp, cur, out);
+    Steps<typename Gr::P, G>(pp, plan, xp, fp, cur, out);
     // Both slots: the caller reads the handed-back step's start and end (a call takes a step).
     for (int slot = 0; slot < 2; ++slot) gr.Store(slot, xb[slot], fb[slot]);
   }
 }
 
-template <class L, int G>
-inline void StepIn(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h, LaneVec& x_out,
-                   LaneVec& f_out, LaneScalar& non_finite) {
+template <class P8, class L, int G>
+inline void StepIn(const P8& p, const typename P8::Vec& x, const typename P8::Vec& k1, double h,
+                   typename P8::Vec& x_out, typename P8::Vec& f_out, LaneScalar& non_finite) {
   if constexpr (G == 1) {
     Step(p, x, k1, h, x_out, f_out, non_finite);
   } else {
-    Groups<L, G> gr(p, x, k1, 0);
+    Groups<P8, L, G> gr(p, x, k1, 0);
     for (int g = 0; g < G; ++g) {
       L bad;
       Step(gr.plant[g], gr.xb[g][0], gr.fb[g][0], h, gr.xb[g][1], gr.fb[g][1], bad);
@@ -172,31 +200,42 @@ inline void StepIn(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k
   }
 }
 
-// The kernels of one target: each inlines everything it calls (flatten), so all of it is
-// compiled for that target. Lanes travel by reference only: a 64-byte vector passed by value
-// between functions built for different targets would not have the same calling convention.
+// The kernels of one target for plant P8: each inlines everything it calls (flatten), so all of
+// it is compiled for that target. Lanes travel by reference only: a 64-byte vector passed by
+// value between functions built for different targets would not have the same calling
+// convention.
+template <class P8>
 struct Kernels {
-  void (*rhs)(const TorquePlantLanes&, const LaneVec&, LaneVec&);
-  void (*step)(const TorquePlantLanes&, const LaneVec&, const LaneVec&, double, LaneVec&, LaneVec&, LaneScalar&);
-  void (*interpolate)(const detail::HermiteInterpolant<LaneVec>&, double, LaneVec&);
-  void (*steps)(const TorquePlantLanes&, const LaneStepPlan&, std::array<LaneVec, 2>&, std::array<LaneVec, 2>&, int&,
-                LaneSteps&);
+  using V = typename P8::Vec;
+  void (*rhs)(const P8&, const V&, V&);
+  void (*step)(const P8&, const V&, const V&, double, V&, V&, LaneScalar&);
+  void (*interpolate)(const detail::HermiteInterpolant<V>&, double, V&);
+  void (*steps)(const P8&, const LaneStepPlan&, std::array<V, 2>&, std::array<V, 2>&, int&, LaneSteps&);
 };
-#define TWIP_LANE_KERNELS(NAME, L, G, ...)                                                            \
-  __VA_ARGS__ void Rhs##NAME(const TorquePlantLanes& p, const LaneVec& z, LaneVec& dz) { Rhs(p, z, dz); } \
-  __VA_ARGS__ void Step##NAME(const TorquePlantLanes& p, const LaneVec& x, const LaneVec& k1, double h,   \
-                              LaneVec& x_out, LaneVec& f_out, LaneScalar& bad) {                      \
-    StepIn<L, G>(p, x, k1, h, x_out, f_out, bad);                                                     \
+#define TWIP_LANE_KERNELS(NAME, L, G, ...)                                                              \
+  template <class P8>                                                                                  \
+  __VA_ARGS__ void Rhs##NAME(const P8& p, const typename P8::Vec& z, typename P8::Vec& dz) {           \
+    Rhs(p, z, dz);                                                                                     \
   }                                                                                                    \
-  __VA_ARGS__ void Interpolate##NAME(const detail::HermiteInterpolant<LaneVec>& st, double t, LaneVec& out) { \
+  template <class P8>                                                                                  \
+  __VA_ARGS__ void Step##NAME(const P8& p, const typename P8::Vec& x, const typename P8::Vec& k1,      \
+                              double h, typename P8::Vec& x_out, typename P8::Vec& f_out,             \
+                              LaneScalar& bad) {                                                       \
+    StepIn<P8, L, G>(p, x, k1, h, x_out, f_out, bad);                                                  \
+  }                                                                                                    \
+  template <class P8>                                                                                  \
+  __VA_ARGS__ void Interpolate##NAME(const detail::HermiteInterpolant<typename P8::Vec>& st, double t, \
+                                     typename P8::Vec& out) {                                          \
     Interpolate(st, t, out);                                                                           \
   }                                                                                                    \
-  __VA_ARGS__ void Steps##NAME(const TorquePlantLanes& p, const LaneStepPlan& plan,                   \
-                               std::array<LaneVec, 2>& xb, std::array<LaneVec, 2>& fb, int& cur,      \
-                               LaneSteps& out) {                                                      \
-    StepsIn<L, G>(p, plan, xb, fb, cur, out);                                                         \
+  template <class P8>                                                                                  \
+  __VA_ARGS__ void Steps##NAME(const P8& p, const LaneStepPlan& plan,                                 \
+                               std::array<typename P8::Vec, 2>& xb, std::array<typename P8::Vec, 2>& fb, \
+                               int& cur, LaneSteps& out) {                                             \
+    StepsIn<P8, L, G>(p, plan, xb, fb, cur, out);                                                      \
   }                                                                                                    \
-  constexpr Kernels k##NAME{Rhs##NAME, Step##NAME, Interpolate##NAME, Steps##NAME};
+  template <class P8>                                                                                  \
+  constexpr Kernels<P8> k##NAME{Rhs##NAME<P8>, Step##NAME<P8>, Interpolate##NAME<P8>, Steps##NAME<P8>};
 
 // The steps in groups as wide as the target's registers: 2 doubles (x86-64 baseline, SSE2),
 // 4 (AVX2), 8 (AVX-512).
@@ -224,36 +263,42 @@ LaneIsa& Active() {
   return isa;
 }
 
-const Kernels& ActiveKernels() {
+template <class P8>
+const Kernels<P8>& ActiveKernels() {
   switch (Active()) {
 #ifdef TWIP_LANES_X86
-    case LaneIsa::kAvx512: return kAvx512;
-    case LaneIsa::kAvx2: return kAvx2;
+    case LaneIsa::kAvx512: return kAvx512<P8>;
+    case LaneIsa::kAvx2: return kAvx2<P8>;
 #endif
-    default: return kGeneric;
+    default: return kGeneric<P8>;
   }
 }
 
 }  // namespace
 
-void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz) {
-  ActiveKernels().rhs(plant, z, dz);
-}
-
-void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
-                             double h, LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite) {
-  ActiveKernels().step(plant, x, k1, h, x_out, f_out, non_finite);
-}
-
-LaneSteps Rk4StepsTorquePlantLanes(const TorquePlantLanes& plant, const LaneStepPlan& plan,
-                                   std::array<LaneVec, 2>& xb, std::array<LaneVec, 2>& fb, int& cur) {
-  LaneSteps out;
-  ActiveKernels().steps(plant, plan, xb, fb, cur, out);
-  return out;
-}
+#define TWIP_PLANT_LANES_API(P8)                                                                        \
+  void CalcPlantLanes(const P8& plant, const P8::Vec& z, P8::Vec& dz) { ActiveKernels<P8>().rhs(plant, z, dz); } \
+  void Rk4StepPlantLanes(const P8& plant, const P8::Vec& x, const P8::Vec& k1, double h, P8::Vec& x_out,        \
+                         P8::Vec& f_out, LaneScalar& non_finite) {                                               \
+    ActiveKernels<P8>().step(plant, x, k1, h, x_out, f_out, non_finite);                                          \
+  }                                                                                                               \
+  LaneSteps Rk4StepsPlantLanes(const P8& plant, const LaneStepPlan& plan, std::array<P8::Vec, 2>& xb,             \
+                               std::array<P8::Vec, 2>& fb, int& cur) {                                            \
+    LaneSteps out;                                                                                                \
+    ActiveKernels<P8>().steps(plant, plan, xb, fb, cur, out);                                                     \
+    return out;                                                                                                   \
+  }
+TWIP_PLANT_LANES_API(TorquePlantLanes)
+TWIP_PLANT_LANES_API(DrivenPlantLanes<kStateSize>)
+TWIP_PLANT_LANES_API(DrivenPlantLanes<drive::kDrivenStateSize>)
+#undef TWIP_PLANT_LANES_API
 
 void InterpolateLanes(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) {
-  ActiveKernels().interpolate(step, t, out);
+  ActiveKernels<TorquePlantLanes>().interpolate(step, t, out);
+}
+void InterpolateLanes(const detail::HermiteInterpolant<LaneVecT<drive::kDrivenStateSize + 1>>& step, double t,
+                      LaneVecT<drive::kDrivenStateSize + 1>& out) {
+  ActiveKernels<DrivenPlantLanes<drive::kDrivenStateSize>>().interpolate(step, t, out);
 }
 
 std::string_view LaneIsaName(LaneIsa isa) {

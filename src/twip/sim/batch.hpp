@@ -1,11 +1,13 @@
-// Runs integrated together, one per SIMD lane: the torque plant of kLaneCount robots stepped by
-// one RK4 step, every lane bit for bit the step the scalar code takes for that lane's robot.
+// Runs integrated together, one per SIMD lane: the plant of kLaneCount robots stepped by one RK4
+// step, every lane bit for bit the step the scalar code takes for that lane's robot.
 //
-// The kernels are the scalar ones (CalcTorquePlantTimeDerivatives, detail::Rk4StepWithSlope)
-// instantiated for Lanes and compiled three times: for AVX-512 (the 8 lanes in one register), for
-// AVX2 (stepped as 2 groups of 4 lanes) and for the x86-64 baseline (4 groups of 2); the best one
-// the CPU has is chosen at run time (no -march=native needed, and the binary still runs on a CPU
-// without AVX). The closed loop's lane driver is
+// The plants are the closed loop's: torques (TorquePlantLanes) or motor voltages, without or
+// with the armature currents as states (DrivenPlantLanes<9>, DrivenPlantLanes<11>). The kernels
+// are the scalar ones (CalcTorquePlantTimeDerivatives, CalcDrivenPlantTimeDerivatives,
+// detail::Rk4StepWithSlope) instantiated for Lanes and compiled three times: for AVX-512 (the 8
+// lanes in one register), for AVX2 (stepped as 2 groups of 4 lanes) and for the x86-64 baseline
+// (4 groups of 2); the best one the CPU has is chosen at run time (no -march=native needed, and
+// the binary still runs on a CPU without AVX). The closed loop's lane driver is
 // SimulateClosedLoopLanes (closed_loop.hpp).
 #pragma once
 
@@ -16,6 +18,7 @@
 #include <string_view>
 
 #include "twip/model/lanes.hpp"
+#include "twip/sim/driven_plant.hpp"
 #include "twip/sim/ode.hpp"
 #include "twip/sim/torque_plant.hpp"
 
@@ -24,11 +27,20 @@ namespace twip::sim {
 /// Robots per batch: one AVX-512 register of doubles.
 inline constexpr int kLaneCount = 8;
 using LaneScalar = Lanes<kLaneCount>;
+/// A plant state of kLaneCount robots (M components).
+template <int M>
+using LaneVecT = Eigen::Matrix<LaneScalar, M, 1>;
 using LaneVec = TorquePlantVec<LaneScalar>;
 
 /// The torque plant of L::kWidth robots: each lane's constants and held torques, one variant.
 template <class L>
 struct TorquePlantLanesT {
+  static constexpr int kN = kStateSize;            ///< the mechanical state's size
+  static constexpr int kSize = kTorquePlantSize;   ///< the plant state's size
+  using Vec = TorquePlantVec<L>;
+  template <class L2>
+  using Rebind = TorquePlantLanesT<L2>;  ///< the same plant on other lanes
+
   ModelConstantsT<L> k;
   Variant variant = Variant::kModified;
   InputT<L> tau;
@@ -38,6 +50,10 @@ struct TorquePlantLanesT {
     using KL = ModelConstantsT<L>;
     for (std::size_t m = 0; m < ModelConstants::kMembers.size(); ++m)
       (k.*KL::kMembers[m]).set(i, robot.*ModelConstants::kMembers[m]);
+    SetInput(i, torques);
+  }
+  /// Lane i's held torques [N m].
+  void SetInput(int i, const Input& torques) {
     tau.tau1.set(i, torques.tau1);
     tau.tau2.set(i, torques.tau2);
   }
@@ -46,33 +62,83 @@ struct TorquePlantLanesT {
 /// the same).
 using TorquePlantLanes = TorquePlantLanesT<LaneScalar>;
 
+/// The voltage-driven plant of L::kWidth robots, driven-state size N (9: currents algebraic,
+/// L = 0; 11: currents as states, L > 0): each lane's robot and motor constants and applied
+/// voltages (within the supply limit), one variant.
+template <class L, int N>
+struct DrivenPlantLanesT {
+  static_assert(N == kStateSize || N == drive::kDrivenStateSize);
+  static constexpr int kN = N;
+  static constexpr int kSize = N + 1;
+  using Vec = DrivenPlantVec<L, N>;
+  template <class L2>
+  using Rebind = DrivenPlantLanesT<L2, N>;
+
+  ModelConstantsT<L> k;
+  drive::MotorConstantsT<L> m;
+  Variant variant = Variant::kModified;
+  drive::VoltageInputT<L> v;
+
+  /// Sets lane i to robot k, motors `motor` and applied voltages v_applied [V].
+  void SetLane(int i, const ModelConstants& robot, const drive::MotorConstants& motor,
+               const drive::VoltageInput& v_applied) {
+    using KL = ModelConstantsT<L>;
+    for (std::size_t j = 0; j < ModelConstants::kMembers.size(); ++j)
+      (k.*KL::kMembers[j]).set(i, robot.*ModelConstants::kMembers[j]);
+    using ML = drive::MotorConstantsT<L>;
+    for (std::size_t j = 0; j < drive::MotorConstants::kMembers.size(); ++j)
+      (m.*ML::kMembers[j]).set(i, motor.*drive::MotorConstants::kMembers[j]);
+    SetInput(i, v_applied);
+  }
+  /// Lane i's applied voltages [V].
+  void SetInput(int i, const drive::VoltageInput& v_applied) {
+    v.V1.set(i, v_applied.V1);
+    v.V2.set(i, v_applied.V2);
+  }
+};
+template <int N>
+using DrivenPlantLanes = DrivenPlantLanesT<LaneScalar, N>;
+
 /// Lane i of v, and the reverse (inline: the lane driver calls them for every lane of every segment).
-inline TorquePlantVec<double> GetLane(const LaneVec& v, int i) {
-  TorquePlantVec<double> x;
-  for (int j = 0; j < kTorquePlantSize; ++j) x[j] = v[j][i];
+template <int M>
+inline Eigen::Matrix<double, M, 1> GetLane(const LaneVecT<M>& v, int i) {
+  Eigen::Matrix<double, M, 1> x;
+  for (int j = 0; j < M; ++j) x[j] = v[j][i];
   return x;
 }
-inline void SetLane(LaneVec& v, int i, const TorquePlantVec<double>& x) {
-  for (int j = 0; j < kTorquePlantSize; ++j) v[j].set(i, x[j]);
+template <int M>
+inline void SetLane(LaneVecT<M>& v, int i, const Eigen::Matrix<double, M, 1>& x) {
+  for (int j = 0; j < M; ++j) v[j].set(i, x[j]);
 }
 
 /// Lane i is 0 if every component of lane i of v is finite, NaN otherwise (v - v is 0 for finite
 /// v and NaN for inf/NaN; a sum keeps any NaN).
-template <class L>
-inline L NonFinite(const TorquePlantVec<L>& v) {
+template <class L, int M>
+inline L NonFinite(const Eigen::Matrix<L, M, 1>& v) {
   L bad = 0.0;
-  for (int j = 0; j < kTorquePlantSize; ++j) bad += v[j] - v[j];
+  for (int j = 0; j < M; ++j) bad += v[j] - v[j];
   return bad;
 }
 
-/// dz/dt of every lane (CalcTorquePlantTimeDerivatives, no external forces).
-void CalcTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz);
+/// dz/dt of every lane (the plant's time derivatives, no external forces).
+void CalcPlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz);
+void CalcPlantLanes(const DrivenPlantLanes<kStateSize>& plant, const LaneVecT<kStateSize + 1>& z,
+                    LaneVecT<kStateSize + 1>& dz);
+void CalcPlantLanes(const DrivenPlantLanes<drive::kDrivenStateSize>& plant,
+                    const LaneVecT<drive::kDrivenStateSize + 1>& z, LaneVecT<drive::kDrivenStateSize + 1>& dz);
 
 /// One RK4 step of size h [s] from x with first stage k1 = f(x), and f at the new point:
-/// detail::Rk4StepWithSlope for every lane (the plant does not depend on t). Lane i of
+/// detail::Rk4StepWithSlope for every lane (the plants do not depend on t). Lane i of
 /// `non_finite` is 0 if x_out and f_out are finite in lane i, NaN otherwise.
-void Rk4StepTorquePlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1,
-                             double h, LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite);
+void Rk4StepPlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1, double h,
+                       LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite);
+void Rk4StepPlantLanes(const DrivenPlantLanes<kStateSize>& plant, const LaneVecT<kStateSize + 1>& x,
+                       const LaneVecT<kStateSize + 1>& k1, double h, LaneVecT<kStateSize + 1>& x_out,
+                       LaneVecT<kStateSize + 1>& f_out, LaneScalar& non_finite);
+void Rk4StepPlantLanes(const DrivenPlantLanes<drive::kDrivenStateSize>& plant,
+                       const LaneVecT<drive::kDrivenStateSize + 1>& x, const LaneVecT<drive::kDrivenStateSize + 1>& k1,
+                       double h, LaneVecT<drive::kDrivenStateSize + 1>& x_out,
+                       LaneVecT<drive::kDrivenStateSize + 1>& f_out, LaneScalar& non_finite);
 
 /// A run of steps of a lane segment (the closed loop's lane driver): step k goes from t_k to
 /// t_{k+1}, t_k = t0 + k h, except that a step ending within 1e-9 h of t1 ends at t1.
@@ -98,19 +164,26 @@ struct LaneSteps {
   LaneScalar non_finite = 0.0;
 };
 
-/// Rk4StepTorquePlantLanes from xb[cur], fb[cur] (the state and f at plan.t), step after step,
-/// each one's end written to the other buffer and cur switched to it, until a step needs the
-/// caller's look (LaneSteps). The same steps, to the bit, as one Rk4StepTorquePlantLanes call
-/// per step, in one call of the kernel; but the step that lands on t1 leaves out the end slope
-/// (fb[cur] is then stale and `non_finite` is the state's only), as SolveOde's last step does:
-/// the caller computes it (CalcTorquePlantLanes) if an output time or event inside that step
-/// needs the dense output.
-LaneSteps Rk4StepsTorquePlantLanes(const TorquePlantLanes& plant, const LaneStepPlan& plan,
-                                   std::array<LaneVec, 2>& xb, std::array<LaneVec, 2>& fb, int& cur);
+/// Rk4StepPlantLanes from xb[cur], fb[cur] (the state and f at plan.t), step after step, each
+/// one's end written to the other buffer and cur switched to it, until a step needs the caller's
+/// look (LaneSteps). The same steps, to the bit, as one Rk4StepPlantLanes call per step, in one
+/// call of the kernel; but the step that lands on t1 leaves out the end slope (fb[cur] is then
+/// stale and `non_finite` is the state's only), as SolveOde's last step does: the caller computes
+/// it (CalcPlantLanes) if an output time or event inside that step needs the dense output.
+LaneSteps Rk4StepsPlantLanes(const TorquePlantLanes& plant, const LaneStepPlan& plan,
+                             std::array<LaneVec, 2>& xb, std::array<LaneVec, 2>& fb, int& cur);
+LaneSteps Rk4StepsPlantLanes(const DrivenPlantLanes<kStateSize>& plant, const LaneStepPlan& plan,
+                             std::array<LaneVecT<kStateSize + 1>, 2>& xb,
+                             std::array<LaneVecT<kStateSize + 1>, 2>& fb, int& cur);
+LaneSteps Rk4StepsPlantLanes(const DrivenPlantLanes<drive::kDrivenStateSize>& plant, const LaneStepPlan& plan,
+                             std::array<LaneVecT<drive::kDrivenStateSize + 1>, 2>& xb,
+                             std::array<LaneVecT<drive::kDrivenStateSize + 1>, 2>& fb, int& cur);
 
 /// The step's cubic Hermite interpolant (detail::HermiteInterpolant) at t in [step.t0, step.t1],
 /// every lane.
 void InterpolateLanes(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out);
+void InterpolateLanes(const detail::HermiteInterpolant<LaneVecT<drive::kDrivenStateSize + 1>>& step, double t,
+                      LaneVecT<drive::kDrivenStateSize + 1>& out);
 
 /// Instruction sets the lane kernels are compiled for.
 enum class LaneIsa { kGeneric, kAvx2, kAvx512 };

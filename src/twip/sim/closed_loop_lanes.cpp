@@ -1,15 +1,17 @@
 // The closed loop of up to 8 runs with their plants in SIMD lanes (SimulateClosedLoopLanes): the
 // runs' loops are LoopRun (loop_run.hpp, the code of a single run), the plants' steps the lane
-// kernels of sim/batch.hpp.
+// kernels of sim/batch.hpp, for torque-driven and voltage-driven plants alike.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "twip/sim/batch.hpp"
@@ -26,7 +28,8 @@ using sim_detail::SameInstant;
 // |pitch| below which no terminal event of the run can fire, with a margin for the rounding of
 // the events' own functions: the pitch limit, and a quarter turn if the chassis can touch the
 // floor (its clearance r_w + extent cos(gamma) is positive for |gamma| < pi/2).
-double SafePitch(const Scenario& sc, std::span<const sim::OdeEvent<kStateSize + 1>> events) {
+template <int M>
+double SafePitch(const Scenario& sc, std::span<const sim::OdeEvent<M>> events) {
   for (const auto& e : events)  // a new terminal event needs its bound here
     if (e.name != "pitch_limit" && e.name != "floor_contact")
       throw std::logic_error("SafePitch: no pitch bound for the event '" + e.name + "'");
@@ -36,13 +39,34 @@ double SafePitch(const Scenario& sc, std::span<const sim::OdeEvent<kStateSize + 
   return safe * (1 - 1e-9) - 1e-9;
 }
 
+// A run's plant into lane i of the lanes' plant: its robot (and motors) and held input; and the
+// held input alone (the robot stays in its lane from segment to segment).
+void LoadLane(sim::TorquePlantLanes& lanes, int i, const sim_detail::LoopPlant<kStateSize>& p) {
+  lanes.SetLane(i, p.k, Input{p.held.ch1, p.held.ch2});
+}
+void HoldLane(sim::TorquePlantLanes& lanes, int i, const sim_detail::LoopPlant<kStateSize>& p) {
+  lanes.SetInput(i, Input{p.held.ch1, p.held.ch2});
+}
+template <int N>
+void LoadLane(sim::DrivenPlantLanes<N>& lanes, int i, const sim_detail::LoopPlant<N>& p) {
+  lanes.SetLane(i, p.k, p.mc, p.AppliedVoltages());
+}
+template <int N>
+void HoldLane(sim::DrivenPlantLanes<N>& lanes, int i, const sim_detail::LoopPlant<N>& p) {
+  lanes.SetInput(i, p.AppliedVoltages());
+}
+
 // LaneSegment's arrays, kept from segment to segment (zeroing ~10 kB per segment showed).
+template <class P8>
 struct LaneWorkspace {
-  static constexpr int M = LoopRun<kStateSize>::M;
-  sim::TorquePlantLanes plant;
-  std::array<sim::LaneVec, 2> xb, fb;                  // the step's start and end, swapped by index
-  sim::detail::HermiteInterpolant<sim::LaneVec> step;  // all lanes
-  sim::LaneVec xs;                                     // interpolated at a grid point
+  using Run = LoopRun<P8::kN>;
+  static constexpr int M = Run::M;
+  static_assert(M == P8::kSize);
+  using LaneVec = typename P8::Vec;
+  P8 plant;
+  std::array<LaneVec, 2> xb, fb;                       // the step's start and end, swapped by index
+  sim::detail::HermiteInterpolant<LaneVec> step;       // all lanes
+  LaneVec xs;                                          // interpolated at a grid point
   std::array<sim::OdeResult<M>, sim::kLaneCount> res;  // each lane's segment
   sim::detail::HermiteStep<M> lane;                    // one lane, for its events
   int cur = 0;                                         // xb[cur], fb[cur]: the current point
@@ -57,16 +81,17 @@ struct LaneWorkspace {
 // Per step: the kernel of sim/batch.hpp for all lanes; a lane whose |pitch| leaves SafePitch
 // goes through SolveOde's own event and sampling code (detail::StepSampler) for that step, the
 // others are sampled on the output grid by the same Hermite interpolant, evaluated for all lanes.
-void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std::span<const int> live,
+template <class P8>
+void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::span<const int> live,
                  std::span<const double> safe_pitch, double t0, double t1, std::span<const double> grid,
-                 LaneWorkspace& w) {
-  using Run = LoopRun<kStateSize>;
+                 LaneWorkspace<P8>& w) {
+  using Run = LoopRun<P8::kN>;
   constexpr int M = Run::M;
-  using V = Run::V;
-  using sim::LaneVec;
+  using V = typename Run::V;
+  using LaneVec = typename P8::Vec;
   const double h = runs[live[0]]->options().step;
 
-  sim::TorquePlantLanes& plant = w.plant;
+  P8& plant = w.plant;
   plant.variant = runs[live[0]]->plant().variant;
   std::array<LaneVec, 2>& xb = w.xb;
   std::array<LaneVec, 2>& fb = w.fb;
@@ -76,7 +101,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   if (!w.loaded) {
     for (int i = 0; i < sim::kLaneCount; ++i) {
       const Run& r = *runs[static_cast<std::size_t>(i) < runs.size() ? static_cast<std::size_t>(i) : 0];
-      plant.SetLane(i, r.plant().k, Input{r.plant().held.ch1, r.plant().held.ch2});
+      LoadLane(plant, i, r.plant());
       sim::SetLane(xb[cur], i, r.z());
     }
     w.loaded = true;
@@ -91,12 +116,11 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   for (int i = 0; i < sim::kLaneCount; ++i) {
     if (is_live[i]) continue;
     if (w.twin_of[i] != live[0]) {
-      plant.SetLane(i, lead.plant().k, Input{lead.plant().held.ch1, lead.plant().held.ch2});
+      LoadLane(plant, i, lead.plant());
       sim::SetLane(xb[cur], i, sim::GetLane(xb[cur], live[0]));
       w.twin_of[i] = live[0];
     }
-    plant.tau.tau1.set(i, lead.plant().held.ch1);
-    plant.tau.tau2.set(i, lead.plant().held.ch2);
+    HoldLane(plant, i, lead.plant());
   }
   std::array<sim::OdeResult<M>, sim::kLaneCount>& res = w.res;
   std::array<bool, sim::kLaneCount> running{};
@@ -105,8 +129,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     res[i].status = sim::OdeStatus::kCompleted;
     res[i].events.clear();
     res[i].message.clear();
-    plant.tau.tau1.set(i, r.plant().held.ch1);
-    plant.tau.tau2.set(i, r.plant().held.ch2);
+    HoldLane(plant, i, r.plant());
     running[i] = true;
   }
   const auto end = [&](int i, sim::OdeStatus status, std::string message) {
@@ -117,7 +140,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
   std::size_t next = 0;
   for (; next < grid.size() && grid[next] <= t0; ++next)
     for (int i : live) runs[i]->Record(t0, runs[i]->z());
-  sim::CalcTorquePlantLanes(plant, xb[cur], fb[cur]);
+  sim::CalcPlantLanes(plant, xb[cur], fb[cur]);
   const sim::LaneScalar bad_x0 = sim::NonFinite(xb[cur]), bad_f0 = sim::NonFinite(fb[cur]);
   // Every running lane has taken the same steps: one set of counters, copied into a lane's
   // result when it stops.
@@ -154,7 +177,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
       plan.watch[i] = running[i];
       plan.pitch_bound.set(i, running[i] ? std::max(safe_pitch[i], 0.0) : 0.0);
     }
-    const sim::LaneSteps quiet = sim::Rk4StepsTorquePlantLanes(plant, plan, xb, fb, cur);
+    const sim::LaneSteps quiet = sim::Rk4StepsPlantLanes(plant, plan, xb, fb, cur);
     seg.rhs_evaluations += 4 * quiet.quiet_steps;
     seg.steps_accepted += quiet.quiet_steps;
     if (quiet.quiet_steps > 0) {
@@ -178,7 +201,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
     sim::LaneScalar bad_f1 = 0.0;
     const auto slope_for = [&](int i) {  // false: not finite, the lane has ended
       if (!have_f1) {
-        sim::CalcTorquePlantLanes(plant, x1, f1);
+        sim::CalcPlantLanes(plant, x1, f1);
         bad_f1 = sim::NonFinite(f1);
         have_f1 = true;
       }
@@ -257,49 +280,32 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<kStateSize>>> runs, std
 
 }  // namespace
 
-bool CanRunInLanes(const Scenario& sc) {
-  if (!sc.closed_loop || sc.integrator != IntegratorKind::kRk4) return false;
-  const control::ClosedLoopSpec& cl = *sc.closed_loop;
-  // A payload there from t = 0 is part of the robot before the lanes are loaded (the first
-  // instant puts it on); one that comes later would change a lane's robot in mid-run.
-  const bool payload_from_start = !cl.disturbance.payload || SameInstant(0, cl.disturbance.payload->t);
-  return cl.controller.output == InputQuantity::kTorque && !cl.disturbance.push && payload_from_start &&
-         cl.disturbance.slope == 0;
+namespace {
+
+// The plants the lanes have kernels for.
+enum class LanePlant { kTorque, kVoltage, kVoltageWithCurrents };
+
+std::optional<LanePlant> LanePlantOf(const Scenario& sc) {
+  if (!sc.closed_loop) return std::nullopt;
+  if (sc.closed_loop->controller.output == InputQuantity::kTorque) return LanePlant::kTorque;
+  if (!sc.motor) return std::nullopt;
+  return sc.motor->L > 0 ? LanePlant::kVoltageWithCurrents : LanePlant::kVoltage;
 }
 
-bool SameTimeLine(const Scenario& a, const Scenario& b) {
-  if (!a.closed_loop || !b.closed_loop) return false;
-  const control::ClosedLoopSpec& ca = *a.closed_loop;
-  const control::ClosedLoopSpec& cb = *b.closed_loop;
-  const auto imu_period = [](const control::ClosedLoopSpec& c) { return c.sensors.enabled ? 1 / c.sensors.imu.rate : kInf; };
-  const auto enc_period = [](const control::ClosedLoopSpec& c) {
-    return c.sensors.enabled ? 1 / c.sensors.encoders.rate : kInf;
-  };
-  return a.variant == b.variant && a.integrator == b.integrator && a.step == b.step && a.duration == b.duration &&
-         a.output_step == b.output_step && a.pitch_limit == b.pitch_limit && a.floor_contact == b.floor_contact &&
-         ca.controller.rate == cb.controller.rate && ca.controller.delay == cb.controller.delay &&
-         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb);
-}
-
-std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios) {
-  using Run = LoopRun<kStateSize>;
-  if (scenarios.empty()) return {};
-  if (scenarios.size() > static_cast<std::size_t>(sim::kLaneCount))
-    throw std::invalid_argument("SimulateClosedLoopLanes: more scenarios than lanes");
-  for (const Scenario* sc : scenarios) {
-    if (!CanRunInLanes(*sc)) throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' cannot run in lanes");
-    if (!SameTimeLine(*sc, *scenarios[0]))
-      throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' has another time line");
-  }
+// The runs of SimulateClosedLoopLanes, all with plant P8.
+template <class P8>
+std::vector<SimulationResult> RunInLanes(std::span<const Scenario* const> scenarios) {
+  using Run = LoopRun<P8::kN>;
+  constexpr bool kVoltage = !std::is_same_v<P8, sim::TorquePlantLanes>;
   const sim::ScopedFlushDenormals flush_denormals;
   std::vector<std::unique_ptr<Run>> runs;
   std::vector<double> safe;
   for (const Scenario* sc : scenarios) {
-    runs.push_back(std::make_unique<Run>(*sc, nullptr));
+    runs.push_back(std::make_unique<Run>(*sc, kVoltage ? &*sc->motor : nullptr));
     safe.push_back(SafePitch(*sc, runs.back()->Events()));
   }
   std::vector<int> live;
-  LaneWorkspace workspace;
+  LaneWorkspace<P8> workspace;
   while (true) {
     live.clear();
     for (std::size_t i = 0; i < runs.size(); ++i)
@@ -314,11 +320,53 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* 
         throw std::logic_error("SimulateClosedLoopLanes: the lanes' instants diverged");
       grid = runs[i]->SegmentGrid(t1);
     }
-    LaneSegment(runs, live, safe, t0, t1, grid, workspace);
+    LaneSegment<P8>(runs, live, safe, t0, t1, grid, workspace);
   }
   std::vector<SimulationResult> out;
   for (auto& r : runs) out.push_back(r->Finish());
   return out;
+}
+
+}  // namespace
+
+bool CanRunInLanes(const Scenario& sc) {
+  if (!LanePlantOf(sc) || sc.integrator != IntegratorKind::kRk4) return false;
+  const control::ClosedLoopSpec& cl = *sc.closed_loop;
+  // A payload there from t = 0 is part of the robot before the lanes are loaded (the first
+  // instant puts it on); one that comes later would change a lane's robot in mid-run.
+  const bool payload_from_start = !cl.disturbance.payload || SameInstant(0, cl.disturbance.payload->t);
+  return !cl.disturbance.push && payload_from_start && cl.disturbance.slope == 0;
+}
+
+bool SameTimeLine(const Scenario& a, const Scenario& b) {
+  if (!a.closed_loop || !b.closed_loop || LanePlantOf(a) != LanePlantOf(b)) return false;
+  const control::ClosedLoopSpec& ca = *a.closed_loop;
+  const control::ClosedLoopSpec& cb = *b.closed_loop;
+  const auto imu_period = [](const control::ClosedLoopSpec& c) { return c.sensors.enabled ? 1 / c.sensors.imu.rate : kInf; };
+  const auto enc_period = [](const control::ClosedLoopSpec& c) {
+    return c.sensors.enabled ? 1 / c.sensors.encoders.rate : kInf;
+  };
+  return a.variant == b.variant && a.integrator == b.integrator && a.step == b.step && a.duration == b.duration &&
+         a.output_step == b.output_step && a.pitch_limit == b.pitch_limit && a.floor_contact == b.floor_contact &&
+         ca.controller.rate == cb.controller.rate && ca.controller.delay == cb.controller.delay &&
+         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb);
+}
+
+std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios) {
+  if (scenarios.empty()) return {};
+  if (scenarios.size() > static_cast<std::size_t>(sim::kLaneCount))
+    throw std::invalid_argument("SimulateClosedLoopLanes: more scenarios than lanes");
+  for (const Scenario* sc : scenarios) {
+    if (!CanRunInLanes(*sc)) throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' cannot run in lanes");
+    if (!SameTimeLine(*sc, *scenarios[0]))
+      throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' has another time line");
+  }
+  switch (*LanePlantOf(*scenarios[0])) {
+    case LanePlant::kTorque: return RunInLanes<sim::TorquePlantLanes>(scenarios);
+    case LanePlant::kVoltage: return RunInLanes<sim::DrivenPlantLanes<kStateSize>>(scenarios);
+    case LanePlant::kVoltageWithCurrents: return RunInLanes<sim::DrivenPlantLanes<drive::kDrivenStateSize>>(scenarios);
+  }
+  return {};
 }
 
 std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<const Scenario* const> scenarios) {

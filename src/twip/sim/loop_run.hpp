@@ -16,6 +16,7 @@
 
 #include "twip/control/estimation.hpp"
 #include "twip/sim/closed_loop.hpp"
+#include "twip/sim/driven_plant.hpp"
 #include "twip/sim/run_common.hpp"
 #include "twip/sim/torque_plant.hpp"
 
@@ -61,6 +62,7 @@ struct LoopPlant {
   static constexpr int M = N + 1;
   Variant variant;
   const drive::MotorParams* motor = nullptr;  // voltage-driven plant, else torques
+  drive::MotorConstants mc;                  // *motor's constants (SetMotor keeps them)
   Params p;                                  // current plant parameters (payload, slope)
   ModelConstants k{p};                       // p's constant mass-matrix terms (SetParams keeps them)
   double g_full = 9.81;                      // gravity before the slope split [m/s^2]
@@ -72,6 +74,14 @@ struct LoopPlant {
   void SetParams(const Params& q) {
     p = q;
     k = ModelConstants(q);
+  }
+  void SetMotor(const drive::MotorParams* m) {
+    motor = m;
+    if (m) mc = drive::MotorConstants(*m);
+  }
+  // The held voltages within the supply limit [V].
+  drive::VoltageInput AppliedVoltages() const {
+    return drive::ApplyVoltageLimit(*motor, drive::VoltageInput{held.ch1, held.ch2});
   }
 
   // Loads at state x: the push (if active) and the along-floor gravity of a slope.
@@ -99,11 +109,7 @@ struct LoopPlant {
     if constexpr (N == kStateSize) {
       if (!motor) return sim::CalcTorquePlantTimeDerivatives(k, variant, Input{held.ch1, held.ch2}, qe, z, dz);
     }
-    const sim::Vec<N> x = z.template head<N>();
-    const drive::VoltageInput v{held.ch1, held.ch2};
-    dz.template head<N>() = drive::CalcDrivenTimeDerivatives<double, N>(p, *motor, variant, x, v, qe);
-    const drive::ArmatureT<double> a = drive::CalcArmature<double, N>(p, *motor, x, v);
-    dz[N] = a.v.V1 * a.i1 + a.v.V2 * a.i2;
+    sim::CalcDrivenPlantTimeDerivatives<double, double, N>(k, mc, variant, AppliedVoltages(), qe, z, dz);
   }
 
   // True accelerations at z under the held command (what an accelerometer feels).
@@ -155,7 +161,7 @@ class LoopRun {
         reference_(cl_.reference, sc.params, sc.initial),
         estimation_(cl_.sensors, cl_.estimator, sc.params, sc.initial) {
     plant_.variant = sc.variant;
-    plant_.motor = motor;
+    plant_.SetMotor(motor);
     plant_.SetParams(ParamsOnSlope(sc.params, dist_.slope));
     plant_.g_full = sc.params.g;
     plant_.slope = dist_.slope;
