@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "twip/drive/dc_motor.hpp"
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/transfer_function.hpp"
 #include "twip/model/dynamics.hpp"
@@ -151,6 +152,51 @@ void BM_Rk4StepLanes(benchmark::State& st) {
   sim::SetLaneIsa(saved);
 }
 BENCHMARK(BM_Rk4StepLanes)->Arg(0)->Arg(1)->Arg(2);
+
+// The same for the voltage-driven plant with the armature currents as states (12 components:
+// the appendix A robot and motors, 6 V on each, eight different chassis masses), from upright at
+// a small pitch as in a balancing run. Arg as BM_Rk4StepLanes.
+void BM_Rk4StepDrivenLanes(benchmark::State& st) {
+  const sim::LaneIsa isa = static_cast<sim::LaneIsa>(st.range(0));
+  if (!sim::LaneIsaSupported(isa)) {
+    st.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  const sim::LaneIsa saved = sim::ActiveLaneIsa();
+  sim::SetLaneIsa(isa);
+  const sim::ScopedFlushDenormals ftz;
+  constexpr int N = drive::kDrivenStateSize;
+  using Z = sim::DrivenPlantVec<double, N>;
+  sim::DrivenPlantLanes<N> plant;
+  sim::LaneVecT<N + 1> x0, x, k1, x_out, f_out;
+  const drive::MotorParams motor = drive::FindMotorPreset("appendix-a")->params;
+  for (int i = 0; i < sim::kLaneCount; ++i) {
+    Params p = FindPreset("appendix-a")->params;
+    p.m_ch *= 1 + 0.05 * i;
+    plant.SetLane(i, ModelConstants(p), drive::MotorConstants(motor), drive::VoltageInput{6, 6});
+    Z z = Z::Zero();
+    z[kGamma] = 0.1;
+    sim::SetLane(x0, i, z);
+  }
+  x = x0;
+  sim::CalcPlantLanes(plant, x, k1);
+  sim::LaneScalar bad;
+  long n = 0;
+  for (auto _ : st) {
+    if ((++n & 127) == 0) {  // restart before the robots drive far from upright
+      x = x0;
+      sim::CalcPlantLanes(plant, x, k1);
+    }
+    sim::Rk4StepPlantLanes(plant, x, k1, 2.5e-4, x_out, f_out, bad);
+    x = x_out;
+    k1 = f_out;
+    benchmark::DoNotOptimize(x);
+  }
+  st.SetItemsProcessed(st.iterations() * sim::kLaneCount);
+  st.SetLabel(std::string(sim::LaneIsaName(isa)));
+  sim::SetLaneIsa(saved);
+}
+BENCHMARK(BM_Rk4StepDrivenLanes)->Arg(0)->Arg(1)->Arg(2);
 
 // One accepted DOPRI5 step (6 evaluations with FSAL) plus Accept (dense-output coefficients).
 void BM_DormandPrinceStep(benchmark::State& st) {

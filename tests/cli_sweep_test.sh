@@ -108,6 +108,18 @@ import json, sys
 assert json.load(open(sys.argv[1]))["lanes"]["runs"] == 117
 EOF
 
+# Voltage-driven runs (DC motors with their currents as states) go in lanes too, with the same bytes.
+"$twip" sweep "$src/examples/sweep_motors.toml" --runs 96 --threads 2 -o "$tmp/motors" -q
+check "motors example: exit 0" test $? -eq 0
+"$twip" sweep "$src/examples/sweep_motors.toml" --runs 96 --no-lanes -o "$tmp/motors_nolanes" -q
+check "motors example: runs.csv identical without lanes" cmp "$tmp/motors/runs.csv" "$tmp/motors_nolanes/runs.csv"
+check "motors example: every run in lanes, some fall" $py - "$tmp/motors/summary.json" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["lanes"]["runs"] == 96, s["lanes"]
+assert 0 < s["runs"]["fell"] < 96 and s["runs"]["error"] == 0, s["runs"]
+EOF
+
 # ---- SIGINT: a clean stop ---------------------------------------------------------------------------
 "$twip" sweep "$sweep" --runs 100000 --threads 2 -o "$tmp/int" -q &
 pid=$!

@@ -151,10 +151,10 @@ struct LaneStepPlan {
   LaneScalar pitch_bound = 0.0;   ///< hand back a step that ends with !(|pitch| < bound) [rad]
 };
 
-/// What Rk4StepsTorquePlantLanes did: `quiet_steps` steps that needed no look (their sizes
+/// What Rk4StepsPlantLanes did: `quiet_steps` steps that needed no look (their sizes
 /// between smallest and largest), then the step from t to t_new, the k-th, which ends at t1
 /// (`landed`), reaches watch_t, or leaves a watched lane non-finite (`non_finite` as in
-/// Rk4StepTorquePlantLanes) or at or beyond its pitch bound.
+/// Rk4StepPlantLanes) or at or beyond its pitch bound.
 struct LaneSteps {
   long quiet_steps = 0;
   double smallest = std::numeric_limits<double>::infinity(), largest = 0;  ///< [s]

@@ -25,15 +25,17 @@ namespace twip {
 /// Throws std::invalid_argument for an inconsistent set-up (the parser prevents those).
 SimulationResult SimulateClosedLoop(const Scenario& scenario);
 
-/// Whether SimulateClosedLoopLanes can run the scenario: a closed loop with torque output
-/// integrated by RK4, without push or slope and with no payload or one there from t = 0 (the
-/// plant of every lane is then sim::CalcTorquePlantTimeDerivatives without loads, its robot fixed
-/// for the run).
+/// Whether SimulateClosedLoopLanes can run the scenario: a closed loop with torque or voltage
+/// output integrated by RK4, without push or slope and with no payload or one there from t = 0
+/// (the plant of every lane is then sim::CalcTorquePlantTimeDerivatives or
+/// sim::CalcDrivenPlantTimeDerivatives without loads, its robot and motors fixed for the run).
 bool CanRunInLanes(const Scenario& scenario);
 
-/// Whether two scenarios have the same time line (the same instants: controller rate, delay,
-/// sensor rates, duration, output grid, RK4 step) and the same variant and events, so that they
-/// can share the lanes of one batch. Robots, initial states, gains, references, seeds may differ.
+/// Whether two scenarios have the same plant (torques, voltages without current states, or
+/// voltages with them), the same time line (the same instants: controller rate, delay, sensor
+/// rates, duration, output grid, RK4 step) and the same variant and events, so that they can
+/// share the lanes of one batch. Robots, motors, initial states, gains, references, seeds may
+/// differ.
 bool SameTimeLine(const Scenario& a, const Scenario& b);
 
 /// Runs up to sim::kLaneCount scenarios together, the plant of each in a SIMD lane
