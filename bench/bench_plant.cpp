@@ -116,11 +116,12 @@ BENCHMARK(BM_Rk4StepUpright);
 void BM_Rk4StepFromParams(benchmark::State& st) { Rk4StepLoop(st, RhsParams{&Table5()}); }
 BENCHMARK(BM_Rk4StepFromParams);
 
-// One RK4 step of the torque plant (the 9 states and the energy drawn) of 8 robots in SIMD lanes,
-// each step starting from the last (as a run does). items/s = lane steps per second, to compare
-// with 1 / BM_Rk4Step. Arg: 0 generic (x86-64 baseline), 1 AVX2, 2 AVX-512; skipped when the CPU
-// lacks it.
-void BM_Rk4StepLanes(benchmark::State& st) {
+// RK4 steps of a lane plant from x0 with the kernels of Arg 0 (generic, x86-64 baseline), 1
+// (AVX2) or 2 (AVX-512), each step starting from the last (as a run does), restarted from x0 every
+// `restart` steps (0: never); skipped when the CPU lacks the instruction set. items/s = lane
+// steps per second, to compare with 1 / BM_Rk4Step.
+template <class P>
+void LaneStepLoop(benchmark::State& st, const P& plant, const typename P::Vec& x0, double h, long restart) {
   const sim::LaneIsa isa = static_cast<sim::LaneIsa>(st.range(0));
   if (!sim::LaneIsaSupported(isa)) {
     st.SkipWithError("this CPU lacks the instruction set");
@@ -129,20 +130,16 @@ void BM_Rk4StepLanes(benchmark::State& st) {
   const sim::LaneIsa saved = sim::ActiveLaneIsa();
   sim::SetLaneIsa(isa);
   const sim::ScopedFlushDenormals ftz;
-  sim::TorquePlantLanes plant;
-  sim::LaneVec x, k1, x_out, f_out;
-  for (int i = 0; i < sim::kLaneCount; ++i) {
-    Params p = Table5();
-    p.m_ch *= 1 + 0.05 * i;  // eight different robots
-    plant.SetLane(i, ModelConstants(p), Input{});
-    sim::Vec<sim::kTorquePlantSize> z = sim::Vec<sim::kTorquePlantSize>::Zero();
-    z.head<kStateSize>() = V9(Table6State());
-    sim::SetLane(x, i, z);
-  }
+  typename P::Vec x = x0, k1, x_out, f_out;
   sim::CalcPlantLanes(plant, x, k1);
   sim::LaneScalar bad;
+  long n = 0;
   for (auto _ : st) {
-    sim::Rk4StepPlantLanes(plant, x, k1, 1e-3, x_out, f_out, bad);
+    if (restart > 0 && ++n % restart == 0) {
+      x = x0;
+      sim::CalcPlantLanes(plant, x, k1);
+    }
+    sim::Rk4StepPlantLanes(plant, x, k1, h, x_out, f_out, bad);
     x = x_out;
     k1 = f_out;
     benchmark::DoNotOptimize(x);
@@ -151,24 +148,32 @@ void BM_Rk4StepLanes(benchmark::State& st) {
   st.SetLabel(std::string(sim::LaneIsaName(isa)));
   sim::SetLaneIsa(saved);
 }
+
+// One RK4 step of the torque plant (the 9 states and the energy drawn) of 8 robots, at the
+// Table 6 state.
+void BM_Rk4StepLanes(benchmark::State& st) {
+  sim::TorquePlantLanes plant;
+  sim::LaneVec x;
+  for (int i = 0; i < sim::kLaneCount; ++i) {
+    Params p = Table5();
+    p.m_ch *= 1 + 0.05 * i;  // eight different robots
+    plant.SetLane(i, ModelConstants(p), Input{});
+    sim::Vec<sim::kTorquePlantSize> z = sim::Vec<sim::kTorquePlantSize>::Zero();
+    z.head<kStateSize>() = V9(Table6State());
+    sim::SetLane(x, i, z);
+  }
+  LaneStepLoop(st, plant, x, 1e-3, 0);
+}
 BENCHMARK(BM_Rk4StepLanes)->Arg(0)->Arg(1)->Arg(2);
 
 // The same for the voltage-driven plant with the armature currents as states (12 components:
 // the appendix A robot and motors, 6 V on each, eight different chassis masses), from upright at
-// a small pitch as in a balancing run. Arg as BM_Rk4StepLanes.
+// a small pitch as in a balancing run, restarted before the robots drive far from it.
 void BM_Rk4StepDrivenLanes(benchmark::State& st) {
-  const sim::LaneIsa isa = static_cast<sim::LaneIsa>(st.range(0));
-  if (!sim::LaneIsaSupported(isa)) {
-    st.SkipWithError("this CPU lacks the instruction set");
-    return;
-  }
-  const sim::LaneIsa saved = sim::ActiveLaneIsa();
-  sim::SetLaneIsa(isa);
-  const sim::ScopedFlushDenormals ftz;
   constexpr int N = drive::kDrivenStateSize;
   using Z = sim::DrivenPlantVec<double, N>;
   sim::DrivenPlantLanes<N> plant;
-  sim::LaneVecT<N + 1> x0, x, k1, x_out, f_out;
+  sim::LaneVecT<N + 1> x;
   const drive::MotorParams motor = drive::FindMotorPreset("appendix-a")->params;
   for (int i = 0; i < sim::kLaneCount; ++i) {
     Params p = FindPreset("appendix-a")->params;
@@ -176,25 +181,9 @@ void BM_Rk4StepDrivenLanes(benchmark::State& st) {
     plant.SetLane(i, ModelConstants(p), drive::MotorConstants(motor), drive::VoltageInput{6, 6});
     Z z = Z::Zero();
     z[kGamma] = 0.1;
-    sim::SetLane(x0, i, z);
+    sim::SetLane(x, i, z);
   }
-  x = x0;
-  sim::CalcPlantLanes(plant, x, k1);
-  sim::LaneScalar bad;
-  long n = 0;
-  for (auto _ : st) {
-    if ((++n & 127) == 0) {  // restart before the robots drive far from upright
-      x = x0;
-      sim::CalcPlantLanes(plant, x, k1);
-    }
-    sim::Rk4StepPlantLanes(plant, x, k1, 2.5e-4, x_out, f_out, bad);
-    x = x_out;
-    k1 = f_out;
-    benchmark::DoNotOptimize(x);
-  }
-  st.SetItemsProcessed(st.iterations() * sim::kLaneCount);
-  st.SetLabel(std::string(sim::LaneIsaName(isa)));
-  sim::SetLaneIsa(saved);
+  LaneStepLoop(st, plant, x, 2.5e-4, 128);
 }
 BENCHMARK(BM_Rk4StepDrivenLanes)->Arg(0)->Arg(1)->Arg(2);
 

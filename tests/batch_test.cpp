@@ -93,6 +93,33 @@ Case MakeCase(std::uint64_t seed) {
   return c;
 }
 
+// n chained RK4 steps of every lane from x with first stage k1 (Rk4StepPlantLanes), each one
+// finite in every lane.
+template <class P>
+void StepLanes(const P& plant, typename P::Vec& x, typename P::Vec& k1, double h, int n) {
+  typename P::Vec x_out, f_out;
+  for (int step = 0; step < n; ++step) {
+    LaneScalar bad;
+    sim::Rk4StepPlantLanes(plant, x, k1, h, x_out, f_out, bad);
+    for (int i = 0; i < kLaneCount; ++i) ASSERT_EQ(bad[i], 0.0) << "step " << step << " lane " << i;
+    x = x_out;
+    k1 = f_out;
+  }
+}
+
+// The same n steps by the scalar code: detail::Rk4StepWithSlope on f from x.
+template <class Z, class F>
+Z StepScalar(const F& f, Z x, double h, int n) {
+  Z k, xo, fo;
+  f(0, x, k);
+  for (int step = 0; step < n; ++step) {
+    sim::detail::Rk4StepWithSlope(f, 0.0, x, k, h, h, xo, fo);
+    x = xo;
+    k = fo;
+  }
+  return x;
+}
+
 TEST(Lanes, TorquePlantRhsIsTheScalarRhsLaneByLane) {
   ForEachIsa([] {
     for (std::uint64_t seed = 1; seed <= 50; ++seed) {
@@ -121,7 +148,7 @@ TEST(Lanes, Rk4StepIsTheScalarStepLaneByLane) {
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
       const Case c = MakeCase(100 + seed);
       sim::TorquePlantLanes plant;
-      LaneVec x, k1, x_out, f_out;
+      LaneVec x, k1;
       for (int i = 0; i < kLaneCount; ++i) {
         plant.SetLane(i, c.k[i], c.tau[i]);
         sim::SetLane(x, i, c.z[i]);
@@ -129,24 +156,12 @@ TEST(Lanes, Rk4StepIsTheScalarStepLaneByLane) {
       sim::CalcPlantLanes(plant, x, k1);
       const double h = 1e-3 * (1 + 0.1 * static_cast<double>(seed));
       // 200 steps: rounding differences would grow and show.
-      for (int n = 0; n < 200; ++n) {
-        LaneScalar bad;
-        sim::Rk4StepPlantLanes(plant, x, k1, h, x_out, f_out, bad);
-        for (int i = 0; i < kLaneCount; ++i) ASSERT_EQ(bad[i], 0.0);
-        x = x_out;
-        k1 = f_out;
-      }
+      StepLanes(plant, x, k1, h, 200);
       for (int i = 0; i < kLaneCount; ++i) {
         auto f = [&](double, const sim::Vec<sim::kTorquePlantSize>& z, sim::Vec<sim::kTorquePlantSize>& dz) {
           sim::CalcTorquePlantTimeDerivatives(c.k[i], Variant::kModified, c.tau[i], GeneralizedForces{}, z, dz);
         };
-        sim::Vec<sim::kTorquePlantSize> xs = c.z[i], ks, xo, fo;
-        f(0, xs, ks);
-        for (int n = 0; n < 200; ++n) {
-          sim::detail::Rk4StepWithSlope(f, 0.0, xs, ks, h, h, xo, fo);
-          xs = xo;
-          ks = fo;
-        }
+        const sim::Vec<sim::kTorquePlantSize> xs = StepScalar(f, c.z[i], h, 200);
         for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(x[j][i]), Bits(xs[j])) << i << " " << j;
       }
     }
@@ -201,23 +216,10 @@ void ExpectDrivenLanesEqualScalar() {
         for (int j = 0; j < M; ++j) ASSERT_EQ(Bits(dzl[j][i]), Bits(want[j])) << "rhs lane " << i << " " << j;
       }
       const double h = 1e-4;
-      sim::LaneVecT<M> x_out, f_out;
-      for (int n = 0; n < 200; ++n) {
-        LaneScalar bad;
-        sim::Rk4StepPlantLanes(plant, zl, dzl, h, x_out, f_out, bad);
-        for (int i = 0; i < kLaneCount; ++i) ASSERT_EQ(bad[i], 0.0);
-        zl = x_out;
-        dzl = f_out;
-      }
+      StepLanes(plant, zl, dzl, h, 200);
       for (int i = 0; i < kLaneCount; ++i) {
         auto f = [&](double, const Z& zi, Z& dz) { scalar_rhs(i, zi, dz); };
-        Z xs = z[i], ks, xo, fo;
-        f(0, xs, ks);
-        for (int n = 0; n < 200; ++n) {
-          sim::detail::Rk4StepWithSlope(f, 0.0, xs, ks, h, h, xo, fo);
-          xs = xo;
-          ks = fo;
-        }
+        const Z xs = StepScalar(f, z[i], h, 200);
         ASSERT_NE(Bits(xs[kGamma]), Bits(z[i][kGamma]));  // the state moved
         for (int j = 0; j < M; ++j) ASSERT_EQ(Bits(zl[j][i]), Bits(xs[j])) << "step lane " << i << " " << j;
       }
