@@ -165,7 +165,8 @@ VoltageInputT<S> ApplyVoltageLimit(const MotorParams& m, const VoltageInputT<S>&
 
 /// Back-EMF and currents at driven state x (N = 9 or 11, matching L) under the applied voltages
 /// v_applied (ApplyVoltageLimit) [V]. With N = 11 the currents are x[kI1], x[kI2]; with N = 9
-/// they are algebraic, i = (V - emf) / R. The caller matches N with L (CalcArmature checks).
+/// they are algebraic, i = (V - emf) / R. The caller matches N with L (the overload on Params and
+/// MotorParams below checks).
 template <class S, class K, int N>
 ArmatureT<S> CalcArmature(const ModelConstantsT<K>& k, const MotorConstantsT<K>& m,
                           const Eigen::Matrix<S, N, 1>& x, const VoltageInputT<S>& v_applied) {

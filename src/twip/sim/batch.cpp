@@ -51,29 +51,27 @@ inline void CopyLanes(const A& from, int from_lane, B& to, int to_lane, int n) {
   std::memcpy(reinterpret_cast<double*>(&to.v) + to_lane, reinterpret_cast<const double*>(&from.v) + from_lane,
               sizeof(double) * static_cast<std::size_t>(n));
 }
-template <class KA, class KB, class T>
-inline void CopyMembers(const T& members_a, const T& members_b, const KA& a, int from_lane, KB& b, int n) {
-  for (std::size_t m = 0; m < members_a.size(); ++m) CopyLanes(a.*members_a[m], from_lane, b.*members_b[m], 0, n);
+// Lanes [lane0, lane0 + W) of every member of a constants struct (ModelConstantsT,
+// drive::MotorConstantsT) of 8 lanes into the same struct of W lanes.
+template <template <class> class T, class A, class B>
+inline void NarrowMembers(const T<A>& from, int lane0, T<B>& to) {
+  for (std::size_t m = 0; m < T<A>::kMembers.size(); ++m)
+    CopyLanes(from.*T<A>::kMembers[m], lane0, to.*T<B>::kMembers[m], 0, B::kWidth);
 }
 // Lanes [lane0, lane0 + W) of an 8-lane plant as a plant of W lanes.
 template <class A, class B>
 inline void NarrowPlant(const TorquePlantLanesT<A>& from, int lane0, TorquePlantLanesT<B>& to) {
-  constexpr int W = B::kWidth;
-  for (std::size_t m = 0; m < ModelConstantsT<A>::kMembers.size(); ++m)
-    CopyLanes(from.k.*ModelConstantsT<A>::kMembers[m], lane0, to.k.*ModelConstantsT<B>::kMembers[m], 0, W);
-  CopyLanes(from.tau.tau1, lane0, to.tau.tau1, 0, W);
-  CopyLanes(from.tau.tau2, lane0, to.tau.tau2, 0, W);
+  NarrowMembers(from.k, lane0, to.k);
+  CopyLanes(from.tau.tau1, lane0, to.tau.tau1, 0, B::kWidth);
+  CopyLanes(from.tau.tau2, lane0, to.tau.tau2, 0, B::kWidth);
   to.variant = from.variant;
 }
 template <class A, class B, int N>
 inline void NarrowPlant(const DrivenPlantLanesT<A, N>& from, int lane0, DrivenPlantLanesT<B, N>& to) {
-  constexpr int W = B::kWidth;
-  for (std::size_t m = 0; m < ModelConstantsT<A>::kMembers.size(); ++m)
-    CopyLanes(from.k.*ModelConstantsT<A>::kMembers[m], lane0, to.k.*ModelConstantsT<B>::kMembers[m], 0, W);
-  for (std::size_t m = 0; m < drive::MotorConstantsT<A>::kMembers.size(); ++m)
-    CopyLanes(from.m.*drive::MotorConstantsT<A>::kMembers[m], lane0, to.m.*drive::MotorConstantsT<B>::kMembers[m], 0, W);
-  CopyLanes(from.v.V1, lane0, to.v.V1, 0, W);
-  CopyLanes(from.v.V2, lane0, to.v.V2, 0, W);
+  NarrowMembers(from.k, lane0, to.k);
+  NarrowMembers(from.m, lane0, to.m);
+  CopyLanes(from.v.V1, lane0, to.v.V1, 0, B::kWidth);
+  CopyLanes(from.v.V2, lane0, to.v.V2, 0, B::kWidth);
   to.variant = from.variant;
 }
 
