@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -138,6 +139,46 @@ TEST(Lanes, TorquePlantRhsIsTheScalarRhsLaneByLane) {
           sim::CalcTorquePlantTimeDerivatives(c.k[i], v, c.tau[i], GeneralizedForces{}, c.z[i], want);
           for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(dz[j][i]), Bits(want[j])) << i << " " << j;
         }
+      }
+    }
+  });
+}
+
+// Loads in some lanes (a push, a slope, both), none in the others: each lane's derivative is
+// the scalar one under that lane's loads, and a lane without loads gets exactly the derivative
+// without any (the zeros the lanes add for it change nothing).
+TEST(Lanes, TorquePlantUnderLoadsIsTheScalarPlantLaneByLane) {
+  ForEachIsa([] {
+    for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+      const Case c = MakeCase(200 + seed);
+      std::mt19937_64 rng(seed);
+      std::uniform_real_distribution<double> u(-1, 1);
+      sim::TorquePlantLanes plant;
+      LaneVec z, dz;
+      std::array<sim::PlantLoads, kLaneCount> loads;
+      for (int i = 0; i < kLaneCount; ++i) {
+        if (i % 2 == 1) loads[i].push = {30 * u(rng), 10 * u(rng), 5 * u(rng), 0.3 * (1 + u(rng))};
+        if (i % 3 == 1) {
+          loads[i].slope_accel = 9.81 * std::sin(0.2 * u(rng));
+          loads[i].slope_direction = 3 * u(rng);
+          loads[i].m_ch = 4 * (1 + 0.2 * u(rng));
+          loads[i].h = 0.2 * (1 + 0.2 * u(rng));
+          loads[i].m_wheels = 0.8;
+        }
+        plant.SetLane(i, c.k[i], c.tau[i]);
+        plant.loads.Set(i, loads[i]);
+        sim::SetLane(z, i, c.z[i]);
+      }
+      plant.loads.any = true;
+      sim::CalcPlantLanes(plant, z, dz);
+      for (int i = 0; i < kLaneCount; ++i) {
+        const bool none = i % 2 == 0 && i % 3 != 1;
+        const State x = c.z[i].head<kStateSize>();
+        const GeneralizedForces q = none ? GeneralizedForces{} : sim::CalcLoadForces(loads[i], x);
+        if (!none) ASSERT_NE(q.Q_u, 0.0);  // the loads act
+        sim::Vec<sim::kTorquePlantSize> want;
+        sim::CalcTorquePlantTimeDerivatives(c.k[i], Variant::kModified, c.tau[i], q, c.z[i], want);
+        for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(dz[j][i]), Bits(want[j])) << i << " " << j;
       }
     }
   });
@@ -454,10 +495,59 @@ TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
   }
 }
 
+// Eight runs of one example under a push at 0.5 s and a payload from 1 s, with different push
+// forces (0 to 280 N), slopes (0 to 0.15 rad, towards different azimuths), payload masses (0 to
+// 1 kg), robots and initial pitches; the strongest pushes make the robot fall after them.
+std::vector<Scenario> DisturbedVariations(const std::string& example, const std::vector<std::string>& common) {
+  std::vector<Scenario> out;
+  for (int i = 0; i < kLaneCount; ++i) {
+    std::vector<std::string> o = common;
+    const auto set = [&](const std::string& key, double v) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s=%.17g", key.c_str(), v);
+      o.emplace_back(buf);
+    };
+    set("simulation.duration", 2);
+    set("robot.m_ch", 3 + 0.3 * i);
+    set("initial.gamma", -0.3 + 0.1 * i);
+    set("disturbance.push_time", 0.5);
+    set("disturbance.push_duration", 0.1);
+    set("disturbance.push_force_x", 40.0 * i);
+    set("disturbance.push_force_y", 5.0 * (i % 3));
+    set("disturbance.slope", 0.05 * (i % 4));
+    set("disturbance.slope_direction", 0.5 * i);
+    set("disturbance.payload_time", 1);
+    set("disturbance.payload_mass", 0.5 * (i % 3));
+    out.push_back(Load(example, o));
+  }
+  return out;
+}
+
+TEST(ClosedLoopLanes, PushSlopeAndPayloadEqualScalarRuns) {
+  // Torques (LQR with position integral action on the true state) and voltages (LQR with
+  // sensors and Kalman filter, currents as states): the loads' forces in the lanes, the robot
+  // reloaded when its payload comes.
+  for (const char* ex : {"disturbances.toml", "balance_lqr_voltage.toml"}) {
+    SCOPED_TRACE(ex);
+    const std::vector<Scenario> scs = DisturbedVariations(ex, {});
+    for (const Scenario& sc : scs) ASSERT_TRUE(CanRunInLanes(sc));
+    ExpectLanesEqualScalar(scs);
+  }
+}
+
 TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
   const Scenario lqr = Load("balance_lqr.toml");
   EXPECT_TRUE(CanRunInLanes(lqr));
-  EXPECT_FALSE(CanRunInLanes(Load("disturbances.toml")));
+  EXPECT_TRUE(CanRunInLanes(Load("disturbances.toml")));
+  // A push's and a payload's times are instants of the time line; their sizes are not.
+  const Scenario pushed = Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=5"});
+  EXPECT_TRUE(SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=9"})));
+  EXPECT_FALSE(SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1.5", "disturbance.push_force_x=5"})));
+  EXPECT_FALSE(SameTimeLine(pushed, lqr));
+  const Scenario loaded = Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"});
+  EXPECT_TRUE(SameTimeLine(loaded, Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=2"})));
+  EXPECT_FALSE(SameTimeLine(loaded, lqr));
+  EXPECT_TRUE(SameTimeLine(lqr, Load("balance_lqr.toml", {"disturbance.slope=0.1"})));
   // Torques, voltages with and without current states: three plants, never in one batch.
   const Scenario volts = Load("balance_lqr_voltage.toml");
   const Scenario volts_l0 = Load("balance_lqr_voltage.toml", {"motor.L=0"});
@@ -465,7 +555,6 @@ TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
   EXPECT_FALSE(SameTimeLine(volts, volts_l0));
   EXPECT_FALSE(SameTimeLine(volts, Load("balance_lqr_voltage.toml", {"controller.output=torque", "motor.L=0"})));
   EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"simulation.integrator=dopri5"})));
-  EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"})));
   const Scenario other_rate = Load("balance_lqr.toml", {"controller.rate=250"});
   EXPECT_FALSE(SameTimeLine(lqr, other_rate));
   EXPECT_TRUE(SameTimeLine(lqr, Load("balance_lqr.toml", {"robot.m_ch=5"})));

@@ -139,15 +139,18 @@ using GeneralizedForces = GeneralizedForcesT<double>;
 /// An external force on the robot, given in frame 1 (X1 forward, Y1 left, Z1 up) [N], applied at
 /// the point of the chassis axis at distance d [m] from the axle midpoint (d = 0: at the axle,
 /// d = h: at the chassis centre of mass). A force at the axle acts on the wheel centres.
-struct AppliedForce {
-  double Fx = 0, Fy = 0, Fz = 0;  ///< [N], frame 1
-  double d = 0;                   ///< [m] along the chassis axis from the axle
+/// S = double, or Lanes (one force per robot in SIMD lanes).
+template <class S>
+struct AppliedForceT {
+  S Fx = S(0), Fy = S(0), Fz = S(0);  ///< [N], frame 1
+  S d = S(0);                         ///< [m] along the chassis axis from the axle
 };
+using AppliedForce = AppliedForceT<double>;
 
 /// Generalized forces of f: the velocity of its point is (u + d c gamma', d s theta', -d s gamma')
 /// in frame 1 (s, c of gamma), so Q_u = Fx, Q_theta = d s Fy, Q_gamma = d (c Fx - s Fz).
-template <class S>
-GeneralizedForcesT<S> CalcGeneralizedForces(const StateT<S>& x, const AppliedForce& f) {
+template <class S, class F>
+GeneralizedForcesT<S> CalcGeneralizedForces(const StateT<S>& x, const AppliedForceT<F>& f) {
   const SinCosT<S> g = SinCos(x.gamma());
   const S& s = g.s;
   const S& c = g.c;

@@ -15,14 +15,21 @@
 namespace twip::sim {
 namespace {
 
-// The plants' time derivatives (no external forces: runs with loads stay out of the lanes).
+// The loads' generalized forces at plant state z (zero without loads), as LoopPlant::Generalized.
+template <class L, class Z>
+inline GeneralizedForcesT<L> LoadForces(const LaneLoadsT<L>& l, const Z& z) {
+  if (!l.any) return {};
+  return CalcLoadForces(l.loads, StateT<L>(z.template head<kStateSize>()));
+}
+
+// The plants' time derivatives.
 template <class L>
 inline void Rhs(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& z, TorquePlantVec<L>& dz) {
-  CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, GeneralizedForcesT<L>{}, z, dz);
+  CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, LoadForces(p.loads, z), z, dz);
 }
 template <class L, int N>
 inline void Rhs(const DrivenPlantLanesT<L, N>& p, const DrivenPlantVec<L, N>& z, DrivenPlantVec<L, N>& dz) {
-  CalcDrivenPlantTimeDerivatives<L, L, N>(p.k, p.m, p.variant, p.v, GeneralizedForcesT<L>{}, z, dz);
+  CalcDrivenPlantTimeDerivatives<L, L, N>(p.k, p.m, p.variant, p.v, LoadForces(p.loads, z), z, dz);
 }
 
 template <class P>
@@ -58,10 +65,20 @@ inline void NarrowMembers(const T<A>& from, int lane0, T<B>& to) {
   for (std::size_t m = 0; m < T<A>::kMembers.size(); ++m)
     CopyLanes(from.*T<A>::kMembers[m], lane0, to.*T<B>::kMembers[m], 0, B::kWidth);
 }
+template <class A, class B>
+inline void NarrowLoads(const LaneLoadsT<A>& from, int lane0, LaneLoadsT<B>& to) {
+  for (std::size_t m = 0; m < PlantLoadsT<A>::kMembers.size(); ++m)
+    CopyLanes(from.loads.*PlantLoadsT<A>::kMembers[m], lane0, to.loads.*PlantLoadsT<B>::kMembers[m], 0, B::kWidth);
+  for (std::size_t m = 0; m < PlantLoadsT<A>::kPushMembers.size(); ++m)
+    CopyLanes(from.loads.push.*PlantLoadsT<A>::kPushMembers[m], lane0, to.loads.push.*PlantLoadsT<B>::kPushMembers[m],
+              0, B::kWidth);
+  to.any = from.any;
+}
 // Lanes [lane0, lane0 + W) of an 8-lane plant as a plant of W lanes.
 template <class A, class B>
 inline void NarrowPlant(const TorquePlantLanesT<A>& from, int lane0, TorquePlantLanesT<B>& to) {
   NarrowMembers(from.k, lane0, to.k);
+  NarrowLoads(from.loads, lane0, to.loads);
   CopyLanes(from.tau.tau1, lane0, to.tau.tau1, 0, B::kWidth);
   CopyLanes(from.tau.tau2, lane0, to.tau.tau2, 0, B::kWidth);
   to.variant = from.variant;
@@ -70,6 +87,7 @@ template <class A, class B, int N>
 inline void NarrowPlant(const DrivenPlantLanesT<A, N>& from, int lane0, DrivenPlantLanesT<B, N>& to) {
   NarrowMembers(from.k, lane0, to.k);
   NarrowMembers(from.m, lane0, to.m);
+  NarrowLoads(from.loads, lane0, to.loads);
   CopyLanes(from.v.V1, lane0, to.v.V1, 0, B::kWidth);
   CopyLanes(from.v.V2, lane0, to.v.V2, 0, B::kWidth);
   to.variant = from.variant;

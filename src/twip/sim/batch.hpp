@@ -20,6 +20,7 @@
 #include "twip/model/lanes.hpp"
 #include "twip/sim/driven_plant.hpp"
 #include "twip/sim/ode.hpp"
+#include "twip/sim/plant_loads.hpp"
 #include "twip/sim/torque_plant.hpp"
 
 namespace twip::sim {
@@ -32,7 +33,24 @@ template <int M>
 using LaneVecT = Eigen::Matrix<LaneScalar, M, 1>;
 using LaneVec = TorquePlantVec<LaneScalar>;
 
-/// The torque plant of L::kWidth robots: each lane's constants and held torques, one variant.
+/// The loads of L::kWidth robots (sim::PlantLoadsT, zero where a lane has none), and whether any
+/// lane has one: without, the kernels skip the loads' forces (they would add zeros).
+template <class L>
+struct LaneLoadsT {
+  PlantLoadsT<L> loads;
+  bool any = false;
+
+  /// Lane i's loads.
+  void Set(int i, const PlantLoads& l) {
+    for (std::size_t j = 0; j < PlantLoads::kMembers.size(); ++j)
+      (loads.*PlantLoadsT<L>::kMembers[j]).set(i, l.*PlantLoads::kMembers[j]);
+    for (std::size_t j = 0; j < PlantLoads::kPushMembers.size(); ++j)
+      (loads.push.*PlantLoadsT<L>::kPushMembers[j]).set(i, l.push.*PlantLoads::kPushMembers[j]);
+  }
+};
+
+/// The torque plant of L::kWidth robots: each lane's constants, held torques and loads, one
+/// variant.
 template <class L>
 struct TorquePlantLanesT {
   static constexpr int kN = kStateSize;            ///< the mechanical state's size
@@ -44,6 +62,7 @@ struct TorquePlantLanesT {
   ModelConstantsT<L> k;
   Variant variant = Variant::kModified;
   InputT<L> tau;
+  LaneLoadsT<L> loads;
 
   /// Sets lane i to robot k with held torques tau [N m].
   void SetLane(int i, const ModelConstants& robot, const Input& torques) {
@@ -63,8 +82,8 @@ struct TorquePlantLanesT {
 using TorquePlantLanes = TorquePlantLanesT<LaneScalar>;
 
 /// The voltage-driven plant of L::kWidth robots, driven-state size N (9: currents algebraic,
-/// L = 0; 11: currents as states, L > 0): each lane's robot and motor constants and applied
-/// voltages (within the supply limit), one variant.
+/// L = 0; 11: currents as states, L > 0): each lane's robot and motor constants, applied
+/// voltages (within the supply limit) and loads, one variant.
 template <class L, int N>
 struct DrivenPlantLanesT {
   static_assert(N == kStateSize || N == drive::kDrivenStateSize);
@@ -78,6 +97,7 @@ struct DrivenPlantLanesT {
   drive::MotorConstantsT<L> m;
   Variant variant = Variant::kModified;
   drive::VoltageInputT<L> v;
+  LaneLoadsT<L> loads;
 
   /// Sets lane i to robot k, motors `motor` and applied voltages v_applied [V].
   void SetLane(int i, const ModelConstants& robot, const drive::MotorConstants& motor,
@@ -120,7 +140,7 @@ inline L NonFinite(const Eigen::Matrix<L, M, 1>& v) {
   return bad;
 }
 
-/// dz/dt of every lane (the plant's time derivatives, no external forces).
+/// dz/dt of every lane (the plant's time derivatives under its loads).
 void CalcPlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz);
 void CalcPlantLanes(const DrivenPlantLanes<kStateSize>& plant, const LaneVecT<kStateSize + 1>& z,
                     LaneVecT<kStateSize + 1>& dz);

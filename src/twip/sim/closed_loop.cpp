@@ -102,16 +102,6 @@ Params ParamsOnSlope(const Params& p, double slope) {
   return q;
 }
 
-std::array<AppliedForce, 2> SlopeLoads(const Params& p, const State& x, double slope,
-                                       double direction, double g) {
-  // Downhill along-floor gravity g sin(slope), seen in frame 1 (heading theta).
-  const double a = g * std::sin(slope);
-  const double c = std::cos(direction - x.theta()), s = std::sin(direction - x.theta());
-  const double m_wheels = 2 * p.m_w;
-  return {AppliedForce{-p.m_ch * a * c, -p.m_ch * a * s, 0, p.h},
-          AppliedForce{-m_wheels * a * c, -m_wheels * a * s, 0, 0}};
-}
-
 SimulationResult SimulateClosedLoop(const Scenario& sc) {
   if (!sc.closed_loop) throw std::invalid_argument("SimulateClosedLoop: the scenario has no [controller]");
   const control::ControllerSpec& cs = sc.closed_loop->controller;

@@ -26,16 +26,16 @@ namespace twip {
 SimulationResult SimulateClosedLoop(const Scenario& scenario);
 
 /// Whether SimulateClosedLoopLanes can run the scenario: a closed loop with torque or voltage
-/// output integrated by RK4, without push or slope and with no payload or one there from t = 0
-/// (the plant of every lane is then sim::CalcTorquePlantTimeDerivatives or
-/// sim::CalcDrivenPlantTimeDerivatives without loads, its robot and motors fixed for the run).
+/// output integrated by RK4 (the plant of every lane is then sim::CalcTorquePlantTimeDerivatives
+/// or sim::CalcDrivenPlantTimeDerivatives under the loads of sim::CalcLoadForces: a push, a
+/// slope; a payload reloads the lane's robot at its instant).
 bool CanRunInLanes(const Scenario& scenario);
 
 /// Whether two scenarios have the same plant (torques, voltages without current states, or
 /// voltages with them), the same time line (the same instants: controller rate, delay, sensor
-/// rates, duration, output grid, RK4 step) and the same variant and events, so that they can
-/// share the lanes of one batch. Robots, motors, initial states, gains, references, seeds may
-/// differ.
+/// rates, duration, output grid, RK4 step, push start and duration, payload time) and the same
+/// variant and events, so that they can share the lanes of one batch. Robots, motors, initial
+/// states, gains, references, seeds, push forces, slopes and payloads may differ.
 bool SameTimeLine(const Scenario& a, const Scenario& b);
 
 /// Runs up to sim::kLaneCount scenarios together, the plant of each in a SIMD lane
@@ -54,12 +54,7 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* 
 std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<const Scenario* const> scenarios);
 
 /// Plant parameters on a slope: the floor-normal gravity g cos(slope) (the along-floor part acts
-/// as the loads of SlopeLoads).
+/// as the loads of sim::CalcSlopeLoads).
 Params ParamsOnSlope(const Params& p, double slope);
-
-/// Along-floor gravity on a slope rising by `slope` [rad] towards azimuth `direction` [rad]:
-/// on the chassis at its centre of mass and on the wheels at the axle, frame 1 [N].
-std::array<AppliedForce, 2> SlopeLoads(const Params& p, const State& x, double slope,
-                                       double direction, double g);
 
 }  // namespace twip

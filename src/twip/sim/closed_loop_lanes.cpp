@@ -23,7 +23,6 @@ namespace {
 
 using sim_detail::kInf;
 using sim_detail::LoopRun;
-using sim_detail::SameInstant;
 
 // |pitch| below which no terminal event of the run can fire, with a margin for the rounding of
 // the events' own functions: the pitch limit, and a quarter turn if the chassis can touch the
@@ -40,7 +39,7 @@ double SafePitch(const Scenario& sc, std::span<const sim::OdeEvent<M>> events) {
 }
 
 // A run's plant into lane i of the lanes' plant: its robot (and motors) and held input; and the
-// held input alone (the robot stays in its lane from segment to segment).
+// held input alone (the robot stays in its lane until its run changes it: a payload).
 void LoadLane(sim::TorquePlantLanes& lanes, int i, const sim_detail::LoopPlant<kStateSize>& p) {
   lanes.SetLane(i, p.k, Input{p.held.ch1, p.held.ch2});
 }
@@ -72,6 +71,8 @@ struct LaneWorkspace {
   int cur = 0;                                         // xb[cur], fb[cur]: the current point
   bool loaded = false;                                 // the lanes hold the runs' robots
   std::array<int, sim::kLaneCount> twin_of;            // an idle lane: the live lane it copies
+  std::array<long, sim::kLaneCount> revision{};        // the LoopPlant::revision of each lane's robot
+  std::array<bool, sim::kLaneCount> loads_set{};       // a lane whose loads are not all zero
   LaneWorkspace() { twin_of.fill(-1); }
 };
 
@@ -96,31 +97,42 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
   std::array<LaneVec, 2>& xb = w.xb;
   std::array<LaneVec, 2>& fb = w.fb;
   int& cur = w.cur;
-  // The robots and their states stay in the lanes from segment to segment (a lane's payload, if
-  // any, is on from t = 0, and instants do not move the plant); only the held torques change.
+  // The robots and their states stay in the lanes from segment to segment; a robot is loaded
+  // again when its run changed it (a payload put on), and every segment brings the held inputs
+  // and the loads (a push, a slope) of its instant.
   if (!w.loaded) {
     for (int i = 0; i < sim::kLaneCount; ++i) {
       const Run& r = *runs[static_cast<std::size_t>(i) < runs.size() ? static_cast<std::size_t>(i) : 0];
       LoadLane(plant, i, r.plant());
+      w.revision[i] = r.plant().revision;
       sim::SetLane(xb[cur], i, r.z());
     }
     w.loaded = true;
   }
+  plant.loads.any = false;
+  const auto hold = [&](int i, const typename Run::Plant& from) {
+    HoldLane(plant, i, from);
+    const bool loads = from.HasLoads();
+    if (loads || w.loads_set[i]) plant.loads.Set(i, from.LoadValues());  // zero when it has none
+    w.loads_set[i] = loads;
+    plant.loads.any |= loads;
+  };
   // A lane whose run has ended would go on integrating a fallen robot, whose angles may grow
   // past SinCos's fast range (or become inf) and slow every lane down: it follows the first
-  // live lane instead, as its twin (same robot, state and torques, so the same numbers: copied
-  // once, then only the torques of each segment).
+  // live lane instead, as its twin (same robot, state, inputs and loads, so the same numbers:
+  // copied once, then the inputs and loads of each segment).
   std::array<bool, sim::kLaneCount> is_live{};
   for (int i : live) is_live[i] = true;
   const Run& lead = *runs[live[0]];
   for (int i = 0; i < sim::kLaneCount; ++i) {
     if (is_live[i]) continue;
-    if (w.twin_of[i] != live[0]) {
+    if (w.twin_of[i] != live[0] || w.revision[i] != lead.plant().revision) {
       LoadLane(plant, i, lead.plant());
+      w.revision[i] = lead.plant().revision;
       sim::SetLane(xb[cur], i, sim::GetLane(xb[cur], live[0]));
       w.twin_of[i] = live[0];
     }
-    HoldLane(plant, i, lead.plant());
+    hold(i, lead.plant());
   }
   std::array<sim::OdeResult<M>, sim::kLaneCount>& res = w.res;
   std::array<bool, sim::kLaneCount> running{};
@@ -129,7 +141,11 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
     res[i].status = sim::OdeStatus::kCompleted;
     res[i].events.clear();
     res[i].message.clear();
-    HoldLane(plant, i, r.plant());
+    if (w.revision[i] != r.plant().revision) {
+      LoadLane(plant, i, r.plant());
+      w.revision[i] = r.plant().revision;
+    }
+    hold(i, r.plant());
     running[i] = true;
   }
   const auto end = [&](int i, sim::OdeStatus status, std::string message) {
@@ -330,12 +346,7 @@ std::vector<SimulationResult> RunInLanes(std::span<const Scenario* const> scenar
 }  // namespace
 
 bool CanRunInLanes(const Scenario& sc) {
-  if (!LanePlantOf(sc) || sc.integrator != IntegratorKind::kRk4) return false;
-  const control::ClosedLoopSpec& cl = *sc.closed_loop;
-  // A payload there from t = 0 is part of the robot before the lanes are loaded (the first
-  // instant puts it on); one that comes later would change a lane's robot in mid-run.
-  const bool payload_from_start = !cl.disturbance.payload || SameInstant(0, cl.disturbance.payload->t);
-  return !cl.disturbance.push && payload_from_start && cl.disturbance.slope == 0;
+  return LanePlantOf(sc) && sc.integrator == IntegratorKind::kRk4;
 }
 
 bool SameTimeLine(const Scenario& a, const Scenario& b) {
@@ -346,10 +357,19 @@ bool SameTimeLine(const Scenario& a, const Scenario& b) {
   const auto enc_period = [](const control::ClosedLoopSpec& c) {
     return c.sensors.enabled ? 1 / c.sensors.encoders.rate : kInf;
   };
+  // A push's start and end and a payload's time are instants too (their forces and masses may
+  // differ from lane to lane).
+  const auto push_times = [](const control::ClosedLoopSpec& c) {
+    return c.disturbance.push ? std::array{c.disturbance.push->t, c.disturbance.push->duration} : std::array{kInf, kInf};
+  };
+  const auto payload_time = [](const control::ClosedLoopSpec& c) {
+    return c.disturbance.payload ? c.disturbance.payload->t : kInf;
+  };
   return a.variant == b.variant && a.integrator == b.integrator && a.step == b.step && a.duration == b.duration &&
          a.output_step == b.output_step && a.pitch_limit == b.pitch_limit && a.floor_contact == b.floor_contact &&
          ca.controller.rate == cb.controller.rate && ca.controller.delay == cb.controller.delay &&
-         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb);
+         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb) && push_times(ca) == push_times(cb) &&
+         payload_time(ca) == payload_time(cb);
 }
 
 std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios) {

@@ -17,6 +17,7 @@
 #include "twip/control/estimation.hpp"
 #include "twip/sim/closed_loop.hpp"
 #include "twip/sim/driven_plant.hpp"
+#include "twip/sim/plant_loads.hpp"
 #include "twip/sim/run_common.hpp"
 #include "twip/sim/torque_plant.hpp"
 
@@ -71,9 +72,12 @@ struct LoopPlant {
   control::PushSpec push;
   double slope = 0, slope_direction = 0;
 
+  long revision = 0;                         // counts SetParams (the lanes reload a changed robot)
+
   void SetParams(const Params& q) {
     p = q;
     k = ModelConstants(q);
+    ++revision;
   }
   void SetMotor(const drive::MotorParams* m) {
     motor = m;
@@ -84,23 +88,35 @@ struct LoopPlant {
     return drive::ApplyVoltageLimit(*motor, drive::VoltageInput{held.ch1, held.ch2});
   }
 
-  // Loads at state x: the push (if active) and the along-floor gravity of a slope.
+  // Whether a push or a slope acts now.
+  bool HasLoads() const { return push_active || slope != 0; }
+  // The loads now: the push's force (zero when it is not acting) and the slope's pull.
+  sim::PlantLoads LoadValues() const {
+    sim::PlantLoads l;
+    if (push_active) l.push = {push.force_x, push.force_y, 0, push.height};
+    if (slope != 0) {
+      l.slope_accel = g_full * std::sin(slope);
+      l.slope_direction = slope_direction;
+      l.m_ch = p.m_ch;
+      l.h = p.h;
+      l.m_wheels = 2 * p.m_w;
+    }
+    return l;
+  }
+  // Loads at state x as forces (for the contact forces of a sample): the push (if active) and
+  // the along-floor gravity of a slope.
   int Loads(const State& x, std::array<AppliedForce, 3>& out) const {
     int n = 0;
     if (push_active) out[n++] = {push.force_x, push.force_y, 0, push.height};
     if (slope != 0) {
-      const auto s = SlopeLoads(p, x, slope, slope_direction, g_full);
+      const auto s = sim::CalcSlopeLoads(LoadValues(), x);
       out[n++] = s[0];
       out[n++] = s[1];
     }
     return n;
   }
   GeneralizedForces Generalized(const State& x) const {
-    std::array<AppliedForce, 3> loads;
-    const int n = Loads(x, loads);
-    GeneralizedForces q;
-    for (int i = 0; i < n; ++i) q += CalcGeneralizedForces(x, loads[i]);
-    return q;
+    return HasLoads() ? sim::CalcLoadForces(LoadValues(), x) : GeneralizedForces{};
   }
 
   void Rhs(double, const sim::Vec<M>& z, sim::Vec<M>& dz) const {
