@@ -108,6 +108,17 @@ import json, sys
 assert json.load(open(sys.argv[1]))["lanes"]["runs"] == 117
 EOF
 
+# Pushes and slopes go in lanes too, with the same bytes.
+"$twip" sweep "$src/examples/sweep_push.toml" --runs 96 --threads 2 -o "$tmp/push" -q
+check "push example: exit 0" test $? -eq 0
+"$twip" sweep "$src/examples/sweep_push.toml" --runs 96 --no-lanes -o "$tmp/push_nolanes" -q
+check "push example: runs.csv identical without lanes" cmp "$tmp/push/runs.csv" "$tmp/push_nolanes/runs.csv"
+check "push example: every run in lanes, some fall" $py - "$tmp/push/summary.json" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["lanes"]["runs"] == 96, s["lanes"]
+assert 0 < s["runs"]["fell"] < 96 and s["runs"]["error"] == 0, s["runs"]
+EOF
 # Voltage-driven runs (DC motors with their currents as states) go in lanes too, with the same bytes.
 "$twip" sweep "$src/examples/sweep_motors.toml" --runs 96 --threads 2 -o "$tmp/motors" -q
 check "motors example: exit 0" test $? -eq 0

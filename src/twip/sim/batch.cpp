@@ -9,42 +9,54 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "twip/sim/ode.hpp"
 
 namespace twip::sim {
 namespace {
 
+// How a kernel treats the plant's loads: as LaneLoadsT::any says (tested in every evaluation),
+// or known not to have any, or to have some. The quiet steps and the slope at a segment's start
+// are compiled for the last two and chosen once per call: the test in every evaluation made the
+// quiet steps 12 % dearer (callgrind, a sweep without loads), as the loads' code then sat in
+// every evaluation. The single step (tests, benchmarks) tests in every evaluation.
+enum class LoadMode { kAsFlagged, kNone, kSome };
+
 // The loads' generalized forces at plant state z (zero without loads), as LoopPlant::Generalized.
-template <class L, class Z>
+template <LoadMode kMode, class L, class Z>
 inline GeneralizedForcesT<L> LoadForces(const LaneLoadsT<L>& l, const Z& z) {
-  if (!l.any) return {};
-  return CalcLoadForces(l.loads, StateT<L>(z.template head<kStateSize>()));
+  if constexpr (kMode == LoadMode::kNone) {
+    return {};
+  } else {
+    if (kMode == LoadMode::kAsFlagged && !l.any) return {};
+    return CalcLoadForces(l.loads, StateT<L>(z.template head<kStateSize>()));
+  }
 }
 
 // The plants' time derivatives.
-template <class L>
+template <LoadMode kMode, class L>
 inline void Rhs(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& z, TorquePlantVec<L>& dz) {
-  CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, LoadForces(p.loads, z), z, dz);
+  CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, LoadForces<kMode>(p.loads, z), z, dz);
 }
-template <class L, int N>
+template <LoadMode kMode, class L, int N>
 inline void Rhs(const DrivenPlantLanesT<L, N>& p, const DrivenPlantVec<L, N>& z, DrivenPlantVec<L, N>& dz) {
-  CalcDrivenPlantTimeDerivatives<L, L, N>(p.k, p.m, p.variant, p.v, LoadForces(p.loads, z), z, dz);
+  CalcDrivenPlantTimeDerivatives<L, L, N>(p.k, p.m, p.variant, p.v, LoadForces<kMode>(p.loads, z), z, dz);
 }
 
-template <class P>
+template <LoadMode kMode, class P>
 inline void Step(const P& p, const typename P::Vec& x, const typename P::Vec& k1, double h,
                  typename P::Vec& x_out, typename P::Vec& f_out, typename P::Vec::Scalar& non_finite) {
-  auto f = [&p](double, const typename P::Vec& z, typename P::Vec& dz) { Rhs(p, z, dz); };
+  auto f = [&p](double, const typename P::Vec& z, typename P::Vec& dz) { Rhs<kMode>(p, z, dz); };
   detail::Rk4StepWithSlope(f, 0.0, x, k1, h, h, x_out, f_out);
   non_finite = NonFinite(x_out) + NonFinite(f_out);
 }
 
 // The same without the end slope (a segment's last step: SolveOde's last step of a solve).
-template <class P>
+template <LoadMode kMode, class P>
 inline void StepFromSlope(const P& p, const typename P::Vec& x, const typename P::Vec& k1, double h,
                           typename P::Vec& x_out, typename P::Vec::Scalar& non_finite) {
-  auto f = [&p](double, const typename P::Vec& z, typename P::Vec& dz) { Rhs(p, z, dz); };
+  auto f = [&p](double, const typename P::Vec& z, typename P::Vec& dz) { Rhs<kMode>(p, z, dz); };
   detail::Rk4StepFromSlope(f, 0.0, x, k1, h, h, x_out);
   non_finite = NonFinite(x_out);
 }
@@ -67,12 +79,13 @@ inline void NarrowMembers(const T<A>& from, int lane0, T<B>& to) {
 }
 template <class A, class B>
 inline void NarrowLoads(const LaneLoadsT<A>& from, int lane0, LaneLoadsT<B>& to) {
+  to.any = from.any;
+  if (!from.any) return;  // unused then
   for (std::size_t m = 0; m < PlantLoadsT<A>::kMembers.size(); ++m)
     CopyLanes(from.loads.*PlantLoadsT<A>::kMembers[m], lane0, to.loads.*PlantLoadsT<B>::kMembers[m], 0, B::kWidth);
   for (std::size_t m = 0; m < PlantLoadsT<A>::kPushMembers.size(); ++m)
     CopyLanes(from.loads.push.*PlantLoadsT<A>::kPushMembers[m], lane0, to.loads.push.*PlantLoadsT<B>::kPushMembers[m],
               0, B::kWidth);
-  to.any = from.any;
 }
 // Lanes [lane0, lane0 + W) of an 8-lane plant as a plant of W lanes.
 template <class A, class B>
@@ -106,7 +119,15 @@ struct Groups {
   using P = typename P8::template Rebind<L>;
   using V8 = typename P8::Vec;
   using VL = typename P::Vec;
-  std::array<P, G> plant;
+  // The narrow plants are built without their members' initializers (NarrowPlant sets every
+  // member a kernel reads; the loads only where there are some): zeroing the loads on every call
+  // cost 8 % of the AVX2 kernel's instructions in a sweep without loads.
+  static_assert(std::is_trivially_destructible_v<P>);
+  union Plants {
+    std::array<P, G> p;
+    Plants() {}
+  } storage;
+  std::array<P, G>& plant = storage.p;
   std::array<std::array<VL, 2>, G> xb, fb;
 
   // The plant, and the state x and slope f into buffer slot `slot` of every group.
@@ -132,7 +153,7 @@ struct Groups {
 
 // Rk4StepsPlantLanes on G groups of plants P (lanes P::Vec::Scalar), each with its own double
 // buffer xb[g], fb[g] (the current point in slot cur).
-template <class P, int G>
+template <LoadMode kMode, class P, int G>
 inline void Steps(const std::array<const P*, G>& p, const LaneStepPlan& plan,
                   const std::array<std::array<typename P::Vec, 2>*, G>& xb,
                   const std::array<std::array<typename P::Vec, 2>*, G>& fb, int& cur, LaneSteps& out) {
@@ -160,8 +181,8 @@ inline void Steps(const std::array<const P*, G>& p, const LaneStepPlan& plan,
     for (int g = 0; g < G; ++g) {
       std::array<typename P::Vec, 2>& x = *xb[g];
       std::array<typename P::Vec, 2>& f = *fb[g];
-      if (land) StepFromSlope(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], bad[g]);
-      else Step(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
+      if (land) StepFromSlope<kMode>(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], bad[g]);
+      else Step<kMode>(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
       // Non-negative doubles order as their bits: |pitch| - bound wraps around to a set top bit
       // where |pitch| < bound, and NaN is above every bound (as !(|pitch| < bound)).
       const U pitch = std::bit_cast<U>(x[1 - cur][kGamma].v) & twip::detail::kAbsMask;
@@ -183,18 +204,18 @@ inline void Steps(const std::array<const P*, G>& p, const LaneStepPlan& plan,
 }
 
 // The 8 lanes in place (one group), or split into G groups of L and merged back.
-template <class P8, class L, int G>
+template <LoadMode kMode, class P8, class L, int G>
 inline void StepsIn(const P8& p, const LaneStepPlan& plan, std::array<typename P8::Vec, 2>& xb,
                     std::array<typename P8::Vec, 2>& fb, int& cur, LaneSteps& out) {
   if constexpr (G == 1) {
-    Steps<P8, 1>({&p}, plan, {&xb}, {&fb}, cur, out);
+    Steps<kMode, P8, 1>({&p}, plan, {&xb}, {&fb}, cur, out);
   } else {
     using Gr = Groups<P8, L, G>;
     Gr gr(p, xb[cur], fb[cur], cur);
     std::array<const typename Gr::P*, G> pp;
     std::array<std::array<typename Gr::VL, 2>*, G> xp, fp;
     for (int g = 0; g < G; ++g) pp[g] = &gr.plant[g], xp[g] = &gr.xb[g], fp[g] = &gr.fb[g];
-    Steps<typename Gr::P, G>(pp, plan, xp, fp, cur, out);
+    Steps<kMode, typename Gr::P, G>(pp, plan, xp, fp, cur, out);
     // Both slots: the caller reads the handed-back step's start and end (a call takes a step).
     for (int slot = 0; slot < 2; ++slot) gr.Store(slot, xb[slot], fb[slot]);
   }
@@ -204,12 +225,12 @@ template <class P8, class L, int G>
 inline void StepIn(const P8& p, const typename P8::Vec& x, const typename P8::Vec& k1, double h,
                    typename P8::Vec& x_out, typename P8::Vec& f_out, LaneScalar& non_finite) {
   if constexpr (G == 1) {
-    Step(p, x, k1, h, x_out, f_out, non_finite);
+    Step<LoadMode::kAsFlagged>(p, x, k1, h, x_out, f_out, non_finite);
   } else {
     Groups<P8, L, G> gr(p, x, k1, 0);
     for (int g = 0; g < G; ++g) {
       L bad;
-      Step(gr.plant[g], gr.xb[g][0], gr.fb[g][0], h, gr.xb[g][1], gr.fb[g][1], bad);
+      Step<LoadMode::kAsFlagged>(gr.plant[g], gr.xb[g][0], gr.fb[g][0], h, gr.xb[g][1], gr.fb[g][1], bad);
       for (int i = 0; i < L::kWidth; ++i) non_finite.set(g * L::kWidth + i, bad[i]);
     }
     gr.Store(1, x_out, f_out);
@@ -226,12 +247,15 @@ struct Kernels {
   void (*rhs)(const P8&, const V&, V&);
   void (*step)(const P8&, const V&, const V&, double, V&, V&, LaneScalar&);
   void (*interpolate)(const detail::HermiteInterpolant<V>&, double, V&);
-  void (*steps)(const P8&, const LaneStepPlan&, std::array<V, 2>&, std::array<V, 2>&, int&, LaneSteps&);
+  using StepsFn = void (*)(const P8&, const LaneStepPlan&, std::array<V, 2>&, std::array<V, 2>&, int&, LaneSteps&);
+  StepsFn steps;             // for plants without loads
+  StepsFn steps_with_loads;  // with: each its own function (in one, both were 3 % slower)
 };
 #define TWIP_LANE_KERNELS(NAME, L, G, ...)                                                              \
   template <class P8>                                                                                  \
   __VA_ARGS__ void Rhs##NAME(const P8& p, const typename P8::Vec& z, typename P8::Vec& dz) {           \
-    Rhs(p, z, dz);                                                                                     \
+    if (p.loads.any) Rhs<LoadMode::kSome>(p, z, dz);                                                   \
+    else Rhs<LoadMode::kNone>(p, z, dz);                                                               \
   }                                                                                                    \
   template <class P8>                                                                                  \
   __VA_ARGS__ void Step##NAME(const P8& p, const typename P8::Vec& x, const typename P8::Vec& k1,      \
@@ -244,14 +268,15 @@ struct Kernels {
                                      typename P8::Vec& out) {                                          \
     Interpolate(st, t, out);                                                                           \
   }                                                                                                    \
-  template <class P8>                                                                                  \
+  template <class P8, LoadMode kMode>                                                                  \
   __VA_ARGS__ void Steps##NAME(const P8& p, const LaneStepPlan& plan,                                 \
                                std::array<typename P8::Vec, 2>& xb, std::array<typename P8::Vec, 2>& fb, \
                                int& cur, LaneSteps& out) {                                             \
-    StepsIn<P8, L, G>(p, plan, xb, fb, cur, out);                                                      \
+    StepsIn<kMode, P8, L, G>(p, plan, xb, fb, cur, out);                                               \
   }                                                                                                    \
   template <class P8>                                                                                  \
-  constexpr Kernels<P8> k##NAME{Rhs##NAME<P8>, Step##NAME<P8>, Interpolate##NAME<P8>, Steps##NAME<P8>};
+  constexpr Kernels<P8> k##NAME{Rhs##NAME<P8>, Step##NAME<P8>, Interpolate##NAME<P8>,                  \
+                                Steps##NAME<P8, LoadMode::kNone>, Steps##NAME<P8, LoadMode::kSome>};
 
 // The steps in groups as wide as the target's registers: 2 doubles (x86-64 baseline, SSE2),
 // 4 (AVX2), 8 (AVX-512).
@@ -301,7 +326,8 @@ const Kernels<P8>& ActiveKernels() {
   LaneSteps Rk4StepsPlantLanes(const P8& plant, const LaneStepPlan& plan, std::array<P8::Vec, 2>& xb,             \
                                std::array<P8::Vec, 2>& fb, int& cur) {                                            \
     LaneSteps out;                                                                                                \
-    ActiveKernels<P8>().steps(plant, plan, xb, fb, cur, out);                                                     \
+    const Kernels<P8>& k = ActiveKernels<P8>();                                                                   \
+    (plant.loads.any ? k.steps_with_loads : k.steps)(plant, plan, xb, fb, cur, out);                              \
     return out;                                                                                                   \
   }
 TWIP_PLANT_LANES_API(TorquePlantLanes)
