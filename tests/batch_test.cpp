@@ -175,7 +175,9 @@ TEST(Lanes, TorquePlantUnderLoadsIsTheScalarPlantLaneByLane) {
         const bool none = i % 2 == 0 && i % 3 != 1;
         const State x = c.z[i].head<kStateSize>();
         const GeneralizedForces q = none ? GeneralizedForces{} : sim::CalcLoadForces(loads[i], x);
-        if (!none) ASSERT_NE(q.Q_u, 0.0);  // the loads act
+        if (!none) {
+          ASSERT_NE(q.Q_u, 0.0);  // the loads act
+        }
         sim::Vec<sim::kTorquePlantSize> want;
         sim::CalcTorquePlantTimeDerivatives(c.k[i], Variant::kModified, c.tau[i], q, c.z[i], want);
         for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(dz[j][i]), Bits(want[j])) << i << " " << j;
