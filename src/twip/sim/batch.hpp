@@ -2,7 +2,8 @@
 // step, every lane bit for bit the step the scalar code takes for that lane's robot.
 //
 // The plants are the closed loop's: torques (TorquePlantLanes) or motor voltages, without or
-// with the armature currents as states (DrivenPlantLanes<9>, DrivenPlantLanes<11>). The kernels
+// with the armature currents as states (DrivenPlantLanes<9>, DrivenPlantLanes<11>), each lane
+// under its own loads (a push, a slope: sim/plant_loads.hpp) or none. The kernels
 // are the scalar ones (CalcTorquePlantTimeDerivatives, CalcDrivenPlantTimeDerivatives,
 // detail::Rk4StepWithSlope) instantiated for Lanes and compiled three times: for AVX-512 (the 8
 // lanes in one register), for AVX2 (stepped as 2 groups of 4 lanes) and for the x86-64 baseline
