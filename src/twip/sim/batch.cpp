@@ -249,7 +249,7 @@ struct Kernels {
   void (*interpolate)(const detail::HermiteInterpolant<V>&, double, V&);
   using StepsFn = void (*)(const P8&, const LaneStepPlan&, std::array<V, 2>&, std::array<V, 2>&, int&, LaneSteps&);
   StepsFn steps;             // for plants without loads
-  StepsFn steps_with_loads;  // with: each its own function (in one, both were 3 % slower)
+  StepsFn steps_with_loads;  // with: each its own function (in one, up to 3 % slower)
 };
 #define TWIP_LANE_KERNELS(NAME, L, G, ...)                                                              \
   template <class P8>                                                                                  \
