@@ -108,28 +108,23 @@ import json, sys
 assert json.load(open(sys.argv[1]))["lanes"]["runs"] == 117
 EOF
 
-# Pushes and slopes go in lanes too, with the same bytes.
-"$twip" sweep "$src/examples/sweep_push.toml" --runs 96 --threads 2 -o "$tmp/push" -q
-check "push example: exit 0" test $? -eq 0
-"$twip" sweep "$src/examples/sweep_push.toml" --runs 96 --no-lanes -o "$tmp/push_nolanes" -q
-check "push example: runs.csv identical without lanes" cmp "$tmp/push/runs.csv" "$tmp/push_nolanes/runs.csv"
-check "push example: every run in lanes, some fall" $py - "$tmp/push/summary.json" <<'EOF'
+# An example sweep in lanes and one by one (96 runs): the same bytes, every run in lanes, some
+# runs falling.
+check_lanes_example() {
+  local name=$1
+  "$twip" sweep "$src/examples/sweep_$name.toml" --runs 96 --threads 2 -o "$tmp/$name" -q
+  check "$name example: exit 0" test $? -eq 0
+  "$twip" sweep "$src/examples/sweep_$name.toml" --runs 96 --no-lanes -o "$tmp/${name}_nolanes" -q
+  check "$name example: runs.csv identical without lanes" cmp "$tmp/$name/runs.csv" "$tmp/${name}_nolanes/runs.csv"
+  check "$name example: every run in lanes, some fall" $py - "$tmp/$name/summary.json" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["lanes"]["runs"] == 96, s["lanes"]
 assert 0 < s["runs"]["fell"] < 96 and s["runs"]["error"] == 0, s["runs"]
 EOF
-# Voltage-driven runs (DC motors with their currents as states) go in lanes too, with the same bytes.
-"$twip" sweep "$src/examples/sweep_motors.toml" --runs 96 --threads 2 -o "$tmp/motors" -q
-check "motors example: exit 0" test $? -eq 0
-"$twip" sweep "$src/examples/sweep_motors.toml" --runs 96 --no-lanes -o "$tmp/motors_nolanes" -q
-check "motors example: runs.csv identical without lanes" cmp "$tmp/motors/runs.csv" "$tmp/motors_nolanes/runs.csv"
-check "motors example: every run in lanes, some fall" $py - "$tmp/motors/summary.json" <<'EOF'
-import json, sys
-s = json.load(open(sys.argv[1]))
-assert s["lanes"]["runs"] == 96, s["lanes"]
-assert 0 < s["runs"]["fell"] < 96 and s["runs"]["error"] == 0, s["runs"]
-EOF
+}
+check_lanes_example push    # pushes and slopes
+check_lanes_example motors  # voltage-driven runs (DC motors with their currents as states)
 
 # ---- SIGINT: a clean stop ---------------------------------------------------------------------------
 "$twip" sweep "$sweep" --runs 100000 --threads 2 -o "$tmp/int" -q &

@@ -144,6 +144,10 @@ template <class S>
 struct AppliedForceT {
   S Fx = S(0), Fy = S(0), Fz = S(0);  ///< [N], frame 1
   S d = S(0);                         ///< [m] along the chassis axis from the axle
+
+  /// Every member, for code that copies them one by one (the lanes of a batch).
+  static constexpr std::array kMembers{&AppliedForceT::Fx, &AppliedForceT::Fy, &AppliedForceT::Fz,
+                                       &AppliedForceT::d};
 };
 using AppliedForce = AppliedForceT<double>;
 

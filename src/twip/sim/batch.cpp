@@ -71,7 +71,7 @@ inline void CopyLanes(const A& from, int from_lane, B& to, int to_lane, int n) {
               sizeof(double) * static_cast<std::size_t>(n));
 }
 // Lanes [lane0, lane0 + W) of every member of a constants struct (ModelConstantsT,
-// drive::MotorConstantsT) of 8 lanes into the same struct of W lanes.
+// drive::MotorConstantsT, PlantLoadsT, AppliedForceT) of 8 lanes into the same struct of W lanes.
 template <template <class> class T, class A, class B>
 inline void NarrowMembers(const T<A>& from, int lane0, T<B>& to) {
   for (std::size_t m = 0; m < T<A>::kMembers.size(); ++m)
@@ -81,11 +81,8 @@ template <class A, class B>
 inline void NarrowLoads(const LaneLoadsT<A>& from, int lane0, LaneLoadsT<B>& to) {
   to.any = from.any;
   if (!from.any) return;  // unused then
-  for (std::size_t m = 0; m < PlantLoadsT<A>::kMembers.size(); ++m)
-    CopyLanes(from.loads.*PlantLoadsT<A>::kMembers[m], lane0, to.loads.*PlantLoadsT<B>::kMembers[m], 0, B::kWidth);
-  for (std::size_t m = 0; m < PlantLoadsT<A>::kPushMembers.size(); ++m)
-    CopyLanes(from.loads.push.*PlantLoadsT<A>::kPushMembers[m], lane0, to.loads.push.*PlantLoadsT<B>::kPushMembers[m],
-              0, B::kWidth);
+  NarrowMembers(from.loads, lane0, to.loads);
+  NarrowMembers(from.loads.push, lane0, to.loads.push);
 }
 // Lanes [lane0, lane0 + W) of an 8-lane plant as a plant of W lanes.
 template <class A, class B>

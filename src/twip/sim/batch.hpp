@@ -34,6 +34,13 @@ template <int M>
 using LaneVecT = Eigen::Matrix<LaneScalar, M, 1>;
 using LaneVec = TorquePlantVec<LaneScalar>;
 
+/// Lane i of every member of a constants struct of lanes (ModelConstantsT, drive::MotorConstantsT,
+/// PlantLoadsT, AppliedForceT) from the same struct of one robot.
+template <template <class> class T, class L>
+inline void SetLaneMembers(T<L>& lanes, int i, const T<double>& one) {
+  for (std::size_t j = 0; j < T<double>::kMembers.size(); ++j) (lanes.*T<L>::kMembers[j]).set(i, one.*T<double>::kMembers[j]);
+}
+
 /// The loads of L::kWidth robots (sim::PlantLoadsT, zero where a lane has none), and whether any
 /// lane has one: without, the kernels skip the loads' forces (they would add zeros).
 template <class L>
@@ -43,10 +50,8 @@ struct LaneLoadsT {
 
   /// Lane i's loads.
   void Set(int i, const PlantLoads& l) {
-    for (std::size_t j = 0; j < PlantLoads::kMembers.size(); ++j)
-      (loads.*PlantLoadsT<L>::kMembers[j]).set(i, l.*PlantLoads::kMembers[j]);
-    for (std::size_t j = 0; j < PlantLoads::kPushMembers.size(); ++j)
-      (loads.push.*PlantLoadsT<L>::kPushMembers[j]).set(i, l.push.*PlantLoads::kPushMembers[j]);
+    SetLaneMembers(loads, i, l);
+    SetLaneMembers(loads.push, i, l.push);
   }
 };
 
@@ -67,9 +72,7 @@ struct TorquePlantLanesT {
 
   /// Sets lane i to robot k with held torques tau [N m].
   void SetLane(int i, const ModelConstants& robot, const Input& torques) {
-    using KL = ModelConstantsT<L>;
-    for (std::size_t m = 0; m < ModelConstants::kMembers.size(); ++m)
-      (k.*KL::kMembers[m]).set(i, robot.*ModelConstants::kMembers[m]);
+    SetLaneMembers(k, i, robot);
     SetInput(i, torques);
   }
   /// Lane i's held torques [N m].
@@ -103,12 +106,8 @@ struct DrivenPlantLanesT {
   /// Sets lane i to robot k, motors `motor` and applied voltages v_applied [V].
   void SetLane(int i, const ModelConstants& robot, const drive::MotorConstants& motor,
                const drive::VoltageInput& v_applied) {
-    using KL = ModelConstantsT<L>;
-    for (std::size_t j = 0; j < ModelConstants::kMembers.size(); ++j)
-      (k.*KL::kMembers[j]).set(i, robot.*ModelConstants::kMembers[j]);
-    using ML = drive::MotorConstantsT<L>;
-    for (std::size_t j = 0; j < drive::MotorConstants::kMembers.size(); ++j)
-      (m.*ML::kMembers[j]).set(i, motor.*drive::MotorConstants::kMembers[j]);
+    SetLaneMembers(k, i, robot);
+    SetLaneMembers(m, i, motor);
     SetInput(i, v_applied);
   }
   /// Lane i's applied voltages [V].

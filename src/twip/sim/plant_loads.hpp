@@ -22,11 +22,10 @@ struct PlantLoadsT {
   K h = K(0);                ///< chassis centre-of-mass height above the axle [m]
   K m_wheels = K(0);         ///< both wheels' mass, pulled at the axle [kg]
 
-  /// Every scalar member, for code that copies them one by one (the lanes of a batch).
+  /// Every member but the push (AppliedForceT::kMembers), for code that copies them one by one
+  /// (the lanes of a batch).
   static constexpr std::array kMembers{&PlantLoadsT::slope_accel, &PlantLoadsT::slope_direction,
                                        &PlantLoadsT::m_ch, &PlantLoadsT::h, &PlantLoadsT::m_wheels};
-  static constexpr std::array kPushMembers{&AppliedForceT<K>::Fx, &AppliedForceT<K>::Fy,
-                                           &AppliedForceT<K>::Fz, &AppliedForceT<K>::d};
 };
 using PlantLoads = PlantLoadsT<double>;
 
