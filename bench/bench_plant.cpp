@@ -5,7 +5,6 @@
 
 #include <cfloat>
 #include <filesystem>
-#include <numbers>
 
 #include "twip/drive/dc_motor.hpp"
 #include "twip/linear/linearize.hpp"
@@ -24,15 +23,6 @@ namespace {
 using V9 = sim::Vec<kStateSize>;
 
 const Params& Table5() { return FindPreset("ghaffari2015")->params; }
-
-State Table6State() {
-  State x;
-  x.gamma() = std::numbers::pi / 2;
-  x.u() = 4;
-  x.theta_dot() = std::numbers::pi / 5;
-  x.gamma_dot() = std::numbers::pi / 10;
-  return x;
-}
 
 // The right-hand side as an integrator sees it: the full 3-D model, ideal torques, constants
 // precomputed once (ModelConstants).
@@ -55,7 +45,7 @@ struct RhsParams {
 // One evaluation of the right-hand side (throughput: successive calls are independent).
 void BM_TimeDerivatives(benchmark::State& st) {
   const ModelConstants k(Table5());
-  State x = Table6State();
+  State x = Table6InitialState();
   for (auto _ : st) {
     benchmark::DoNotOptimize(x);
     State xd = CalcTimeDerivatives(k, Variant::kModified, x, Input{0.1, -0.1});
@@ -66,7 +56,7 @@ BENCHMARK(BM_TimeDerivatives);
 
 void BM_TimeDerivativesFromParams(benchmark::State& st) {
   const Params& p = Table5();
-  State x = Table6State();
+  State x = Table6InitialState();
   for (auto _ : st) {
     benchmark::DoNotOptimize(x);
     State xd = CalcTimeDerivatives(p, Variant::kModified, x, Input{0.1, -0.1});
@@ -80,7 +70,7 @@ BENCHMARK(BM_TimeDerivativesFromParams);
 template <class F>
 void Rk4StepLoop(benchmark::State& st, const F& f) {
   const sim::ScopedFlushDenormals ftz;
-  V9 x = Table6State();
+  V9 x = Table6InitialState();
   double t = 0;
   for (auto _ : st) {
     sim::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
@@ -159,7 +149,7 @@ void BM_Rk4StepLanes(benchmark::State& st) {
     p.m_ch *= 1 + 0.05 * i;  // eight different robots
     plant.SetLane(i, ModelConstants(p), Input{});
     sim::Vec<sim::kTorquePlantSize> z = sim::Vec<sim::kTorquePlantSize>::Zero();
-    z.head<kStateSize>() = V9(Table6State());
+    z.head<kStateSize>() = V9(Table6InitialState());
     sim::SetLane(x, i, z);
   }
   LaneStepLoop(st, plant, x, 1e-3, 0);
@@ -192,7 +182,7 @@ void BM_DormandPrinceStep(benchmark::State& st) {
   const sim::ScopedFlushDenormals ftz;
   const Rhs f{ModelConstants(Table5())};
   sim::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
-  dp.Reset(f, 0.0, V9(Table6State()));
+  dp.Reset(f, 0.0, V9(Table6InitialState()));
   for (auto _ : st) {
     const double err = dp.TryStep(f, 1e-3);
     benchmark::DoNotOptimize(err);
@@ -214,7 +204,7 @@ void BM_Solve100s(benchmark::State& st) {
   long steps = 0;
   for (auto _ : st) {
     const sim::OdeResult<kStateSize> r =
-        sim::SolveOde<kStateSize>(f, 0.0, 100.0, V9(Table6State()), opt);
+        sim::SolveOde<kStateSize>(f, 0.0, 100.0, V9(Table6InitialState()), opt);
     steps = r.stats.steps_accepted;
     benchmark::DoNotOptimize(r.x_final);
   }

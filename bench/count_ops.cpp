@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <numbers>
 
 #include "twip/model/dynamics.hpp"
 #include "twip/sim/batch.hpp"
@@ -15,15 +14,6 @@ namespace {
 
 using namespace twip;
 using V9 = sim::Vec<kStateSize>;
-
-State Table6State() {
-  State x;
-  x.gamma() = std::numbers::pi / 2;
-  x.u() = 4;
-  x.theta_dot() = std::numbers::pi / 5;
-  x.gamma_dot() = std::numbers::pi / 10;
-  return x;
-}
 
 // Keeps the compiler from dropping or hoisting the work (as benchmark::DoNotOptimize).
 template <class T>
@@ -46,7 +36,7 @@ int main(int argc, char** argv) {
   auto f = [&](double, const V9& x, V9& dx) {
     dx = CalcTimeDerivatives(k, Variant::kModified, State(x), in);
   };
-  V9 x = Table6State();
+  V9 x = Table6InitialState();
   if (std::strcmp(kernel, "rhs") == 0) {
     V9 dx;
     for (long i = 0; i < n; ++i) {

@@ -62,15 +62,6 @@ namespace {
 
 using V9 = sim::Vec<kStateSize>;
 
-State Table6State() {
-  State x;
-  x.gamma() = std::numbers::pi / 2;
-  x.u() = 4;
-  x.theta_dot() = std::numbers::pi / 5;
-  x.gamma_dot() = std::numbers::pi / 10;
-  return x;
-}
-
 struct RobotRhs {
   ModelConstants k;
   void operator()(double, const V9& x, V9& dx) const {
@@ -94,7 +85,7 @@ TEST(NoAllocation, CountingWorks) {
 
 TEST(NoAllocation, Rk4StepsOfTheRobot) {
   const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
-  V9 x = Table6State();
+  V9 x = Table6InitialState();
   const long before = g_allocations.load();
   for (int i = 0; i < 10'000; ++i) sim::Rk4Step<kStateSize>(f, 1e-3 * i, x, 1e-3, x);
   EXPECT_EQ(g_allocations.load() - before, 0);
@@ -104,7 +95,7 @@ TEST(NoAllocation, Rk4StepsOfTheRobot) {
 TEST(NoAllocation, DormandPrinceStepsOfTheRobot) {
   const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
   sim::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
-  dp.Reset(f, 0.0, V9(Table6State()));
+  dp.Reset(f, 0.0, V9(Table6InitialState()));
   V9 out;
   const long before = g_allocations.load();
   for (int i = 0; i < 10'000; ++i) {
@@ -125,7 +116,7 @@ TEST(NoAllocation, SolveOdeAllocationsDoNotGrowWithTheNumberOfSteps) {
   auto count = [&](double t1) {
     const long before = g_allocations.load();
     const sim::OdeResult<kStateSize> r =
-        sim::SolveOde<kStateSize>(f, 0.0, t1, V9(Table6State()), opt);
+        sim::SolveOde<kStateSize>(f, 0.0, t1, V9(Table6InitialState()), opt);
     EXPECT_EQ(r.status, sim::OdeStatus::kCompleted);
     return g_allocations.load() - before;
   };

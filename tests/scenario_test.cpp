@@ -140,6 +140,7 @@ TEST(Scenario, Table6ExampleMatchesThePaper) {
   EXPECT_EQ(s.initial.u(), 4.0);
   EXPECT_EQ(s.initial.theta_dot(), M_PI / 5);
   EXPECT_EQ(s.initial.gamma_dot(), M_PI / 10);
+  EXPECT_TRUE(s.initial == Table6InitialState());  // where the benchmarks and peers start
   EXPECT_EQ(s.duration, 100.0);
   EXPECT_EQ(s.output_step, 0.01);
   EXPECT_EQ(s.integrator, IntegratorKind::kDormandPrince54);

@@ -18,11 +18,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <numbers>
 #include <unistd.h>
 #include <string>
 
 #include "twip/model/params.hpp"
+#include "twip/model/state.hpp"
 
 namespace {
 
@@ -114,9 +114,10 @@ int Run(double t_end, const std::string& integrator) {
   double best = 1e300;
   int runs = 0;
   long contacts = 0;
+  const twip::State x0 = twip::Table6InitialState();
   const auto start = std::chrono::steady_clock::now();
   do {
-    SetState(m, d, p, 0, std::numbers::pi / 2, 4, std::numbers::pi / 5, std::numbers::pi / 10);
+    SetState(m, d, p, x0.theta(), x0.gamma(), x0.u(), x0.theta_dot(), x0.gamma_dot());
     d->ctrl[0] = d->ctrl[1] = 0;
     contacts = 0;
     const auto t0 = std::chrono::steady_clock::now();

@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
-#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -25,15 +24,6 @@ using namespace twip;
 using V9 = sim::Vec<kStateSize>;
 
 const Params& Table5() { return FindPreset("ghaffari2015")->params; }
-
-State Table6State() {
-  State x;
-  x.gamma() = std::numbers::pi / 2;
-  x.u() = 4;
-  x.theta_dot() = std::numbers::pi / 5;
-  x.gamma_dot() = std::numbers::pi / 10;
-  return x;
-}
 
 struct Rhs {
   ModelConstants k;
@@ -79,7 +69,7 @@ int Solve(const std::string& method, double param, double t_end, double min_wall
   const auto start = std::chrono::steady_clock::now();
   do {
     const auto t0 = std::chrono::steady_clock::now();
-    r = sim::SolveOde<kStateSize>(f, 0.0, t_end, V9(Table6State()), opt);
+    r = sim::SolveOde<kStateSize>(f, 0.0, t_end, V9(Table6InitialState()), opt);
     const auto t1 = std::chrono::steady_clock::now();
     best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
     ++runs;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <numbers>
 #include <string_view>
 
 namespace twip {
@@ -67,6 +68,18 @@ class StateT : public Eigen::Matrix<Scalar, kStateSize, 1> {
 };
 
 using State = StateT<double>;
+
+/// Initial state of the paper's open-loop case (Ghaffari et al. 2015, Table 6): pitch gamma =
+/// pi/2 rad (chassis horizontal), forward speed u = 4 m/s, heading rate theta' = pi/5 rad/s, pitch
+/// rate gamma' = pi/10 rad/s, everything else zero. The benchmarks and peer comparisons start here.
+inline State Table6InitialState() {
+  State x;
+  x.gamma() = std::numbers::pi / 2;
+  x.u() = 4;
+  x.theta_dot() = std::numbers::pi / 5;
+  x.gamma_dot() = std::numbers::pi / 10;
+  return x;
+}
 
 /// Wheel torques from the motors [N m]: tau1 on wheel 1 (left), tau2 on wheel 2 (right), each
 /// positive when it drives its wheel forward; the reaction of each acts on the chassis.
