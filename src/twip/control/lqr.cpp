@@ -179,21 +179,17 @@ void CheckStabilisable(const char* who, const MatrixXd& A, const MatrixXd& B, bo
 // for the symmetric equations below.
 struct SchurCoordinates {
   MatrixXcd U, T, F;
-  explicit SchurCoordinates(const MatrixXd& M, const MatrixXd& C) {
-    const Eigen::ComplexSchur<MatrixXcd> cs(M.cast<Complex>());
-    U = cs.matrixU();
-    T = cs.matrixT();
-    F = U.adjoint() * C.cast<Complex>() * U;
-  }
 };
+SchurCoordinates InSchurCoordinates(const MatrixXd& M, const MatrixXd& C) {
+  const Eigen::ComplexSchur<MatrixXcd> cs(M.cast<Complex>());
+  const MatrixXcd& U = cs.matrixU();
+  return {U, cs.matrixT(), U.adjoint() * C.cast<Complex>() * U};
+}
 
 // Solves M' X + X M = C (continuous Lyapunov; C symmetric), M real.
 MatrixXd SolveLyapunov(const MatrixXd& M, const MatrixXd& C) {
   const Index n = M.rows();
-  const SchurCoordinates sc(M, C);
-  const MatrixXcd& U = sc.U;
-  const MatrixXcd& T = sc.T;
-  const MatrixXcd& F = sc.F;
+  const auto [U, T, F] = InSchurCoordinates(M, C);
   // M' = U T^H U^H, so with Y = U^H X U: T^H Y + Y T = F; column j:
   // (T^H + T_jj I) y_j = f_j - sum_{l<j} T_lj y_l, a lower-triangular system.
   MatrixXcd Y(n, n);
@@ -211,10 +207,7 @@ MatrixXd SolveLyapunov(const MatrixXd& M, const MatrixXd& C) {
 // Solves X - M' X M = C (Stein / discrete Lyapunov; C symmetric), M real.
 MatrixXd SolveStein(const MatrixXd& M, const MatrixXd& C) {
   const Index n = M.rows();
-  const SchurCoordinates sc(M, C);
-  const MatrixXcd& U = sc.U;
-  const MatrixXcd& T = sc.T;
-  const MatrixXcd& F = sc.F;
+  const auto [U, T, F] = InSchurCoordinates(M, C);
   // Y - T^H Y T = F; column j of Y T is sum_{l<=j} y_l T_lj, so
   // (I - T_jj T^H) y_j = f_j + T^H sum_{l<j} y_l T_lj.
   MatrixXcd Y(n, n);

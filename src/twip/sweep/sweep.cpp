@@ -213,8 +213,8 @@ void SweepPlan::SetRuns(std::int64_t n) {
 
 std::string SweepPlan::CsvHeader() const {
   std::string h = "index";
-  // Appended piece by piece: "," + a temporary string set off GCC 12's -Wrestrict false
-  // positive in libstdc++ at -O3.
+  // Appended piece by piece: "," + a temporary std::string triggers GCC 12's -Wrestrict false
+  // positive inside libstdc++ at -O3.
   for (const Parameter& p : spec_.parameters) h.append(",").append(CsvField(p.key));
   h += ",outcome,fall_time[s]";
   for (const Metric& m : metrics_) h.append(",").append(m.name).append("[").append(m.unit).append("]");
