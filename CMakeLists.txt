@@ -63,60 +63,27 @@ add_custom_command(
   DEPENDS ${TWIP_EMBEDDED_EXAMPLES} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
   COMMENT "Embedding the example scenarios of twip reproduce")
 
-# The library: one folder per concern under src/twip.
-add_library(twip_lib
-  src/twip/model/params.cpp
-  src/twip/model/dynamics.cpp
-  src/twip/sim/input.cpp
-  src/twip/scenario/scenario.cpp
-  src/twip/sim/simulate.cpp
-  src/twip/analysis/path.cpp
-  src/twip/analysis/compare.cpp
-  src/twip/io/output.cpp
-  src/twip/io/linear_output.cpp
-  src/twip/linear/state_space.cpp
-  src/twip/linear/transfer_function.cpp
-  src/twip/linear/responses.cpp
-  src/twip/linear/minimal.cpp
-  src/twip/drive/dc_motor.cpp
-  src/twip/linear/linearize.cpp
-  src/twip/control/reference.cpp
-  src/twip/control/controller.cpp
-  src/twip/control/smc.cpp
-  src/twip/control/pid.cpp
-  src/twip/control/linear_feedback.cpp
-  src/twip/control/lqr.cpp
-  src/twip/control/estimation.cpp
-  src/twip/sim/closed_loop.cpp
-  src/twip/sim/closed_loop_lanes.cpp
-  src/twip/sim/batch.cpp
-  src/twip/report/report.cpp
-  src/twip/report/figures.cpp
-  src/twip/report/reproduce.cpp
-  src/twip/report/roa_page.cpp
+# The library (one folder per concern under src/, public headers in each folder's include/).
+file(GLOB TWIP_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*/*.cpp)
+add_library(twip_lib ${TWIP_LIB_SOURCES} apps/reproduce/reproduce.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp
-  src/twip/control/sensors.cpp
-  src/twip/control/estimators.cpp
-  src/twip/sweep/sampler.cpp
-  src/twip/sweep/sweep.cpp
-  src/twip/sweep/roa.cpp
-)
-target_include_directories(twip_lib PUBLIC src)
+  ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp)
+file(GLOB TWIP_INCLUDE_DIRS LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/src/*/include)
+target_include_directories(twip_lib PUBLIC ${TWIP_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/apps PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
 find_package(Threads REQUIRED)
 target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_link_libraries(twip_lib PRIVATE tomlplusplus::tomlplusplus PkgConfig::RSVG)
 set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip)
 
 # The command line: a thin layer over the library.
-add_executable(twip src/twip/cli/main.cpp src/twip/cli/sweep_commands.cpp)
+add_executable(twip apps/cli/main.cpp apps/cli/sweep_commands.cpp)
 target_link_libraries(twip PRIVATE twip_lib CLI11::CLI11)
 
 # The same sweeps across MPI ranks (OpenMPI from Debian: libopenmpi-dev, openmpi-bin), built only
 # when MPI is found. docs/sweeps.md.
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
-  add_executable(twip_mpi_sweep src/twip/cli/mpi_sweep_main.cpp)
+  add_executable(twip_mpi_sweep apps/cli/mpi_sweep_main.cpp)
   target_link_libraries(twip_mpi_sweep PRIVATE twip_lib CLI11::CLI11 MPI::MPI_CXX)
 else()
   message(STATUS "MPI not found: twip_mpi_sweep is not built")
@@ -133,4 +100,4 @@ endif()
 # GCC notes that 64-byte vectors change the calling convention between AVX-512 and other code;
 # batch.cpp's kernels inline all they call (flatten; objdump shows only libm's scalar sincos
 # called from them), so no vector crosses such a boundary.
-set_source_files_properties(src/twip/sim/batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
+set_source_files_properties(src/sim/batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")

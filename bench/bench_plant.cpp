@@ -13,7 +13,7 @@
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/batch.hpp"
 #include "twip/sim/closed_loop.hpp"
-#include "twip/sim/ode.hpp"
+#include "twip/numerics/ode.hpp"
 #include "twip/sim/simulate.hpp"
 #include "twip/sweep/sweep.hpp"
 

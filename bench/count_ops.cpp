@@ -8,7 +8,7 @@
 
 #include "twip/model/dynamics.hpp"
 #include "twip/sim/batch.hpp"
-#include "twip/sim/ode.hpp"
+#include "twip/numerics/ode.hpp"
 
 namespace {
 

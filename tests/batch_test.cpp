@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "twip/drive/dc_motor.hpp"
-#include "twip/model/lanes.hpp"
+#include "twip/numerics/lanes.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/batch.hpp"
 #include "twip/sim/closed_loop.hpp"
-#include "twip/sim/ode.hpp"
+#include "twip/numerics/ode.hpp"
 #include "twip/sweep/sweep.hpp"
 
 namespace twip {

@@ -41,7 +41,7 @@ TEST_P(Examples, BalancesFromPointTwoRadWithSensorsAndLimits) {
   const Scenario sc = LoadScenario(kExamples / GetParam());
   ASSERT_TRUE(sc.closed_loop);
   EXPECT_TRUE(sc.closed_loop->sensors.enabled);
-  EXPECT_NE(sc.closed_loop->estimator.kind, control::EstimatorKind::kTrueState);
+  EXPECT_NE(sc.closed_loop->estimator.kind, estimation::EstimatorKind::kTrueState);
   EXPECT_DOUBLE_EQ(sc.initial.gamma(), 0.2);
   const SimulationResult r = Simulate(sc);
   ASSERT_TRUE(r.ok()) << r.message;

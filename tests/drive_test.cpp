@@ -12,7 +12,7 @@
 #include "twip/drive/dc_motor.hpp"
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/transfer_function.hpp"
-#include "twip/sim/ode.hpp"
+#include "twip/numerics/ode.hpp"
 
 namespace twip {
 namespace {

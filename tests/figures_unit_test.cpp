@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "twip/report/figures.hpp"
-#include "twip/report/reproduce.hpp"
+#include "reproduce/reproduce.hpp"
 #include "twip/report/roa_page.hpp"
 
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"

@@ -10,12 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "twip/control/lqr.hpp"
+#include "twip/linear/lqr.hpp"
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/state_space.hpp"
 #include "twip/linear/transfer_function.hpp"
 
 namespace twip::control {
+using namespace ::twip::linear;  // the Riccati, ZOH and placement tools under test
 namespace {
 
 using Eigen::MatrixXd;

@@ -1,4 +1,4 @@
-#include "twip/sim/ode.hpp"
+#include "twip/numerics/ode.hpp"
 
 #include <gtest/gtest.h>
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "twip/model/dynamics.hpp"
-#include "twip/model/trig.hpp"
-#include "twip/sim/ode.hpp"
+#include "twip/numerics/trig.hpp"
+#include "twip/numerics/ode.hpp"
 
 // ---- allocation counting: every global operator new, and (glibc) every malloc ----
 // The replacements below allocate with malloc, so free is the matching release.

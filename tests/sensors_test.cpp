@@ -1,6 +1,6 @@
 // Sensors and estimators against closed forms, finite differences of the inertial motion and
 // statistical bounds (each bound is stated with its confidence next to the check).
-#include "twip/control/sensors.hpp"
+#include "twip/estimation/sensors.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "test_states.hpp"
-#include "twip/control/estimators.hpp"
+#include "twip/estimation/estimators.hpp"
 #include "twip/model/dynamics.hpp"
 
-namespace twip::control {
+namespace twip::estimation {
 namespace {
 
 using Eigen::Vector3d;
@@ -701,4 +701,4 @@ TEST(StateEstimator, RejectsReadingsOutOfOrder) {
 }
 
 }  // namespace
-}  // namespace twip::control
+}  // namespace twip::estimation

@@ -16,7 +16,7 @@
 #include <string>
 
 #include "twip/model/dynamics.hpp"
-#include "twip/sim/ode.hpp"
+#include "twip/numerics/ode.hpp"
 
 namespace {
 

@@ -1,0 +1,94 @@
+#include "twip/estimation/estimation.hpp"
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+namespace twip::estimation {
+
+std::string_view EstimatorKindName(EstimatorKind k) {
+  switch (k) {
+    case EstimatorKind::kTrueState: return "true_state";
+    case EstimatorKind::kComplementary: return "complementary";
+    case EstimatorKind::kKalman: return "kalman";
+  }
+  return "?";
+}
+
+std::optional<EstimatorKind> ParseEstimatorKind(std::string_view name) {
+  for (EstimatorKind k : {EstimatorKind::kTrueState, EstimatorKind::kComplementary, EstimatorKind::kKalman}) {
+    if (EstimatorKindName(k) == name) return k;
+  }
+  return std::nullopt;
+}
+
+namespace {
+// SplitMix64 (Steele et al. 2014): independent-looking streams from one user seed.
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+}  // namespace
+
+struct Estimation::Impl {
+  std::optional<Imu> imu;
+  std::optional<Encoders> encoders;
+  std::optional<StateEstimator> estimator;
+};
+
+Estimation::Estimation(const SensorSpec& sensors, const EstimatorSpec& estimator, const Params& p,
+                       const State& x0)
+    : impl_(std::make_unique<Impl>()), sensors_(sensors), estimator_(estimator) {
+  if (estimator.kind != EstimatorKind::kTrueState && !sensors.enabled)
+    throw std::invalid_argument("estimator type '" + std::string(EstimatorKindName(estimator.kind)) +
+                                "' needs sensors: add a [sensors] table");
+  if (sensors.enabled) {
+    impl_->imu.emplace(sensors.imu, DeriveSeed(sensors.seed, 0));
+    impl_->encoders.emplace(sensors.encoders);
+  }
+  if (estimator.kind != EstimatorKind::kTrueState) {
+    StateEstimatorParams sp = estimator.params;
+    sp.pitch_filter = estimator.kind == EstimatorKind::kKalman ? PitchFilterKind::kKalman
+                                                               : PitchFilterKind::kComplementary;
+    PitchKalmanParams k = PitchKalmanParams::FromImu(sensors.imu, p.g);
+    k.accel_noise = estimator.accel_pitch_std * p.g;
+    k.initial_bias_std = estimator.initial_bias_std;
+    k.accel_inflation = estimator.accel_inflation;
+    sp.kalman = k;
+    impl_->estimator.emplace(p, sensors.imu, sensors.encoders, sp);
+    impl_->estimator->Reset(x0);  // the robot knows where it starts
+  }
+}
+
+Estimation::~Estimation() = default;
+
+double Estimation::ImuPeriod() const {
+  return impl_->imu ? impl_->imu->period() : std::numeric_limits<double>::infinity();
+}
+double Estimation::EncoderPeriod() const {
+  return impl_->encoders ? impl_->encoders->period() : std::numeric_limits<double>::infinity();
+}
+
+void Estimation::SampleImu(double t, const Params& p, const State& x, const AccelerationsT<double>& a) {
+  if (!impl_->imu) return;
+  const ImuReading r = impl_->imu->Sample(t, p, x, a);
+  last_.gyro_y = r.gyro.y();
+  last_.accel_pitch = AccelerometerPitch(r.accel);
+  if (impl_->estimator) impl_->estimator->OnImu(r);
+}
+
+void Estimation::SampleEncoders(double t, const State& x) {
+  if (!impl_->encoders) return;
+  const EncoderReading r = impl_->encoders->Sample(t, x);
+  last_.encoder1 = r.angle1;
+  last_.encoder2 = r.angle2;
+  if (impl_->estimator) impl_->estimator->OnEncoders(r);
+}
+
+State Estimation::Estimate(const State& x_true) const {
+  return impl_->estimator ? impl_->estimator->Estimate() : x_true;
+}
+
+}  // namespace twip::estimation

@@ -1,0 +1,51 @@
+// Pieces shared by the open-loop run (simulate.cpp) and the closed loop (closed_loop.cpp):
+// the output grid, the terminal events, and the checks over the recorded samples. Internal.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "twip/scenario/scenario.hpp"
+#include "twip/numerics/ode.hpp"
+#include "twip/sim/simulate.hpp"
+
+namespace twip::sim_detail {
+
+/// 0, step, 2 step, ... up to duration, and duration itself [s].
+std::vector<double> OutputGrid(double duration, double step);
+
+/// "0.25 s"
+std::string FormatTime(double t);
+
+/// The scenario's terminal events (pitch limit, chassis on the floor) on the first 9 components
+/// of an M-component state; `p` must outlive the events.
+template <int M>
+std::vector<sim::OdeEvent<M>> TerminalEvents(const Scenario& sc, const Params& p) {
+  using V = sim::Vec<M>;
+  std::vector<sim::OdeEvent<M>> events;
+  if (sc.pitch_limit) {
+    const double lim = *sc.pitch_limit;
+    events.push_back({"pitch_limit",
+                      [lim](double, const V& x) {
+                        return lim - std::abs(std::atan2(std::sin(x[kGamma]), std::cos(x[kGamma])));
+                      },
+                      -1, true});
+  }
+  if (sc.floor_contact && p.chassis_extent > p.r_w) {
+    events.push_back({"floor_contact",
+                      [&p](double, const V& x) {
+                        return CalcChassisClearance(p, State(x.template head<kStateSize>()));
+                      },
+                      -1, true});
+  }
+  return events;
+}
+
+/// The SimulationEvent for a located terminal event.
+SimulationEvent DescribeEvent(const Scenario& sc, const std::string& name, double t);
+
+/// Energy change, friction and lift-off figures and warnings over res.samples.
+void CheckSamples(const Scenario& sc, SimulationResult& res);
+
+}  // namespace twip::sim_detail
