@@ -19,6 +19,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The field lists (twip/common/fields.hpp) name only the members they set, with designated
+# initializers; GCC 12 warns about the others, which keep their defaults by design (GCC 13 no
+# longer warns for designated initializers).
+add_compile_options(-Wno-missing-field-initializers)
 # Never fuse a*b + c into one rounding: the SIMD lanes of sim/batch.cpp, compiled for AVX2 and
 # AVX-512 (which have FMA), must round exactly as the scalar code does. No effect on the x86-64
 # baseline, which has no FMA.

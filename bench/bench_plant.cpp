@@ -219,9 +219,9 @@ void BM_Table6Run(benchmark::State& st) {
   const bool rk4 = st.range(0) != 0;
   std::vector<std::string> sets;
   if (rk4) sets = {"simulation.integrator=rk4", "simulation.step=0.001"};
-  const Scenario sc = ParseScenario(DefaultScenarioText(), "<built-in>", sets);
+  const scenario::Scenario sc = scenario::Parse(scenario::DefaultText(), "<built-in>", sets);
   for (auto _ : st) {
-    SimulationResult r = Simulate(sc);
+    sim::SimulationResult r = scenario::Simulate(sc);
     benchmark::DoNotOptimize(r.samples.data());
   }
   st.SetLabel(rk4 ? "rk4 1 ms" : "dopri5 rtol 1e-10");
@@ -238,9 +238,9 @@ void BM_ClosedLoopRun(benchmark::State& st) {
   const bool sensors = st.range(0) != 0;
   std::vector<std::string> sets;
   if (!sensors) sets = {"estimator.type=true_state", "sensors.enabled=false"};
-  const Scenario sc = LoadScenario(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets);
+  const scenario::Scenario sc = scenario::Load(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets);
   for (auto _ : st) {
-    SimulationResult r = Simulate(sc);
+    sim::SimulationResult r = scenario::Simulate(sc);
     benchmark::DoNotOptimize(r.samples.data());
   }
   st.SetLabel(sensors ? "10 s, sensors + Kalman" : "10 s, true state");
@@ -252,16 +252,16 @@ BENCHMARK(BM_ClosedLoopRun)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 void BM_ClosedLoopRunLanes(benchmark::State& st) {
   sweep::KeepFreedMemory();
   const bool sensors = st.range(0) != 0;
-  std::vector<Scenario> scs;
+  std::vector<scenario::Scenario> scs;
   for (int i = 0; i < sim::kLaneCount; ++i) {
     std::vector<std::string> sets{"robot.m_ch=" + std::to_string(3.6 + 0.1 * i)};
     if (!sensors) sets.insert(sets.end(), {"estimator.type=true_state", "sensors.enabled=false"});
-    scs.push_back(LoadScenario(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets));
+    scs.push_back(scenario::Load(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets));
   }
-  std::vector<const Scenario*> ptrs;
-  for (const Scenario& sc : scs) ptrs.push_back(&sc);
+  std::vector<const scenario::Scenario*> ptrs;
+  for (const scenario::Scenario& sc : scs) ptrs.push_back(&sc);
   for (auto _ : st) {
-    std::vector<SimulationResult> r = SimulateClosedLoopLanes(ptrs);
+    std::vector<sim::SimulationResult> r = sim::SimulateClosedLoopLanes(ptrs);
     benchmark::DoNotOptimize(r.data());
   }
   st.SetItemsProcessed(st.iterations() * sim::kLaneCount);

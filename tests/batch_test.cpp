@@ -380,18 +380,19 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
 std::filesystem::path Example(const std::string& name) {
   return std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / name;
 }
-Scenario Load(const std::string& example, const std::vector<std::string>& overrides = {}) {
-  return LoadScenario(Example(example), overrides);
+// The run of an example scenario with overrides.
+sim::RunSpec Load(const std::string& example, const std::vector<std::string>& overrides = {}) {
+  return scenario::Load(Example(example), overrides).run;
 }
 
 // Everything a run records, compared exactly: every output column of every sample, the events,
 // the status, the solver counters and the sweep metrics.
-void ExpectSameRun(const SimulationResult& a, const SimulationResult& b) {
+void ExpectSameRun(const sim::SimulationResult& a, const sim::SimulationResult& b) {
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.message, b.message);
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t s = 0; s < a.samples.size(); ++s) {
-    for (const Signal& sig : Signals(false, true))
+    for (const sim::Signal& sig : sim::Signals(false, true))
       ASSERT_EQ(Bits(sig.get(a.samples[s])), Bits(sig.get(b.samples[s]))) << "sample " << s << " " << sig.name;
   }
   ASSERT_EQ(a.events.size(), b.events.size());
@@ -410,8 +411,8 @@ void ExpectSameRun(const SimulationResult& a, const SimulationResult& b) {
 }
 
 // Eight runs of one example with different robots, initial pitches (some fall) and seeds.
-std::vector<Scenario> Variations(const std::string& example, const std::vector<std::string>& common) {
-  std::vector<Scenario> out;
+std::vector<sim::RunSpec> Variations(const std::string& example, const std::vector<std::string>& common) {
+  std::vector<sim::RunSpec> out;
   for (int i = 0; i < kLaneCount; ++i) {
     std::vector<std::string> o = common;
     o.push_back("robot.m_ch=" + std::to_string(3.0 + 0.3 * i));
@@ -423,17 +424,17 @@ std::vector<Scenario> Variations(const std::string& example, const std::vector<s
   return out;
 }
 
-void ExpectLanesEqualScalar(const std::vector<Scenario>& scs) {
-  std::vector<SimulationResult> scalar;
-  for (const Scenario& sc : scs) scalar.push_back(SimulateClosedLoop(sc));
-  std::vector<const Scenario*> ptrs;
-  for (const Scenario& sc : scs) ptrs.push_back(&sc);
+void ExpectLanesEqualScalar(const std::vector<sim::RunSpec>& scs) {
+  std::vector<sim::SimulationResult> scalar;
+  for (const sim::RunSpec& sc : scs) scalar.push_back(sim::Simulate(sc));
+  std::vector<const sim::RunSpec*> ptrs;
+  for (const sim::RunSpec& sc : scs) ptrs.push_back(&sc);
   int fell = 0;
-  for (const SimulationResult& r : scalar) fell += r.closed_loop->fell;
+  for (const sim::SimulationResult& r : scalar) fell += r.closed_loop->fell;
   EXPECT_GT(fell, 0) << "the set should include runs that fall";
   EXPECT_LT(fell, static_cast<int>(scs.size())) << "and runs that recover";
   ForEachIsa([&] {
-    const std::vector<SimulationResult> lanes = SimulateClosedLoopLanes(ptrs);
+    const std::vector<sim::SimulationResult> lanes = sim::SimulateClosedLoopLanes(ptrs);
     ASSERT_EQ(lanes.size(), scs.size());
     for (std::size_t i = 0; i < scs.size(); ++i) {
       SCOPED_TRACE("lane " + std::to_string(i));
@@ -454,7 +455,7 @@ TEST(ClosedLoopLanes, EveryControllerKindEqualsScalarRuns) {
 }
 
 TEST(ClosedLoopLanes, FewerRunsThanLanesAndTrueState) {
-  std::vector<Scenario> scs = Variations("balance_lqr.toml", {"estimator.type=true_state"});
+  std::vector<sim::RunSpec> scs = Variations("balance_lqr.toml", {"estimator.type=true_state"});
   scs.resize(3);  // lanes 3..7 idle
   scs[0] = Load("balance_lqr.toml", {"estimator.type=true_state", "initial.gamma=1.2",
                                                      "simulation.duration=2"});  // falls at once
@@ -464,15 +465,15 @@ TEST(ClosedLoopLanes, FewerRunsThanLanesAndTrueState) {
 TEST(ClosedLoopLanes, PayloadFromTheStartEqualsScalarRuns) {
   // The controller designed on the nominal robot, a payload it does not know about on the plant
   // (examples/sweep_grid.toml): the payload is in the lane's robot from the start.
-  std::vector<Scenario> scs = Variations(
+  std::vector<sim::RunSpec> scs = Variations(
       "balance_lqr.toml", {"disturbance.payload_time=0", "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
-  for (const Scenario& sc : scs) ASSERT_TRUE(CanRunInLanes(sc));
+  for (const sim::RunSpec& sc : scs) ASSERT_TRUE(sim::CanRunInLanes(sc));
   ExpectLanesEqualScalar(scs);
   // The payload changes the runs (else this would not test it).
-  const Scenario plain = Load("balance_lqr.toml", {"simulation.duration=2"});
-  const Scenario loaded = Load("balance_lqr.toml", {"simulation.duration=2", "disturbance.payload_time=0",
+  const sim::RunSpec plain = Load("balance_lqr.toml", {"simulation.duration=2"});
+  const sim::RunSpec loaded = Load("balance_lqr.toml", {"simulation.duration=2", "disturbance.payload_time=0",
                                                     "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
-  EXPECT_GT(std::abs(SimulateClosedLoop(plain).closed_loop->energy_drawn - SimulateClosedLoop(loaded).closed_loop->energy_drawn), 1e-3);
+  EXPECT_GT(std::abs(sim::Simulate(plain).closed_loop->energy_drawn - sim::Simulate(loaded).closed_loop->energy_drawn), 1e-3);
 }
 
 TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
@@ -483,7 +484,7 @@ TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
       SCOPED_TRACE(std::string(ex) + " " + inductance);
       std::vector<std::string> o = {"sensors.seed=5"};
       if (*inductance) o.push_back(inductance);
-      std::vector<Scenario> scs = Variations(ex, o);
+      std::vector<sim::RunSpec> scs = Variations(ex, o);
       // These loops recover from every pitch of Variations: two lanes start falling fast.
       for (int i : {0, 7}) {
         std::vector<std::string> far = o;
@@ -491,7 +492,7 @@ TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
                                std::string("initial.gamma_dot=") + (i ? "8" : "-8")});
         scs[i] = Load(ex, far);
       }
-      for (const Scenario& sc : scs) ASSERT_TRUE(CanRunInLanes(sc));
+      for (const sim::RunSpec& sc : scs) ASSERT_TRUE(sim::CanRunInLanes(sc));
       ExpectLanesEqualScalar(scs);
     }
   }
@@ -500,8 +501,8 @@ TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
 // Eight runs of one example under a push at 0.5 s and a payload from 1 s, with different push
 // forces (0 to 280 N), slopes (0 to 0.15 rad, towards different azimuths), payload masses (0 to
 // 1 kg), robots and initial pitches; the strongest pushes make the robot fall after them.
-std::vector<Scenario> DisturbedVariations(const std::string& example, const std::vector<std::string>& common) {
-  std::vector<Scenario> out;
+std::vector<sim::RunSpec> DisturbedVariations(const std::string& example, const std::vector<std::string>& common) {
+  std::vector<sim::RunSpec> out;
   for (int i = 0; i < kLaneCount; ++i) {
     std::vector<std::string> o = common;
     const auto set = [&](const std::string& key, double v) {
@@ -531,37 +532,37 @@ TEST(ClosedLoopLanes, PushSlopeAndPayloadEqualScalarRuns) {
   // reloaded when its payload comes.
   for (const char* ex : {"disturbances.toml", "balance_lqr_voltage.toml"}) {
     SCOPED_TRACE(ex);
-    const std::vector<Scenario> scs = DisturbedVariations(ex, {});
-    for (const Scenario& sc : scs) ASSERT_TRUE(CanRunInLanes(sc));
+    const std::vector<sim::RunSpec> scs = DisturbedVariations(ex, {});
+    for (const sim::RunSpec& sc : scs) ASSERT_TRUE(sim::CanRunInLanes(sc));
     ExpectLanesEqualScalar(scs);
   }
 }
 
 TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
-  const Scenario lqr = Load("balance_lqr.toml");
-  EXPECT_TRUE(CanRunInLanes(lqr));
-  EXPECT_TRUE(CanRunInLanes(Load("disturbances.toml")));
+  const sim::RunSpec lqr = Load("balance_lqr.toml");
+  EXPECT_TRUE(sim::CanRunInLanes(lqr));
+  EXPECT_TRUE(sim::CanRunInLanes(Load("disturbances.toml")));
   // A push's and a payload's times are instants of the time line; their sizes are not.
-  const Scenario pushed = Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=5"});
-  EXPECT_TRUE(SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=9"})));
-  EXPECT_FALSE(SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1.5", "disturbance.push_force_x=5"})));
-  EXPECT_FALSE(SameTimeLine(pushed, lqr));
-  const Scenario loaded = Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"});
-  EXPECT_TRUE(SameTimeLine(loaded, Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=2"})));
-  EXPECT_FALSE(SameTimeLine(loaded, lqr));
-  EXPECT_TRUE(SameTimeLine(lqr, Load("balance_lqr.toml", {"disturbance.slope=0.1"})));
+  const sim::RunSpec pushed = Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=5"});
+  EXPECT_TRUE(sim::SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=9"})));
+  EXPECT_FALSE(sim::SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1.5", "disturbance.push_force_x=5"})));
+  EXPECT_FALSE(sim::SameTimeLine(pushed, lqr));
+  const sim::RunSpec loaded = Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"});
+  EXPECT_TRUE(sim::SameTimeLine(loaded, Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=2"})));
+  EXPECT_FALSE(sim::SameTimeLine(loaded, lqr));
+  EXPECT_TRUE(sim::SameTimeLine(lqr, Load("balance_lqr.toml", {"disturbance.slope=0.1"})));
   // Torques, voltages with and without current states: three plants, never in one batch.
-  const Scenario volts = Load("balance_lqr_voltage.toml");
-  const Scenario volts_l0 = Load("balance_lqr_voltage.toml", {"motor.L=0"});
-  EXPECT_TRUE(CanRunInLanes(volts));
-  EXPECT_FALSE(SameTimeLine(volts, volts_l0));
-  EXPECT_FALSE(SameTimeLine(volts, Load("balance_lqr_voltage.toml", {"controller.output=torque", "motor.L=0"})));
-  EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"simulation.integrator=dopri5"})));
-  const Scenario other_rate = Load("balance_lqr.toml", {"controller.rate=250"});
-  EXPECT_FALSE(SameTimeLine(lqr, other_rate));
-  EXPECT_TRUE(SameTimeLine(lqr, Load("balance_lqr.toml", {"robot.m_ch=5"})));
-  const Scenario* two[] = {&lqr, &other_rate};
-  EXPECT_THROW(SimulateClosedLoopLanes(two), std::invalid_argument);
+  const sim::RunSpec volts = Load("balance_lqr_voltage.toml");
+  const sim::RunSpec volts_l0 = Load("balance_lqr_voltage.toml", {"motor.L=0"});
+  EXPECT_TRUE(sim::CanRunInLanes(volts));
+  EXPECT_FALSE(sim::SameTimeLine(volts, volts_l0));
+  EXPECT_FALSE(sim::SameTimeLine(volts, Load("balance_lqr_voltage.toml", {"controller.output=torque", "motor.L=0"})));
+  EXPECT_FALSE(sim::CanRunInLanes(Load("balance_lqr.toml", {"simulation.integrator=dopri5"})));
+  const sim::RunSpec other_rate = Load("balance_lqr.toml", {"controller.rate=250"});
+  EXPECT_FALSE(sim::SameTimeLine(lqr, other_rate));
+  EXPECT_TRUE(sim::SameTimeLine(lqr, Load("balance_lqr.toml", {"robot.m_ch=5"})));
+  const sim::RunSpec* two[] = {&lqr, &other_rate};
+  EXPECT_THROW(sim::SimulateClosedLoopLanes(two), std::invalid_argument);
 }
 
 }  // namespace

@@ -27,8 +27,8 @@ const std::filesystem::path kExamples = std::filesystem::path(TWIP_SOURCE_DIR) /
   EXPECT_NE(std::string(text).find(part), std::string::npos)                 \
       << "expected to find [" << (part) << "] in [" << (text) << "]"
 
-const TrackingMetric& Metric(const SimulationResult& r, const std::string& name) {
-  for (const TrackingMetric& m : r.closed_loop->tracking)
+const sim::TrackingMetric& Metric(const sim::SimulationResult& r, const std::string& name) {
+  for (const sim::TrackingMetric& m : r.closed_loop->tracking)
     if (m.name == name) return m;
   throw std::runtime_error("no metric " + name);
 }
@@ -38,27 +38,27 @@ const TrackingMetric& Metric(const SimulationResult& r, const std::string& name)
 class Examples : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Examples, BalancesFromPointTwoRadWithSensorsAndLimits) {
-  const Scenario sc = LoadScenario(kExamples / GetParam());
-  ASSERT_TRUE(sc.closed_loop);
-  EXPECT_TRUE(sc.closed_loop->sensors.enabled);
-  EXPECT_NE(sc.closed_loop->estimator.kind, estimation::EstimatorKind::kTrueState);
-  EXPECT_DOUBLE_EQ(sc.initial.gamma(), 0.2);
-  const SimulationResult r = Simulate(sc);
+  const scenario::Scenario sc = scenario::Load(kExamples / GetParam());
+  ASSERT_TRUE(sc.run.loop);
+  EXPECT_TRUE(sc.run.loop->sensors.enabled);
+  EXPECT_NE(sc.run.loop->estimator.kind, estimation::EstimatorKind::kTrueState);
+  EXPECT_DOUBLE_EQ(sc.run.initial.gamma(), 0.2);
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_TRUE(r.closed_loop);
   EXPECT_FALSE(r.closed_loop->fell);
-  EXPECT_DOUBLE_EQ(r.samples.back().t, sc.duration);
+  EXPECT_DOUBLE_EQ(r.samples.back().t, sc.run.solver.duration);
   // Upright within sensor bias and noise over the last second.
-  for (const Sample& s : r.samples)
-    if (s.t > sc.duration - 1) {
+  for (const sim::Sample& s : r.samples)
+    if (s.t > sc.run.solver.duration - 1) {
       EXPECT_LT(std::abs(s.x.gamma()), 0.03) << "t = " << s.t;
     }
   // The limits are on; the torque-commanding examples are tuned so that they engage.
-  if (sc.closed_loop->controller.output == InputQuantity::kTorque) {
+  if (sc.run.loop->controller.output == InputQuantity::kTorque) {
     EXPECT_GT(r.closed_loop->saturation_time, 0);
-    EXPECT_LE(r.closed_loop->peak_torque, sc.closed_loop->controller.torque_limit * (1 + 1e-12));
+    EXPECT_LE(r.closed_loop->peak_torque, sc.run.loop->controller.torque_limit * (1 + 1e-12));
   } else {
-    EXPECT_LE(r.closed_loop->peak_voltage, sc.motor->V_max);
+    EXPECT_LE(r.closed_loop->peak_voltage, sc.run.plant.motor->V_max);
   }
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
 }
@@ -79,8 +79,8 @@ TEST_P(VoltageControllers, BalanceTheMotorDrivenRobot) {
       "[initial]\ngamma = 0.2\n[simulation]\nduration = 8.0\noutput_step = 0.01\nintegrator = \"rk4\"\n"
       "step = 2.5e-4\n[events]\npitch_limit = \"pi/2\"\n[controller]\noutput = \"voltage\"\nrate = 500\n" +
       GetParam();
-  const Scenario sc = ParseScenario(text, "<voltage>");
-  const SimulationResult r = Simulate(sc);
+  const scenario::Scenario sc = scenario::Parse(text, "<voltage>");
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_TRUE(r.closed_loop);
   EXPECT_FALSE(r.closed_loop->fell) << GetParam();
   EXPECT_LT(std::abs(r.samples.back().x.gamma()), 0.01) << GetParam();
@@ -97,9 +97,9 @@ INSTANTIATE_TEST_SUITE_P(
                       "type = \"pid\"\nbalance_kp = 8\nbalance_kd = 1\nvelocity_kp = 0.15\nvelocity_ki = 0.02\n"));
 
 TEST(PolePlacement, DesignHasTheRequestedPolesAndSymmetricWheels) {
-  const Scenario sc = LoadScenario(kExamples / "balance_place.toml");
-  const control::ControllerSpec& cs = sc.closed_loop->controller;
-  const auto c = control::MakeController(cs, sc.params, std::nullopt);
+  const scenario::Scenario sc = scenario::Load(kExamples / "balance_place.toml");
+  const control::ControllerSpec& cs = sc.run.loop->controller;
+  const auto c = control::MakeController(cs, sc.run.plant.robot, std::nullopt);
   std::vector<std::complex<double>> want = cs.linear.poles, got = c->DesignPoles();
   const auto order = [](const std::complex<double>& a, const std::complex<double>& b) {
     return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
@@ -114,18 +114,18 @@ TEST(PolePlacement, DesignHasTheRequestedPolesAndSymmetricWheels) {
 }
 
 TEST(ClosedLoop, SeededRunsAreBitForBitRepeatable) {
-  const Scenario sc = LoadScenario(kExamples / "balance_lqr.toml",
+  const scenario::Scenario sc = scenario::Load(kExamples / "balance_lqr.toml",
                                    std::vector<std::string>{"simulation.duration=2"});
-  const SimulationResult a = Simulate(sc), b = Simulate(sc);
+  const sim::SimulationResult a = scenario::Simulate(sc), b = scenario::Simulate(sc);
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     ASSERT_EQ(std::memcmp(a.samples[i].x.data(), b.samples[i].x.data(), sizeof(double) * kStateSize), 0);
     ASSERT_EQ(std::memcmp(a.samples[i].loop->estimate.data(), b.samples[i].loop->estimate.data(),
                           sizeof(double) * kStateSize), 0);
   }
-  const Scenario other = LoadScenario(kExamples / "balance_lqr.toml",
+  const scenario::Scenario other = scenario::Load(kExamples / "balance_lqr.toml",
                                       std::vector<std::string>{"simulation.duration=2", "sensors.seed=8"});
-  EXPECT_NE(Simulate(other).samples.back().x.gamma(), a.samples.back().x.gamma());
+  EXPECT_NE(scenario::Simulate(other).samples.back().x.gamma(), a.samples.back().x.gamma());
 }
 
 // ---- the sliding-mode controller ----
@@ -198,15 +198,15 @@ TEST(SlidingMode, AffineFormReproducesTheAccelerations) {
 // The longitudinal surface is switched off (c1 = k1 = k2 = 0): its term in tau_v is not cancelled
 // in gamma'' and would add its own slow modes to the pitch.
 TEST(SlidingMode, OnTheSurfacesPitchAndYawRateErrorsDecayAtC2AndC3) {
-  const Scenario sc = LoadScenario(
+  const scenario::Scenario sc = scenario::Load(
       kExamples / "ghaffari2015_smc.toml",
       std::vector<std::string>{"simulation.duration=4", "controller.c1=0", "controller.k1=0", "controller.k2=0"});
-  const SimulationResult r = Simulate(sc);
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_FALSE(r.closed_loop->fell);
-  const auto at = [&](double t) -> const Sample& {
-    return r.samples[static_cast<std::size_t>(std::lround(t / sc.output_step))];
+  const auto at = [&](double t) -> const sim::Sample& {
+    return r.samples[static_cast<std::size_t>(std::lround(t / sc.run.solver.output_step))];
   };
-  const double c2 = sc.closed_loop->controller.smc.c2, c3 = sc.closed_loop->controller.smc.c3;
+  const double c2 = sc.run.loop->controller.smc.c2, c3 = sc.run.loop->controller.smc.c3;
   const double pitch_rate = std::log(std::abs(at(2.0).x.gamma() / at(1.5).x.gamma())) / 0.5;
   const double yaw_rate = std::log(std::abs((at(3.5).x.theta_dot() - 1) / (at(3.0).x.theta_dot() - 1))) / 0.5;
   EXPECT_NEAR(pitch_rate, -c2, 0.02 * c2);  // 2%: the 1 kHz hold and the surface residue
@@ -219,12 +219,12 @@ TEST(SlidingMode, OnTheSurfacesPitchAndYawRateErrorsDecayAtC2AndC3) {
 TEST(SlidingMode, Section34BothControllersTrackTheYawRate) {
   double rms[2], final_speed[2];
   for (int k = 0; k < 2; ++k) {
-    const Scenario sc = LoadScenario(
+    const scenario::Scenario sc = scenario::Load(
         kExamples / "ghaffari2015_smc.toml",
         std::vector<std::string>{std::string("controller.model=") + (k == 0 ? "modified" : "conventional")});
-    const SimulationResult r = Simulate(sc);
+    const sim::SimulationResult r = scenario::Simulate(sc);
     ASSERT_FALSE(r.closed_loop->fell);
-    const TrackingMetric& yaw = Metric(r, "yaw_rate");
+    const sim::TrackingMetric& yaw = Metric(r, "yaw_rate");
     EXPECT_LT(std::abs(yaw.final), 1e-6);
     EXPECT_LT(std::abs(r.samples.back().x.gamma()), 1e-6);
     rms[k] = yaw.rms;
@@ -245,14 +245,14 @@ TEST(Lqr, NonlinearClosedLoopFollowsTheLinearPrediction) {
                            std::to_string(gamma0) +
                            "\n[simulation]\nduration = 3.0\noutput_step = 0.01\nintegrator = \"rk4\"\nstep = 2.5e-4\n"
                            "[controller]\ntype = \"lqr\"\nrate = 2000\nq = [1, 1, 10, 1, 0.1, 0.1]\nr = [1, 1]\n";
-  const Scenario sc = ParseScenario(text, "<lqr>");
-  const SimulationResult r = Simulate(sc);
-  const control::DesignModel d = control::UprightDesignModel(sc.params, std::nullopt);
+  const scenario::Scenario sc = scenario::Parse(text, "<lqr>");
+  const sim::SimulationResult r = scenario::Simulate(sc);
+  const control::DesignModel d = control::UprightDesignModel(sc.run.plant.robot, std::nullopt);
   const Eigen::MatrixXd Acl = d.A - d.B * r.closed_loop->gain;
   Eigen::VectorXd z0 = Eigen::VectorXd::Zero(6);
   z0[2] = gamma0;
   double worst = 0;
-  for (const Sample& s : r.samples) {
+  for (const sim::Sample& s : r.samples) {
     const Eigen::VectorXd z = (Acl * s.t).exp() * z0;
     worst = std::max(worst, std::abs(s.x.gamma() - z[2]));
   }
@@ -268,13 +268,13 @@ TEST(Disturbance, SlopeLeanMatchesTheStaticClosedForm) {
       "[robot]\npreset = \"ghaffari2015\"\n[simulation]\nduration = 25.0\noutput_step = 0.01\n"
       "integrator = \"rk4\"\nstep = 1e-3\n[controller]\ntype = \"lqr\"\nrate = 500\nintegral = \"position\"\n"
       "q = [1, 1, 10, 1, 0.1, 0.1, 1]\nr = [1, 1]\n[disturbance]\nslope = 0.08\n[reference]\nposition = 0.0\n";
-  const Scenario sc = ParseScenario(text, "<slope>");
-  const SimulationResult r = Simulate(sc);
+  const scenario::Scenario sc = scenario::Parse(text, "<slope>");
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_FALSE(r.closed_loop->fell);
-  const Params& p = sc.params;
+  const Params& p = sc.run.plant.robot;
   const double alpha = 0.08, M = p.m_ch + 2 * p.m_w;
   const double lean = alpha + std::asin(p.r_w * M * std::sin(alpha) / (p.m_ch * p.h));
-  const Sample& last = r.samples.back();
+  const sim::Sample& last = r.samples.back();
   EXPECT_NEAR(last.x.gamma(), lean, 1e-4);
   EXPECT_NEAR(last.input.tau1 + last.input.tau2, p.r_w * M * p.g * std::sin(alpha), 1e-3);
   EXPECT_NEAR(last.loop->xi, 0.0, 1e-3);
@@ -282,22 +282,22 @@ TEST(Disturbance, SlopeLeanMatchesTheStaticClosedForm) {
 
 // Without friction or loads the motors' work is the only work: E_drawn(t) = E(t) - E(0).
 TEST(ClosedLoop, ActuatorEnergyEqualsTheMechanicalEnergyChange) {
-  const Scenario sc = LoadScenario(kExamples / "balance_pid.toml", std::vector<std::string>{"simulation.duration=3"});
-  ASSERT_EQ(sc.params.b_axle, 0);
-  const SimulationResult r = Simulate(sc);
+  const scenario::Scenario sc = scenario::Load(kExamples / "balance_pid.toml", std::vector<std::string>{"simulation.duration=3"});
+  ASSERT_EQ(sc.run.plant.robot.b_axle, 0);
+  const sim::SimulationResult r = scenario::Simulate(sc);
   const double e0 = r.samples.front().energy.total();
-  for (const Sample& s : r.samples)
+  for (const sim::Sample& s : r.samples)
     EXPECT_NEAR(s.loop->energy_drawn, s.energy.total() - e0, 1e-7 * std::max(1.0, std::abs(e0))) << s.t;
 }
 
 // A push at the centre of mass moves the robot forward; it recovers and returns (integral
 // action on position).
 TEST(Disturbance, PushIsRejected) {
-  const Scenario sc = LoadScenario(kExamples / "disturbances.toml");
-  const SimulationResult r = Simulate(sc);
+  const scenario::Scenario sc = scenario::Load(kExamples / "disturbances.toml");
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_FALSE(r.closed_loop->fell);
   double before = 0, peak = 0;
-  for (const Sample& s : r.samples) {
+  for (const sim::Sample& s : r.samples) {
     if (s.t < 3.0) before = s.loop->xi;
     if (s.t > 3.0 && s.t < 6.0) peak = std::max(peak, s.loop->xi - before);
   }
@@ -308,15 +308,15 @@ TEST(Disturbance, PushIsRejected) {
 // Pure pursuit around a closed square with the estimator's dead reckoning: every corner is
 // passed, and the robot stops near the end (which is also the start).
 TEST(Reference, WaypointPathIsFollowedAndEnds) {
-  const Scenario sc = LoadScenario(kExamples / "path_waypoints.toml");
-  const SimulationResult r = Simulate(sc);
+  const scenario::Scenario sc = scenario::Load(kExamples / "path_waypoints.toml");
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_FALSE(r.closed_loop->fell);
-  for (const auto& [wx, wy] : sc.closed_loop->reference.waypoints) {
+  for (const auto& [wx, wy] : sc.run.loop->reference.waypoints) {
     double nearest = 1e9;
-    for (const Sample& s : r.samples) nearest = std::min(nearest, std::hypot(s.x.x() - wx, s.x.y() - wy));
+    for (const sim::Sample& s : r.samples) nearest = std::min(nearest, std::hypot(s.x.x() - wx, s.x.y() - wy));
     EXPECT_LT(nearest, 0.3) << "waypoint (" << wx << ", " << wy << ")";
   }
-  const Sample& last = r.samples.back();
+  const sim::Sample& last = r.samples.back();
   EXPECT_LT(std::hypot(last.x.x(), last.x.y()), 0.15);
   EXPECT_LT(std::abs(last.x.u()), 0.01);
   EXPECT_EQ(last.loop->ref.u, 0.0);  // arrived
@@ -327,14 +327,15 @@ TEST(Reference, WaypointPathIsFollowedAndEnds) {
 const std::string kLoopBase =
     "[robot]\npreset = \"ghaffari2015\"\n[simulation]\nduration = 1.0\noutput_step = 0.01\n";  // lines 1-5
 
-ScenarioError ErrorOf(const std::string& text) {
+// The error a run of `text` reports before it starts: reading it, or designing its controller.
+scenario::ScenarioError ErrorOf(const std::string& text) {
   try {
-    (void)ParseScenario(text, "bad.toml");
-  } catch (const ScenarioError& e) {
+    scenario::CheckDesign(scenario::Parse(text, "bad.toml"));
+  } catch (const scenario::ScenarioError& e) {
     return e;
   }
   ADD_FAILURE() << "no error for:\n" << text;
-  return ScenarioError("", 0, "", "");
+  return scenario::ScenarioError("", 0, "", "");
 }
 
 TEST(ClosedLoopErrors, NamesTheKeyAndLine) {
@@ -360,7 +361,7 @@ TEST(ClosedLoopErrors, NamesTheKeyAndLine) {
       {"[controller]\ntype = \"mpc\"\n", "controller.type", "unknown controller type", 7},
   };
   for (const Case& c : cases) {
-    const ScenarioError e = ErrorOf(kLoopBase + c.tables);
+    const scenario::ScenarioError e = ErrorOf(kLoopBase + c.tables);
     EXPECT_EQ(e.key, c.key) << e.what();
     EXPECT_EQ(e.line, c.line) << e.what();
     EXPECT_CONTAINS(e.what(), c.message);
@@ -371,11 +372,11 @@ TEST(ClosedLoopErrors, NamesTheKeyAndLine) {
 TEST(ClosedLoopScenario, ExamplesRoundTripThroughToToml) {
   for (const char* name : {"balance_lqr.toml", "balance_place.toml", "balance_smc.toml", "balance_pid_voltage.toml",
                            "path_waypoints.toml", "disturbances.toml", "balance_dlqr.toml"}) {
-    const Scenario a = LoadScenario(kExamples / name);
-    const std::string text = ToToml(a);
-    const Scenario b = ParseScenario(text, "<round trip>");
+    const scenario::Scenario a = scenario::Load(kExamples / name);
+    const std::string text = scenario::ToToml(a);
+    const scenario::Scenario b = scenario::Parse(text, "<round trip>");
     const auto body = [](const std::string& t) { return t.substr(t.find('\n')); };  // after the source line
-    EXPECT_EQ(body(ToToml(b)), body(text)) << name;
+    EXPECT_EQ(body(scenario::ToToml(b)), body(text)) << name;
   }
 }
 

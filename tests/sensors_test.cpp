@@ -647,30 +647,30 @@ TEST(StateEstimator, BeforeAnyReadingReturnsTheResetState) {
 TEST(SensorParams, BadValuesThrowNamingTheField) {
   ImuParams ip;
   ip.rate = 0;
-  ExpectThrowsWith([&] { Imu(ip, 1); }, "imu.rate must be finite and > 0");
+  ExpectThrowsWith([&] { Imu(ip, 1); }, "imu_rate must be > 0");
   ip = ImuParams{};
   ip.gyro_noise = -1;
-  ExpectThrowsWith([&] { Imu(ip, 1); }, "imu.gyro_noise must be finite and >= 0");
+  ExpectThrowsWith([&] { Imu(ip, 1); }, "gyro_noise must be >= 0");
   ip = ImuParams{};
   ip.accel_noise = std::nan("");
-  ExpectThrowsWith([&] { Imu(ip, 1); }, "imu.accel_noise");
+  ExpectThrowsWith([&] { Imu(ip, 1); }, "accel_noise");
   ip = ImuParams{};
   ip.gyro_bias_drift = -0.1;
-  ExpectThrowsWith([&] { Imu(ip, 1); }, "imu.gyro_bias_drift");
+  ExpectThrowsWith([&] { Imu(ip, 1); }, "gyro_bias_drift");
   ip = ImuParams{};
   ip.gyro_bias.y() = INFINITY;
-  ExpectThrowsWith([&] { Imu(ip, 1); }, "imu.gyro_bias must be finite");
+  ExpectThrowsWith([&] { Imu(ip, 1); }, "gyro_bias must be a finite number");
   ip = ImuParams{};
   ip.rate = -5;
   ip.accel_noise = -1;
   ASSERT_EQ(Validate(ip).size(), 2u);  // every violation is reported
-  EXPECT_EQ(Validate(ip)[0].field, "imu.rate");
-  EXPECT_EQ(Validate(ip)[1].field, "imu.accel_noise");
+  EXPECT_EQ(Validate(ip)[0].field, "imu_rate");
+  EXPECT_EQ(Validate(ip)[1].field, "accel_noise");
 
   ExpectThrowsWith([] { Encoders(EncoderParams{.rate = 200, .counts_per_rev = 0}); },
-                   "encoders.counts_per_rev must be a positive integer");
+                   "encoder_counts must be a positive integer");
   ExpectThrowsWith([] { Encoders(EncoderParams{.rate = -1, .counts_per_rev = 10}); },
-                   "encoders.rate must be finite and > 0");
+                   "encoder_rate must be > 0");
 
   ExpectThrowsWith([] { ComplementaryFilter(0); }, "complementary.time_constant");
   PitchKalmanParams kp;
@@ -689,7 +689,7 @@ TEST(SensorParams, BadValuesThrowNamingTheField) {
   sp.time_constant = -1;
   ExpectThrowsWith([&] { StateEstimator(Table5(), ImuParams{}, EncoderParams{}, sp); },
                    "complementary.time_constant");
-  ExpectThrowsWith([&] { StateEstimator(Table5(), ip, EncoderParams{}); }, "imu.rate");
+  ExpectThrowsWith([&] { StateEstimator(Table5(), ip, EncoderParams{}); }, "imu_rate");
 }
 
 TEST(StateEstimator, RejectsReadingsOutOfOrder) {

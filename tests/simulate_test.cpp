@@ -22,16 +22,16 @@
 namespace twip {
 namespace {
 
-Scenario Table6(std::vector<std::string> sets = {}) {
-  return ParseScenario(DefaultScenarioText(), "<built-in>", sets);
+scenario::Scenario Table6(std::vector<std::string> sets = {}) {
+  return scenario::Parse(scenario::DefaultText(), "<built-in>", sets);
 }
 
 // The conservation requirement: unforced, frictionless MM, 100 s, adaptive integrator,
 // total energy constant to 1e-8 relative (the default tolerances are rtol 1e-10, atol 1e-12).
 TEST(Simulate, ModifiedModelConservesEnergyOver100s) {
-  const Scenario sc = Table6({"model.variant=modified", "simulation.integrator=dopri5"});
-  ASSERT_DOUBLE_EQ(sc.duration, 100.0);
-  const SimulationResult r = Simulate(sc);
+  const scenario::Scenario sc = Table6({"model.variant=modified", "simulation.integrator=dopri5"});
+  ASSERT_DOUBLE_EQ(sc.run.solver.duration, 100.0);
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_EQ(r.status, sim::OdeStatus::kCompleted) << r.message;
   EXPECT_NEAR(r.samples.back().t, 100.0, 1e-12);
   EXPECT_LT(r.max_energy_drift, 1e-8);
@@ -44,19 +44,19 @@ TEST(Simulate, ModifiedModelConservesEnergyOver100s) {
 // grid (error ~ dt^2 |E'''| T / 12 ~ 1e-6 J) and compare with the energy change the simulator
 // reports.
 TEST(Simulate, ConventionalModelEnergyChangeEqualsPowerOfDroppedTerm) {
-  const Scenario sc = Table6({"model.variant=conventional", "simulation.duration=10",
+  const scenario::Scenario sc = Table6({"model.variant=conventional", "simulation.duration=10",
                               "simulation.output_step=0.001"});
-  const SimulationResult r = Simulate(sc);
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_TRUE(r.ok());
-  const Params& p = sc.params;
-  auto power = [&](const Sample& s) {
+  const Params& p = sc.run.plant.robot;
+  auto power = [&](const sim::Sample& s) {
     return p.m_ch * p.h * std::sin(s.x.gamma()) * s.x.theta_dot() * s.x.theta_dot() * s.x.u();
   };
   double work = 0;
   double max_gap = 0;
   for (std::size_t i = 1; i < r.samples.size(); ++i) {
-    const Sample& a = r.samples[i - 1];
-    const Sample& b = r.samples[i];
+    const sim::Sample& a = r.samples[i - 1];
+    const sim::Sample& b = r.samples[i];
     work += 0.5 * (power(a) + power(b)) * (b.t - a.t);
     const double dE = b.energy.total() - r.samples.front().energy.total();
     max_gap = std::max(max_gap, std::abs(dE - work));
@@ -69,11 +69,11 @@ TEST(Simulate, ConventionalModelEnergyChangeEqualsPowerOfDroppedTerm) {
 // Fig. 4 of the paper: with Table 6's initial state the CM moves on a circle, the MM on a
 // different path. Measured by the best-fit circle of each path over 100 s.
 TEST(Simulate, Table6ConventionalPathIsACircleAndModifiedIsNot) {
-  Scenario mm = Table6();
-  Scenario cm = mm;
-  mm.variant = Variant::kModified;
-  cm.variant = Variant::kConventional;
-  const RunComparison c = CompareRuns(Simulate(mm), Simulate(cm));
+  scenario::Scenario mm = Table6();
+  scenario::Scenario cm = mm;
+  mm.run.plant.variant = Variant::kModified;
+  cm.run.plant.variant = Variant::kConventional;
+  const RunComparison c = CompareRuns(scenario::Simulate(mm), scenario::Simulate(cm));
   ASSERT_GT(c.samples, 1000u);
   const CircleFit& fm = c.path_a;
   const CircleFit& fc = c.path_b;
@@ -91,11 +91,11 @@ TEST(Simulate, FixedStepRk4ConvergesToAdaptiveSolution) {
   const std::vector<std::string> common{"simulation.duration=10", "simulation.output_step=0.5"};
   auto with = [&](std::vector<std::string> extra) {
     extra.insert(extra.end(), common.begin(), common.end());
-    return Simulate(Table6(extra));
+    return scenario::Simulate(Table6(extra));
   };
-  const SimulationResult ref = with({"simulation.rtol=1e-13", "simulation.atol=1e-14"});
-  const SimulationResult a = with({"simulation.integrator=rk4", "simulation.step=0.004"});
-  const SimulationResult b = with({"simulation.integrator=rk4", "simulation.step=0.002"});
+  const sim::SimulationResult ref = with({"simulation.rtol=1e-13", "simulation.atol=1e-14"});
+  const sim::SimulationResult a = with({"simulation.integrator=rk4", "simulation.step=0.004"});
+  const sim::SimulationResult b = with({"simulation.integrator=rk4", "simulation.step=0.002"});
   ASSERT_EQ(ref.samples.size(), a.samples.size());
   const double ea = (a.samples.back().x - ref.samples.back().x).norm();
   const double eb = (b.samples.back().x - ref.samples.back().x).norm();
@@ -109,10 +109,10 @@ TEST(Simulate, FixedStepRk4ConvergesToAdaptiveSolution) {
 // Upright robot with a small pitch and no torque falls; the terminal event fires exactly when
 // |gamma| reaches the limit, and the run ends there normally.
 TEST(Simulate, PitchLimitEventEndsTheRun) {
-  const Scenario sc = Table6({"initial.gamma=0.05", "initial.u=0", "initial.theta_dot=0",
+  const scenario::Scenario sc = Table6({"initial.gamma=0.05", "initial.u=0", "initial.theta_dot=0",
                               "initial.gamma_dot=0", "events.pitch_limit=0.5",
                               "simulation.duration=10"});
-  const SimulationResult r = Simulate(sc);
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_EQ(r.status, sim::OdeStatus::kTerminalEvent);
   ASSERT_EQ(r.events.size(), 1u);
   EXPECT_EQ(r.events[0].name, "pitch_limit");
@@ -121,7 +121,7 @@ TEST(Simulate, PitchLimitEventEndsTheRun) {
   EXPECT_LT(r.events[0].t, 10.0);
   // Linearised about upright, gamma(t) = gamma0 cosh(lambda t), so 0.05 -> 0.5 takes
   // acosh(10)/lambda; sin(gamma) < gamma makes the real fall slightly slower (allow 30%).
-  const Params& p = sc.params;
+  const Params& p = sc.run.plant.robot;
   const double m_u = p.m_ch + 2 * p.m_w + 2 * p.I1w / (p.r_w * p.r_w);
   const double J = p.I_yy + p.m_ch * p.h * p.h;
   const double mh = p.m_ch * p.h;
@@ -130,10 +130,10 @@ TEST(Simulate, PitchLimitEventEndsTheRun) {
 }
 
 TEST(Simulate, FloorContactEventWhenTheChassisIsLongerThanTheWheelRadius) {
-  const Scenario sc = Table6({"robot.chassis_extent=0.5", "initial.gamma=0.05", "initial.u=0",
+  const scenario::Scenario sc = Table6({"robot.chassis_extent=0.5", "initial.gamma=0.05", "initial.u=0",
                               "initial.theta_dot=0", "initial.gamma_dot=0",
                               "simulation.duration=10"});
-  const SimulationResult r = Simulate(sc);
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_EQ(r.status, sim::OdeStatus::kTerminalEvent);
   EXPECT_EQ(r.events.at(0).name, "floor_contact");
   // r_w + L cos(gamma) = 0  ->  gamma = acos(-0.3 / 0.5).
@@ -143,7 +143,7 @@ TEST(Simulate, FloorContactEventWhenTheChassisIsLongerThanTheWheelRadius) {
 // Table 6 at 4 m/s with a 0.2 m half-track spins the robot hard: the summary must say where the
 // no-slip assumption needs more friction than the configured mu.
 TEST(Simulate, WarnsWhenNoSlipNeedsMoreFriction) {
-  const SimulationResult r = Simulate(Table6({"checks.friction_coefficient=0.01",
+  const sim::SimulationResult r = scenario::Simulate(Table6({"checks.friction_coefficient=0.01",
                                               "simulation.duration=5"}));
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings[0].find("friction"), std::string::npos);
@@ -153,8 +153,8 @@ TEST(Simulate, WarnsWhenNoSlipNeedsMoreFriction) {
 // Output grid values are sampled from the dense output: a finer grid does not move the values
 // at the shared times.
 TEST(Simulate, OutputGridDoesNotChangeTheSolution) {
-  const SimulationResult a = Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.5"}));
-  const SimulationResult b = Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.1",
+  const sim::SimulationResult a = scenario::Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.5"}));
+  const sim::SimulationResult b = scenario::Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.1",
                                               "simulation.max_step=0.5"}));
   ASSERT_EQ(a.samples.size(), 11u);
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
@@ -167,8 +167,8 @@ TEST(Simulate, OutputGridDoesNotChangeTheSolution) {
 
 const std::filesystem::path kExamples = std::filesystem::path(TWIP_SOURCE_DIR) / "examples";
 
-Scenario VoltageStep(std::vector<std::string> sets = {}) {
-  return LoadScenario(kExamples / "appendix_a_voltage_step.toml", sets);
+scenario::Scenario VoltageStep(std::vector<std::string> sets = {}) {
+  return scenario::Load(kExamples / "appendix_a_voltage_step.toml", sets);
 }
 
 // The simulator's voltage-driven run is exactly a SolveOde of drive::CalcDrivenTimeDerivatives
@@ -176,47 +176,47 @@ Scenario VoltageStep(std::vector<std::string> sets = {}) {
 // state and current agrees bit for bit. Events are switched off on both sides (they only end a
 // run). N = 11 (appendix-a, L > 0) and N = 9 (nxtway-gs, L = 0).
 template <int N>
-void ExpectSameAsDirectIntegration(Scenario sc) {
-  sc.pitch_limit.reset();
-  sc.floor_contact = false;
-  const SimulationResult r = Simulate(sc);
+void ExpectSameAsDirectIntegration(scenario::Scenario sc) {
+  sc.run.events.pitch_limit.reset();
+  sc.run.events.floor_contact = false;
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_EQ(r.status, sim::OdeStatus::kCompleted) << r.message;
   ASSERT_TRUE(r.motor.has_value());
 
   using V = sim::Vec<N>;
-  const Params& p = sc.params;
-  const drive::MotorParams& m = *sc.motor;
+  const Params& p = sc.run.plant.robot;
+  const drive::MotorParams& m = *sc.run.plant.motor;
   ASSERT_EQ(drive::DrivenStateSize(m), N);
   auto rhs = [&](double t, const V& x, V& dx) {
-    const InputValues v = sc.input.At(t);
-    dx = drive::CalcDrivenTimeDerivatives<double, N>(p, m, sc.variant, x, {v.ch1, v.ch2});
+    const InputValues v = sc.run.input.signal.At(t);
+    dx = drive::CalcDrivenTimeDerivatives<double, N>(p, m, sc.run.plant.variant, x, {v.ch1, v.ch2});
   };
   sim::OdeOptions opt;
   opt.method = sim::Method::kDormandPrince54;
-  opt.step = sc.step;
-  opt.rtol = sc.rtol;
-  opt.atol = sc.atol;
-  opt.max_step = sc.max_step;
+  opt.step = sc.run.solver.Step();
+  opt.rtol = sc.run.solver.rtol;
+  opt.atol = sc.run.solver.atol;
+  opt.max_step = sc.run.solver.MaxStep();
   std::vector<double> grid;
-  for (int k = 0; k * sc.output_step <= sc.duration * (1 + 1e-12); ++k) {
-    grid.push_back(std::min(sc.duration, k * sc.output_step));
+  for (int k = 0; k * sc.run.solver.output_step <= sc.run.solver.duration * (1 + 1e-12); ++k) {
+    grid.push_back(std::min(sc.run.solver.duration, k * sc.run.solver.output_step));
   }
   V x0 = V::Zero();  // currents start at 0 A
-  x0.template head<kStateSize>() = sc.initial;
+  x0.template head<kStateSize>() = sc.run.initial;
   std::vector<V> xs;
   const sim::OdeResult<N> ode = sim::SolveOde<N>(
-      rhs, 0.0, sc.duration, x0, opt, grid, [&](double, const V& x) { xs.push_back(x); },
-      std::span<const sim::OdeEvent<N>>{}, sc.input.Breakpoints(0.0, sc.duration));
+      rhs, 0.0, sc.run.solver.duration, x0, opt, grid, [&](double, const V& x) { xs.push_back(x); },
+      std::span<const sim::OdeEvent<N>>{}, sc.run.input.signal.Breakpoints(0.0, sc.run.solver.duration));
   ASSERT_EQ(ode.status, sim::OdeStatus::kCompleted);
   ASSERT_EQ(r.samples.size(), xs.size());
   EXPECT_EQ(r.stats.steps_accepted, ode.stats.steps_accepted);
   EXPECT_EQ(r.stats.rhs_evaluations, ode.stats.rhs_evaluations);
   for (std::size_t k = 0; k < xs.size(); ++k) {
-    const Sample& s = r.samples[k];
+    const sim::Sample& s = r.samples[k];
     EXPECT_EQ(s.t, grid[k]);
     EXPECT_EQ(s.x, State(xs[k].template head<kStateSize>())) << "t = " << s.t;
-    const drive::MotorOutputs o = drive::CalcMotorOutputs<N>(p, m, xs[k], {sc.input.At(s.t).ch1,
-                                                                          sc.input.At(s.t).ch2});
+    const drive::MotorOutputs o = drive::CalcMotorOutputs<N>(p, m, xs[k], {sc.run.input.signal.At(s.t).ch1,
+                                                                          sc.run.input.signal.At(s.t).ch2});
     EXPECT_EQ(s.motor->i1, o.i1) << "t = " << s.t;
     EXPECT_EQ(s.motor->i2, o.i2) << "t = " << s.t;
     if constexpr (N == drive::kDrivenStateSize) {
@@ -235,13 +235,13 @@ TEST(SimulateVoltage, MatchesADirectIntegrationBitForBit) {
   {
     SCOPED_TRACE("nxtway-gs, 9 states");
     ExpectSameAsDirectIntegration<kStateSize>(
-        LoadScenario(kExamples / "nxtway_gs.toml", std::vector<std::string>{"simulation.duration=0.4"}));
+        scenario::Load(kExamples / "nxtway_gs.toml", std::vector<std::string>{"simulation.duration=0.4"}));
   }
 }
 
 TEST(SimulateVoltage, ExampleRunsAndFallsToThePitchLimit) {
-  const Scenario sc = VoltageStep();
-  const SimulationResult r = Simulate(sc);
+  const scenario::Scenario sc = VoltageStep();
+  const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_EQ(r.status, sim::OdeStatus::kTerminalEvent) << r.message;
   EXPECT_EQ(r.events.at(0).name, "pitch_limit");
   EXPECT_NEAR(std::abs(r.samples.back().x.gamma()), 1.0, 1e-9);
@@ -249,7 +249,7 @@ TEST(SimulateVoltage, ExampleRunsAndFallsToThePitchLimit) {
   EXPECT_EQ(r.motor->peak_voltage, 1.0);
   EXPECT_EQ(r.motor->saturation_time, 0.0);  // no supply limit
   // Before the step the motors see 0 V; the first sample after it sees 1 V.
-  for (const Sample& s : r.samples) {
+  for (const sim::Sample& s : r.samples) {
     EXPECT_EQ(s.motor->V1, s.t < 0.1 ? 0.0 : 1.0) << "t = " << s.t;
     EXPECT_EQ(s.motor->V2, s.motor->V1);
   }
@@ -261,7 +261,7 @@ TEST(SimulateVoltage, ExampleRunsAndFallsToThePitchLimit) {
                         "omega_m2[rad/s],P_el[W]"),
             std::string::npos)
       << header;
-  EXPECT_EQ(Signals(true).size(), Signals().size() + 7);
+  EXPECT_EQ(sim::Signals(true).size(), sim::Signals().size() + 7);
   const nlohmann::json j = SummaryJson(sc, r);
   EXPECT_EQ(j["scenario"]["input_quantity"], "voltage");
   EXPECT_EQ(j["motor"]["preset"], "appendix-a");
@@ -281,11 +281,11 @@ TEST(SimulateVoltage, MotorTableIsIgnoredForTorqueInputs) {
   const std::vector<std::string> common{"simulation.duration=2", "simulation.output_step=0.1"};
   std::vector<std::string> with = common;
   with.push_back("motor.preset=appendix-a");
-  const Scenario a = LoadScenario(kExamples / "step_torque.toml", common);
-  const Scenario b = LoadScenario(kExamples / "step_torque.toml", with);
-  ASSERT_TRUE(b.motor.has_value());
-  const SimulationResult ra = Simulate(a);
-  const SimulationResult rb = Simulate(b);
+  const scenario::Scenario a = scenario::Load(kExamples / "step_torque.toml", common);
+  const scenario::Scenario b = scenario::Load(kExamples / "step_torque.toml", with);
+  ASSERT_TRUE(b.run.plant.motor.has_value());
+  const sim::SimulationResult ra = scenario::Simulate(a);
+  const sim::SimulationResult rb = scenario::Simulate(b);
   EXPECT_FALSE(rb.motor.has_value());
   EXPECT_EQ(FormatCsv(ra), FormatCsv(rb));
   EXPECT_EQ(FormatCsv(rb).find("V1[V]"), std::string::npos);
@@ -410,17 +410,17 @@ TEST(SimulateVoltage, EnergyBalanceFailsByTheFactorN1ForTheWheelSideBackEmf) {
 // 2.1 ms): ~1.4e-6 J at dt = 0.1 ms, and it falls as dt^2.
 TEST(SimulateVoltage, RunEnergyChangeEqualsElectricalWorkMinusLosses) {
   const auto gap_and_work = [](const std::string& dt) {
-    const Scenario sc = VoltageStep({"motor.back_emf_side=motor_shaft", "robot.b_axle=0.01",
+    const scenario::Scenario sc = VoltageStep({"motor.back_emf_side=motor_shaft", "robot.b_axle=0.01",
                                      "simulation.duration=0.5", "simulation.output_step=" + dt});
-    const SimulationResult r = Simulate(sc);
+    const sim::SimulationResult r = scenario::Simulate(sc);
     EXPECT_TRUE(r.ok()) << r.message;
-    const Params& p = sc.params;
-    const drive::MotorParams& m = *sc.motor;
-    const auto stored = [&](const Sample& s) {
+    const Params& p = sc.run.plant.robot;
+    const drive::MotorParams& m = *sc.run.plant.motor;
+    const auto stored = [&](const sim::Sample& s) {
       return s.energy.total() +
              0.5 * m.L * (s.motor->i1 * s.motor->i1 + s.motor->i2 * s.motor->i2);
     };
-    const auto net_power = [&](const Sample& s) {
+    const auto net_power = [&](const sim::Sample& s) {
       const double w1 = s.wheel_rates.phi1_dot - s.x.gamma_dot();
       const double w2 = s.wheel_rates.phi2_dot - s.x.gamma_dot();
       return s.motor->P1 + s.motor->P2 -
@@ -429,8 +429,8 @@ TEST(SimulateVoltage, RunEnergyChangeEqualsElectricalWorkMinusLosses) {
     };
     double work = 0, electrical = 0, max_gap = 0;
     for (std::size_t k = 1; k < r.samples.size(); ++k) {
-      const Sample& a = r.samples[k - 1];
-      const Sample& b = r.samples[k];
+      const sim::Sample& a = r.samples[k - 1];
+      const sim::Sample& b = r.samples[k];
       work += 0.5 * (net_power(a) + net_power(b)) * (b.t - a.t);
       electrical += 0.5 * (a.motor->P1 + a.motor->P2 + b.motor->P1 + b.motor->P2) * (b.t - a.t);
       max_gap = std::max(max_gap, std::abs(stored(b) - stored(r.samples.front()) - work));
@@ -451,12 +451,12 @@ TEST(SimulateVoltage, RunEnergyChangeEqualsElectricalWorkMinusLosses) {
 TEST(SimulateVoltage, SaturationClampsTheAppliedVoltage) {
   const std::vector<std::string> sat{"motor.V_max=2", "input.V1=5", "input.V2=5"};
   const std::vector<std::string> at_limit{"motor.V_max=2", "input.V1=2", "input.V2=2"};
-  const SimulationResult r = Simulate(VoltageStep(sat));
-  const SimulationResult r2 = Simulate(VoltageStep(at_limit));
+  const sim::SimulationResult r = scenario::Simulate(VoltageStep(sat));
+  const sim::SimulationResult r2 = scenario::Simulate(VoltageStep(at_limit));
   ASSERT_TRUE(r.ok());
   ASSERT_EQ(r.samples.size(), r2.samples.size());
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
-    const Sample& s = r.samples[k];
+    const sim::Sample& s = r.samples[k];
     EXPECT_EQ(s.motor->V1, s.t < 0.1 ? 0.0 : 2.0) << "t = " << s.t;
     EXPECT_EQ(s.motor->V2, s.motor->V1);
     EXPECT_EQ(s.x, r2.samples[k].x) << "t = " << s.t;
@@ -474,22 +474,22 @@ TEST(SimulateVoltage, SaturationClampsTheAppliedVoltage) {
 // while the inductive one is still the pre-step value (it catches up within microseconds).
 TEST(SimulateVoltage, SmallInductanceConvergesToTheAlgebraicCurrent) {
   const auto run = [](const std::string& L) {
-    Scenario sc = VoltageStep({"motor.L=" + L, "simulation.duration=0.5",
+    scenario::Scenario sc = VoltageStep({"motor.L=" + L, "simulation.duration=0.5",
                                "simulation.output_step=0.01"});
-    sc.pitch_limit.reset();
-    sc.floor_contact = false;
-    return Simulate(sc);
+    sc.run.events.pitch_limit.reset();
+    sc.run.events.floor_contact = false;
+    return scenario::Simulate(sc);
   };
-  const SimulationResult r0 = run("0");
-  const SimulationResult r1 = run("1e-6");
+  const sim::SimulationResult r0 = run("0");
+  const sim::SimulationResult r1 = run("1e-6");
   ASSERT_EQ(r0.status, sim::OdeStatus::kCompleted) << r0.message;
   ASSERT_EQ(r1.status, sim::OdeStatus::kCompleted) << r1.message;
   ASSERT_EQ(r0.samples.size(), 51u);
   ASSERT_EQ(r1.samples.size(), 51u);
   double max_state = 0, max_current = 0;
   for (std::size_t k = 0; k < r0.samples.size(); ++k) {
-    const Sample& a = r0.samples[k];
-    const Sample& b = r1.samples[k];
+    const sim::Sample& a = r0.samples[k];
+    const sim::Sample& b = r1.samples[k];
     max_state = std::max(max_state, (b.x - a.x).cwiseAbs().maxCoeff());
     if (a.t == 0.1) {  // the step instant
       EXPECT_NEAR(a.motor->i1, (1 - a.motor->omega1 / 30 * 0.0569872414) / 0.8013959581, 1e-12);

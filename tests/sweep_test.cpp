@@ -206,7 +206,7 @@ void ExpectError(const std::string& text, int line, const std::string& key, cons
   try {
     SweepPlan plan(Parse(text));
     FAIL() << "no error for:\n" << text;
-  } catch (const ScenarioError& e) {
+  } catch (const scenario::ScenarioError& e) {
     EXPECT_EQ(e.file, (kExamples / "test_sweep.toml").string()) << e.what();
     EXPECT_EQ(e.line, line) << e.what();
     EXPECT_EQ(e.key, key) << e.what();

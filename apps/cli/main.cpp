@@ -22,7 +22,7 @@
 
 namespace {
 
-using twip::Scenario;
+using twip::scenario::Scenario;
 
 // Exit codes: 0 success (a run that ends on an event included), 1 the run failed numerically or
 // an output could not be written, 2 bad input (command line or scenario).
@@ -42,8 +42,8 @@ void AddScenarioArgs(CLI::App* cmd, ScenarioArgs& a) {
 }
 
 Scenario Load(const ScenarioArgs& a) {
-  if (a.path.empty()) return twip::ParseScenario(twip::DefaultScenarioText(), "<built-in>", a.sets);
-  return twip::LoadScenario(a.path, a.sets);
+  if (a.path.empty()) return twip::scenario::Parse(twip::scenario::DefaultText(), "<built-in>", a.sets);
+  return twip::scenario::Load(a.path, a.sets);
 }
 
 std::filesystem::path OutDir(const std::string& out, const Scenario& sc) {
@@ -95,9 +95,9 @@ int RunReproduce(const std::string& name, const std::string& out, const std::str
 int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool error_estimate,
                 bool report) {
   const Scenario sc = Load(a);
-  const twip::SimulationResult r = twip::Simulate(sc);
-  std::optional<twip::IntegrationError> err;
-  if (error_estimate) err = twip::EstimateIntegrationError(sc, r);
+  const twip::sim::SimulationResult r = twip::scenario::Simulate(sc);
+  std::optional<twip::sim::IntegrationError> err;
+  if (error_estimate) err = twip::sim::EstimateIntegrationError(sc.run, r);
   const auto dir = OutDir(out, sc);
   twip::WriteRun(dir, sc, r, err ? &*err : nullptr);
   if (report) twip::report::WriteReport({dir}, dir / "report.html", {});
@@ -116,10 +116,10 @@ int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool 
 int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet, bool report) {
   Scenario mm = Load(a);
   Scenario cm = mm;
-  mm.variant = twip::Variant::kModified;
-  cm.variant = twip::Variant::kConventional;
-  const twip::SimulationResult rm = twip::Simulate(mm);
-  const twip::SimulationResult rc = twip::Simulate(cm);
+  mm.run.plant.variant = twip::Variant::kModified;
+  cm.run.plant.variant = twip::Variant::kConventional;
+  const twip::sim::SimulationResult rm = twip::scenario::Simulate(mm);
+  const twip::sim::SimulationResult rc = twip::scenario::Simulate(cm);
   const twip::RunComparison c = twip::CompareRuns(rm, rc);
   const auto dir = OutDir(out, mm);
   twip::WriteRun(dir / "modified", mm, rm);
@@ -228,9 +228,9 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
     if (const auto* mp = drive::FindMotorPreset(a.preset)) motor = mp->params;
   } else {
     sc = Load(a.scenario);
-    p = sc->params;
-    variant = sc->variant;
-    motor = sc->motor;  // the scenario's [motor] table, with its overrides
+    p = sc->run.plant.robot;
+    variant = sc->run.plant.variant;
+    motor = sc->run.plant.motor;  // the scenario's [motor] table, with its overrides
   }
   const bool voltage = a.input.empty() ? motor.has_value() : a.input == "voltage";
   if (voltage && !motor) throw BadInput("voltage inputs need a motor: this robot has no motor preset");
@@ -260,9 +260,9 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
       drive::VoltageInput v0{};
       if (initial) {
         x0 = Eigen::VectorXd::Zero(drive::DrivenStateSize(*motor));
-        x0.head<kStateSize>() = sc->initial;
-        if (sc->input_quantity == InputQuantity::kVoltage) {
-          const InputValues v = sc->input.At(0.0);
+        x0.head<kStateSize>() = sc->run.initial;
+        if (sc->run.input.quantity == InputQuantity::kVoltage) {
+          const InputValues v = sc->run.input.signal.At(0.0);
           v0 = {v.ch1, v.ch2};
         }
         linear::CheckEquilibrium(p, *motor, variant, x0, v0);
@@ -276,9 +276,9 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
       State x0;
       Input u{};
       if (initial) {
-        x0 = sc->initial;
-        if (sc->input_quantity == InputQuantity::kTorque) {
-          const InputValues v = sc->input.At(0.0);
+        x0 = sc->run.initial;
+        if (sc->run.input.quantity == InputQuantity::kTorque) {
+          const InputValues v = sc->run.input.signal.At(0.0);
           u = {v.ch1, v.ch2};
         }
         linear::CheckEquilibrium(p, variant, x0, u);
@@ -431,7 +431,9 @@ int main(int argc, char** argv) {
     if (*bode) return RunLinear("bode", bode_args);
     if (*step) return RunLinear("step", step_args);
     if (*show) {
-      std::cout << twip::ToToml(Load(show_args));
+      const Scenario sc = Load(show_args);
+      twip::scenario::CheckDesign(sc);
+      std::cout << twip::scenario::ToToml(sc);
       return 0;
     }
   } catch (const BadInput& e) {
@@ -440,7 +442,7 @@ int main(int argc, char** argv) {
   } catch (const twip::report::ReportError& e) {
     std::cerr << "twip: error: " << e.what() << "\n";
     return kExitBadInput;
-  } catch (const twip::ScenarioError& e) {
+  } catch (const twip::scenario::ScenarioError& e) {
     std::cerr << "twip: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {

@@ -127,12 +127,12 @@ int RunRoaCommand(const SweepCommands& c) {
     o.uncertainty.emplace_back(u.substr(0, eq), v);
   }
   std::ifstream f(c.roa_scenario, std::ios::binary);
-  if (!f) throw ScenarioError(c.roa_scenario, 0, "", "cannot read the scenario file");
+  if (!f) throw scenario::ScenarioError(c.roa_scenario, 0, "", "cannot read the scenario file");
   std::ostringstream text;
   text << f.rdbuf();
   const std::filesystem::path path(c.roa_scenario);
   // Validate (and name the output folder) before anything runs.
-  const Scenario base = ParseScenario(text.str(), path.string(), c.roa_sets, path.parent_path());
+  const scenario::Scenario base = scenario::Parse(text.str(), path.string(), c.roa_sets, path.parent_path());
   const std::filesystem::path dir =
       c.roa_out.empty() ? std::filesystem::path("results") / (base.name + "-roa") : std::filesystem::path(c.roa_out);
   SigintGuard guard;
@@ -213,7 +213,7 @@ std::optional<int> RunSweepCommands(const SweepCommands& c) {
   if (!*c.sweep && !*c.roa) return std::nullopt;
   try {
     return *c.sweep ? RunSweepCommand(c) : RunRoaCommand(c);
-  } catch (const ScenarioError& e) {
+  } catch (const scenario::ScenarioError& e) {
     std::cerr << "twip: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {

@@ -93,9 +93,9 @@ Figure RunFigure(const Page& page, std::string id, std::string title, FigureKind
   return f;
 }
 
-std::vector<double> ColumnOf(const SimulationResult& r, int state_index) {
+std::vector<double> ColumnOf(const sim::SimulationResult& r, int state_index) {
   std::vector<double> v;
-  for (const Sample& s : r.samples) v.push_back(s.x[state_index]);
+  for (const sim::Sample& s : r.samples) v.push_back(s.x[state_index]);
   return v;
 }
 
@@ -106,11 +106,11 @@ std::pair<double, double> MinMax(const std::vector<double>& v) {
 }
 
 // Circle through the path over the last `window` seconds of a run.
-CircleFit FinalCircle(const SimulationResult& r, double window) {
+CircleFit FinalCircle(const sim::SimulationResult& r, double window) {
   std::vector<double> x, y;
   if (r.samples.empty()) return {.radius = NAN};
   const double t1 = r.samples.back().t;
-  for (const Sample& s : r.samples)
+  for (const sim::Sample& s : r.samples)
     if (s.t >= t1 - window - 1e-9) {
       x.push_back(s.x.x());
       y.push_back(s.x.y());
@@ -119,31 +119,31 @@ CircleFit FinalCircle(const SimulationResult& r, double window) {
   return FitCircle(x, y);
 }
 
-const TrackingMetric* Metric(const SimulationResult& r, std::string_view name) {
+const sim::TrackingMetric* Metric(const sim::SimulationResult& r, std::string_view name) {
   if (!r.closed_loop) return nullptr;
-  for (const TrackingMetric& m : r.closed_loop->tracking)
+  for (const sim::TrackingMetric& m : r.closed_loop->tracking)
     if (m.name == name) return &m;
   return nullptr;
 }
 
-nlohmann::json MetricJson(const TrackingMetric* m) {
+nlohmann::json MetricJson(const sim::TrackingMetric* m) {
   if (!m) return nullptr;
   const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   return {{"rms", m->rms}, {"peak", m->peak}, {"final", m->final}, {"settling_time", num(m->settling_time)},
           {"overshoot_percent", m->overshoot}, {"unit", m->unit}};
 }
 
-std::string MetricText(const TrackingMetric* m) {
+std::string MetricText(const sim::TrackingMetric* m) {
   if (!m) return "n/a";
   return "RMS " + G(m->rms, 3) + ", peak " + G(m->peak, 3) + ", final " + G(m->final, 2) + " " + m->unit +
          "; settled at " + (std::isfinite(m->settling_time) ? G(m->settling_time, 3) + " s" : "never (still outside its band)");
 }
 
-Scenario ParseExample(std::string_view text, const char* file, std::vector<std::string> sets = {}) {
-  return ParseScenario(text, file, sets);
+scenario::Scenario ParseExample(std::string_view text, const char* file, std::vector<std::string> sets = {}) {
+  return scenario::Parse(text, file, sets);
 }
 
-void WriteRunFolder(Page& page, const fs::path& dir, const Scenario& sc, const SimulationResult& r,
+void WriteRunFolder(Page& page, const fs::path& dir, const scenario::Scenario& sc, const sim::SimulationResult& r,
                     std::string label) {
   WriteRun(dir, sc, r);
   Run run = ReadRun(dir);
@@ -167,17 +167,17 @@ Page Ghaffari2015(const fs::path& dir) {
 
   // Open loop: Table 6, MM and CM; the same with the wheel inertia of the printed equations (14).
   const char* t6file = "examples/ghaffari2015_table6.toml";
-  Scenario mm = ParseExample(examples::kGhaffari2015Table6, t6file);
-  Scenario cm = mm;
-  cm.variant = Variant::kConventional;
-  const Scenario eq = ParseExample(examples::kGhaffari2015Table6, t6file, {"robot.preset=ghaffari2015-eq14"});
-  const SimulationResult rm = Simulate(mm), rc = Simulate(cm), re = Simulate(eq);
+  scenario::Scenario mm = ParseExample(examples::kGhaffari2015Table6, t6file);
+  scenario::Scenario cm = mm;
+  cm.run.plant.variant = Variant::kConventional;
+  const scenario::Scenario eq = ParseExample(examples::kGhaffari2015Table6, t6file, {"robot.preset=ghaffari2015-eq14"});
+  const sim::SimulationResult rm = scenario::Simulate(mm), rc = scenario::Simulate(cm), re = scenario::Simulate(eq);
   const RunComparison cmp = CompareRuns(rm, rc);
   // Closed loop: the SMC built on the MM and the one built on the CM, both on the MM plant.
   const char* smcfile = "examples/ghaffari2015_smc.toml";
-  const Scenario smm = ParseExample(examples::kGhaffari2015Smc, smcfile);
-  const Scenario scm = ParseExample(examples::kGhaffari2015Smc, smcfile, {"controller.model=conventional"});
-  const SimulationResult qm = Simulate(smm), qc = Simulate(scm);
+  const scenario::Scenario smm = ParseExample(examples::kGhaffari2015Smc, smcfile);
+  const scenario::Scenario scm = ParseExample(examples::kGhaffari2015Smc, smcfile, {"controller.model=conventional"});
+  const sim::SimulationResult qm = scenario::Simulate(smm), qc = scenario::Simulate(scm);
 
   WriteRunFolder(page, dir / "table6" / "modified", mm, rm, "MM (modified model)");
   WriteRunFolder(page, dir / "table6" / "conventional", cm, rc, "CM (conventional model)");
@@ -194,9 +194,9 @@ Page Ghaffari2015(const fs::path& dir) {
   const auto [tdm0, tdm1] = MinMax(ColumnOf(rm, kThetaDot));
   const auto [tdc0, tdc1] = MinMax(ColumnOf(rc, kThetaDot));
   std::vector<double> ec;
-  for (const Sample& s : rc.samples) ec.push_back(s.energy.total());
+  for (const sim::Sample& s : rc.samples) ec.push_back(s.energy.total());
   const auto [ec0, ec1] = MinMax(ec);
-  const auto e0 = [](const SimulationResult& r) { return r.samples.front().energy; };
+  const auto e0 = [](const sim::SimulationResult& r) { return r.samples.front().energy; };
   const EnergyT<double> en5 = e0(rm), en14 = e0(re);
   const double paper_kin = 57.57, paper_pot = 9.78, paper_tot = 67.35;
 
@@ -212,9 +212,9 @@ Page Ghaffari2015(const fs::path& dir) {
   page.measured["energies"] = {
       {"paper", {{"kinetic", paper_kin}, {"potential", paper_pot}, {"total", paper_tot}}},
       {"table5", {{"kinetic", en5.kinetic}, {"potential", en5.potential}, {"total", en5.total()},
-                  {"I1w", mm.params.I1w}}},
+                  {"I1w", mm.run.plant.robot.I1w}}},
       {"eq14", {{"kinetic", en14.kinetic}, {"potential", en14.potential}, {"total", en14.total()},
-                {"I1w", eq.params.I1w}, {"max_relative_energy_drift", re.max_energy_drift}}}};
+                {"I1w", eq.run.plant.robot.I1w}, {"max_relative_energy_drift", re.max_energy_drift}}}};
 
   Experiment ol{.id = "open-loop", .title = "Open loop: Table 6, MM and CM (Figs. 4-6)", .runs = open, .view3d = true};
   ol.text = "Table 5 as printed (preset ghaffari2015), x0 = y0 = θ0 = 0, γ0 = π/2, u0 = 4 m/s, θ̇0 = π/5 rad/s, "
@@ -309,8 +309,8 @@ Page Ghaffari2015(const fs::path& dir) {
                    ok ? kReproduced : verdict_else, ok ? "" : why};
     };
     std::vector<Claim> c;
-    const std::string t5 = "Table 5 as printed, I1w = " + G(mm.params.I1w, 3) + " kg m²";
-    const std::string e14 = "I1w = m_w r_w²/2 = " + G(eq.params.I1w, 4) + " kg m², preset ghaffari2015-eq14";
+    const std::string t5 = "Table 5 as printed, I1w = " + G(mm.run.plant.robot.I1w, 3) + " kg m²";
+    const std::string e14 = "I1w = m_w r_w²/2 = " + G(eq.run.plant.robot.I1w, 4) + " kg m², preset ghaffari2015-eq14";
     c.push_back(numeric("initial kinetic energy", en5.kinetic, paper_kin, t5,
                         std::abs(rel(en14.kinetic, paper_kin)) < 1e-3 ? kDiffers : kNotReproduced,
                         "the paper's 57.57 J needs the wheel spin inertia m_w r_w²/2 that the printed equations (14) "
@@ -334,14 +334,14 @@ Page Ghaffari2015(const fs::path& dir) {
   // ---- Closed loop.
   const CircleFit fm = FinalCircle(qm, 10.0), fc = FinalCircle(qc, 10.0);
   const double centres = std::hypot(fm.cx - fc.cx, fm.cy - fc.cy);
-  const TrackingMetric* ym = Metric(qm, "yaw_rate");
-  const TrackingMetric* yc = Metric(qc, "yaw_rate");
-  const TrackingMetric* pm = Metric(qm, "pitch");
-  const TrackingMetric* pc = Metric(qc, "pitch");
+  const sim::TrackingMetric* ym = Metric(qm, "yaw_rate");
+  const sim::TrackingMetric* yc = Metric(qc, "yaw_rate");
+  const sim::TrackingMetric* pm = Metric(qm, "pitch");
+  const sim::TrackingMetric* pc = Metric(qc, "pitch");
   const bool fell_m = qm.closed_loop && qm.closed_loop->fell, fell_c = qc.closed_loop && qc.closed_loop->fell;
-  const auto final_state = [](const SimulationResult& r) { return r.samples.empty() ? State{} : r.samples.back().x; };
+  const auto final_state = [](const sim::SimulationResult& r) { return r.samples.empty() ? State{} : r.samples.back().x; };
   const State xm = final_state(qm), xc = final_state(qc);
-  const auto cl_json = [&](const SimulationResult& r, const TrackingMetric* y, const TrackingMetric* p,
+  const auto cl_json = [&](const sim::SimulationResult& r, const sim::TrackingMetric* y, const sim::TrackingMetric* p,
                            const CircleFit& f, const State& x) {
     return nlohmann::json{{"fell", r.closed_loop ? r.closed_loop->fell : true},
                           {"final_time", r.samples.empty() ? 0.0 : r.samples.back().t},
@@ -358,7 +358,7 @@ Page Ghaffari2015(const fs::path& dir) {
                                   {"cm_based", cl_json(qc, yc, pc, fc, xc)},
                                   {"final_circle_window_s", 10.0},
                                   {"centre_distance", centres}};
-  const auto tracks = [](const TrackingMetric* m, bool fell) {
+  const auto tracks = [](const sim::TrackingMetric* m, bool fell) {
     return m && !fell && std::abs(m->final) < 0.02 && std::isfinite(m->settling_time);
   };
   const bool tm = tracks(ym, fell_m), tc = tracks(yc, fell_c);
@@ -427,10 +427,10 @@ Page Ghaffari2015(const fs::path& dir) {
     Block b{.title = "Fig. 9: longitudinal velocity u"};
     b.figures.push_back(RunFigure(page, "ghaffari2015-fig9-u", "Fig. 9: u vs time", FigureKind::kTime, "t", "u", "t [s]",
                                   "u [m/s]", closed));
-    const auto u_spread = [](const SimulationResult& r) -> double {
+    const auto u_spread = [](const sim::SimulationResult& r) -> double {
       if (r.samples.empty()) return NAN;
       double lo = INFINITY, hi = -INFINITY;
-      for (const Sample& s : r.samples)
+      for (const sim::Sample& s : r.samples)
         if (s.t >= r.samples.back().t - 10 - 1e-9) {
           lo = std::min(lo, s.x.u());
           hi = std::max(hi, s.x.u());
@@ -455,7 +455,7 @@ Page Ghaffari2015(const fs::path& dir) {
     b.figures.push_back(RunFigure(page, "ghaffari2015-fig10-gamma", "Fig. 10: γ vs time (γ0 = π/4)", FigureKind::kTime, "t",
                                   "gamma", "t [s]", "γ [rad]", closed));
     std::vector<Claim> c;
-    const auto pitch_claim = [&](const char* who, const char* fig, bool fell, const TrackingMetric* p, const State& x) {
+    const auto pitch_claim = [&](const char* who, const char* fig, bool fell, const sim::TrackingMetric* p, const State& x) {
       const bool ok = !fell && std::abs(x.gamma()) < 0.01;
       return Claim{std::string(who) + ": the inclination angle is stable", fig,
                    std::string(fell ? "fell" : "balanced (fell = false)") + "; final γ " + G(x.gamma(), 2) +

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "twip/common/field_visitors.hpp"
 #include "twip/control/linear_feedback.hpp"
 #include "twip/control/pid.hpp"
 #include "twip/control/smc.hpp"
@@ -47,15 +48,83 @@ std::optional<IntegralAction> ParseIntegralAction(std::string_view name) {
   return std::nullopt;
 }
 
+std::vector<double> DefaultQ(IntegralAction integral) {
+  std::vector<double> q = {1, 1, 10, 1, 0.1, 0.1};
+  if (integral != IntegralAction::kNone) q.push_back(1.0);
+  return q;
+}
+
+std::vector<double> EffectiveQ(const LinearFeedbackSpec& spec) {
+  return spec.q.empty() ? DefaultQ(spec.integral) : spec.q;
+}
+
+namespace {
+
+// "q[2] must be a finite number >= 0 (got -1.000000)" for the first bad entry of a diagonal
+// weight, or its count.
+void CheckWeights(const std::vector<double>& w, const char* name, std::size_t n,
+                  std::vector<FieldError>& e) {
+  if (w.size() != n) {
+    e.push_back({name, std::string(name) + " must have " + std::to_string(n) + " entries (got " +
+                           std::to_string(w.size()) + ")"});
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(w[i]) || w[i] < 0) {
+      e.push_back({name, std::string(name) + "[" + std::to_string(i) +
+                             "] must be a finite number >= 0 (got " + std::to_string(w[i]) + ")"});
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<FieldError> ValidateSlidingModeRules(const SlidingModeSpec& g) {
+  if (g.c2 == 0) return {{"c2", "c2 must be > 0: the pitch surface needs it"}};
+  return {};
+}
+
+std::vector<FieldError> ValidateCascadePidRules(const CascadePidSpec& g) {
+  if (g.balance_kp <= 0 || g.balance_kd <= 0)
+    return {{"balance_kp", "balance_kp and balance_kd must be > 0 to balance"}};
+  return {};
+}
+
+std::vector<FieldError> ValidateLinearFeedbackRules(ControllerKind kind,
+                                                    const LinearFeedbackSpec& l) {
+  std::vector<FieldError> e;
+  const std::size_t n = l.integral == IntegralAction::kNone ? 6 : 7;
+  if (kind == ControllerKind::kPolePlacement) {
+    if (l.poles.size() != n)
+      e.push_back({"poles", "poles must have " + std::to_string(n) + " entries (got " +
+                                std::to_string(l.poles.size()) + ")"});
+    return e;
+  }
+  CheckWeights(EffectiveQ(l), "q", n, e);
+  CheckWeights(l.r, "r", 2, e);
+  if (e.empty() && (l.r[0] <= 0 || l.r[1] <= 0))
+    e.push_back({"r", "r must be positive definite (every entry > 0)"});
+  return e;
+}
+
+std::vector<FieldError> Validate(const ControllerSpec& spec) {
+  std::vector<FieldError> e = common::ValidateFields(spec);
+  if (!e.empty()) return e;  // the rules below read the fields
+  std::vector<FieldError> rules;
+  switch (spec.kind) {
+    case ControllerKind::kSlidingMode: rules = ValidateSlidingModeRules(spec.smc); break;
+    case ControllerKind::kCascadePid: rules = ValidateCascadePidRules(spec.pid); break;
+    default: rules = ValidateLinearFeedbackRules(spec.kind, spec.linear); break;
+  }
+  return rules;
+}
+
 std::unique_ptr<Controller> MakeController(const ControllerSpec& spec, const Params& p,
                                            const std::optional<drive::MotorParams>& m) {
-  if (!(spec.rate > 0) || !std::isfinite(spec.rate))
-    throw std::invalid_argument("rate must be a finite number > 0 [Hz]");
-  if (!(spec.delay >= 0) || !std::isfinite(spec.delay))
-    throw std::invalid_argument("delay must be a finite number >= 0 [s]");
-  if (!(spec.torque_limit > 0)) throw std::invalid_argument("torque_limit must be > 0 [N m]");
+  ThrowIfErrors(Validate(spec));
   if (spec.output == InputQuantity::kVoltage && !m)
-    throw std::invalid_argument("output = \"voltage\" needs a [motor] table");
+    throw SpecError("output", "output = \"voltage\" needs motors");
   if (spec.kind == ControllerKind::kSlidingMode || spec.kind == ControllerKind::kCascadePid) {
     // The loop must at least sample the upright robot's falling mode: its unstable pole
     // (sqrt of the gravity stiffness over the inertia, 8.8 1/s for Table 5) below Nyquist.
@@ -63,10 +132,11 @@ std::unique_ptr<Controller> MakeController(const ControllerSpec& spec, const Par
     double fastest = 0;
     for (const auto& s : linear::Eigenvalues(d.A)) fastest = std::max(fastest, s.real());
     if (spec.rate < fastest / std::numbers::pi)
-      throw std::invalid_argument("rate " + std::to_string(spec.rate) +
-                                  " Hz is below the loop's bandwidth: the upright robot's unstable pole " +
-                                  std::to_string(fastest) + " 1/s needs rate >= " +
-                                  std::to_string(fastest / std::numbers::pi) + " Hz (Nyquist)");
+      throw SpecError("rate", "rate " + std::to_string(spec.rate) +
+                                    " Hz is below the loop's bandwidth: the upright robot's "
+                                    "unstable pole " + std::to_string(fastest) +
+                                    " 1/s needs rate >= " +
+                                    std::to_string(fastest / std::numbers::pi) + " Hz (Nyquist)");
   }
   switch (spec.kind) {
     case ControllerKind::kSlidingMode:

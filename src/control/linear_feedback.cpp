@@ -17,18 +17,22 @@ namespace {
 // Rows/columns of the 9-state linearisation that make up z (xi is added on top).
 constexpr int kReduced[] = {kTheta, kGamma, kU, kThetaDot, kGammaDot};
 
-Eigen::MatrixXd Diagonal(const std::vector<double>& w, const char* name, std::size_t n) {
-  if (w.size() != n)
-    throw std::invalid_argument(std::string(name) + " must have " + std::to_string(n) +
-                                " entries (got " + std::to_string(w.size()) + ")");
-  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(static_cast<int>(n), static_cast<int>(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(w[i]) || w[i] < 0)
-      throw std::invalid_argument(std::string(name) + "[" + std::to_string(i) +
-                                  "] must be a finite number >= 0 (got " + std::to_string(w[i]) + ")");
-    d(static_cast<int>(i), static_cast<int>(i)) = w[i];
-  }
+// The diagonal matrix of weights already checked by ValidateLinearFeedbackRules.
+Eigen::MatrixXd Diagonal(const std::vector<double>& w) {
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(static_cast<int>(w.size()), static_cast<int>(w.size()));
+  for (std::size_t i = 0; i < w.size(); ++i) d(static_cast<int>(i), static_cast<int>(i)) = w[i];
   return d;
+}
+
+// Runs a design step of the generic linear tools; their std::invalid_argument names no field of
+// the spec, so it is rethrown naming `field`.
+template <class F>
+auto Designed(const char* field, F&& design) {
+  try {
+    return design();
+  } catch (const std::invalid_argument& e) {
+    throw SpecError(field, e.what());
+  }
 }
 
 // Pole placement in the robot's own coordinates. At upright rest the longitudinal states
@@ -61,42 +65,12 @@ Eigen::MatrixXd PlaceDecoupled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   return 0.5 * T * Kvw;  // u = T^-1 (tau_v, tau_w) = -(T/2) Kvw z
 }
 
-// The LQR or discrete LQR design of (A, B, Q, R[, dt]), remembered for the last few inputs of
-// this thread: a scenario's controller is designed once when the file is read (to reject a bad
-// design with the file's line) and again when its run starts, and a Riccati solve is ~4 % of a
-// sweep's instructions. Inputs are compared exactly, so a hit returns what a solve would.
-linear::LqrResult CachedRiccatiDesign(ControllerKind kind, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                              const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R, double dt) {
-  struct Entry {
-    ControllerKind kind;
-    Eigen::MatrixXd A, B, Q, R;
-    double dt;
-    linear::LqrResult result;
-  };
-  constexpr std::size_t kEntries = 16;  // a lane group's runs (8) are read, then started
-  thread_local std::vector<Entry> cache;
-  thread_local std::size_t oldest = 0;
-  const auto same = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
-    return x.rows() == y.rows() && x.cols() == y.cols() && x == y;
-  };
-  for (const Entry& e : cache)
-    if (e.kind == kind && e.dt == dt && same(e.A, A) && same(e.B, B) && same(e.Q, Q) && same(e.R, R))
-      return e.result;
-  linear::LqrResult r;
-  if (kind == ControllerKind::kLqr) {
-    r = linear::Lqr(A, B, Q, R);
-  } else {
-    const linear::DiscreteSystem ds = linear::DiscretizeZoh(A, B, dt);
-    r = linear::Dlqr(ds.Ad, ds.Bd, Q, R);
-  }
-  Entry e{kind, A, B, Q, R, dt, r};
-  if (cache.size() < kEntries) {
-    cache.push_back(std::move(e));
-  } else {
-    cache[oldest] = std::move(e);
-    oldest = (oldest + 1) % kEntries;
-  }
-  return r;
+linear::LqrResult RiccatiDesign(ControllerKind kind, const Eigen::MatrixXd& A,
+                                const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                                const Eigen::MatrixXd& R, double dt) {
+  if (kind == ControllerKind::kLqr) return linear::Lqr(A, B, Q, R);
+  const linear::DiscreteSystem ds = linear::DiscretizeZoh(A, B, dt);
+  return linear::Dlqr(ds.Ad, ds.Bd, Q, R);
 }
 
 }  // namespace
@@ -125,28 +99,25 @@ DesignModel UprightDesignModel(const Params& p, const std::optional<drive::Motor
 LinearFeedbackController::LinearFeedbackController(const ControllerSpec& spec, const Params& p,
                                                    const std::optional<drive::MotorParams>& voltage_motor)
     : integral_(spec.linear.integral), dt_(1.0 / spec.rate), p_(p) {
+  ThrowIfErrors(ValidateLinearFeedbackRules(spec.kind, spec.linear));
   const DesignModel d = UprightDesignModel(p, voltage_motor);
   Eigen::MatrixXd A = d.A, B = d.B;
   if (integral_ != IntegralAction::kNone) {
     Eigen::MatrixXd Ci = Eigen::MatrixXd::Zero(1, 6);
     Ci(0, integral_ == IntegralAction::kPosition ? 0 : 3) = 1;
-    const linear::Augmented aug = linear::AugmentWithIntegrators(A, B, Ci);
+    const linear::Augmented aug =
+        Designed("integral", [&] { return linear::AugmentWithIntegrators(A, B, Ci); });
     A = aug.A;
     B = aug.B;
   }
-  const auto n = static_cast<std::size_t>(A.rows());
   const ControllerKind kind = spec.kind;
   if (kind == ControllerKind::kPolePlacement) {
-    if (spec.linear.poles.size() != n)
-      throw std::invalid_argument("poles must have " + std::to_string(n) + " entries (got " +
-                                  std::to_string(spec.linear.poles.size()) + ")");
-    K_ = PlaceDecoupled(A, B, spec.linear.poles);
+    K_ = Designed("poles", [&] { return PlaceDecoupled(A, B, spec.linear.poles); });
     poles_ = linear::Eigenvalues(A - B * K_);
   } else {
-    const Eigen::MatrixXd Q = Diagonal(spec.linear.q, "q", n);
-    const Eigen::MatrixXd R = Diagonal(spec.linear.r, "r", 2);
-    if (R.diagonal().minCoeff() <= 0) throw std::invalid_argument("r must be positive definite (every entry > 0)");
-    const linear::LqrResult r = CachedRiccatiDesign(kind, A, B, Q, R, dt_);
+    const Eigen::MatrixXd Q = Diagonal(EffectiveQ(spec.linear)), R = Diagonal(spec.linear.r);
+    const linear::LqrResult r =
+        Designed("q", [&] { return RiccatiDesign(kind, A, B, Q, R, dt_); });
     K_ = r.K;
     poles_ = r.closed_loop_poles;
   }
@@ -157,10 +128,10 @@ LinearFeedbackController::LinearFeedbackController(const ControllerSpec& spec, c
     fastest = std::max(fastest, w);
   }
   if (kind != ControllerKind::kDiscreteLqr && spec.rate < fastest / std::numbers::pi)
-    throw std::invalid_argument("rate " + std::to_string(spec.rate) +
-                                " Hz is below the closed loop's bandwidth: its fastest pole " +
-                                std::to_string(fastest) + " rad/s needs rate >= " +
-                                std::to_string(fastest / std::numbers::pi) + " Hz (Nyquist)");
+    throw SpecError("rate", "rate " + std::to_string(spec.rate) +
+                                  " Hz is below the closed loop's bandwidth: its fastest pole " +
+                                  std::to_string(fastest) + " rad/s needs rate >= " +
+                                  std::to_string(fastest / std::numbers::pi) + " Hz (Nyquist)");
 }
 
 InputValues LinearFeedbackController::Compute(double, const State& x, const ReferenceValues& ref) {

@@ -1,5 +1,7 @@
 #include "twip/control/pid.hpp"
 
+#include "twip/common/field_visitors.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,19 +11,9 @@ namespace twip::control {
 
 CascadePidController::CascadePidController(const CascadePidSpec& g, double rate, const Params& p)
     : g_(g), dt_(1.0 / rate), p_(p) {
-  const std::pair<const char*, double> gains[] = {
-      {"balance_kp", g.balance_kp},   {"balance_ki", g.balance_ki},
-      {"balance_kd", g.balance_kd},   {"velocity_kp", g.velocity_kp},
-      {"velocity_ki", g.velocity_ki}, {"position_kp", g.position_kp},
-      {"steering_kp", g.steering_kp}, {"steering_ki", g.steering_ki},
-      {"heading_kp", g.heading_kp},   {"max_pitch_ref", g.max_pitch_ref}};
-  for (const auto& [name, v] : gains) {
-    if (!std::isfinite(v) || v < 0)
-      throw std::invalid_argument(std::string(name) + " must be a finite number >= 0 (got " +
-                                  std::to_string(v) + ")");
-  }
-  if (g.balance_kp <= 0 || g.balance_kd <= 0)
-    throw std::invalid_argument("balance_kp and balance_kd must be > 0 to balance");
+  std::vector<FieldError> e = common::ValidateFields(g);
+  if (e.empty()) e = ValidateCascadePidRules(g);
+  ThrowIfErrors(std::move(e));
 }
 
 InputValues CascadePidController::Compute(double, const State& x, const ReferenceValues& ref) {

@@ -1,5 +1,7 @@
 #include "twip/control/smc.hpp"
 
+#include "twip/common/field_visitors.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -80,17 +82,9 @@ SlidingModeController::SlidingModeController(const SlidingModeSpec& spec, double
                                              const Params& p,
                                              const std::optional<drive::MotorParams>& voltage_motor)
     : spec_(spec), dt_(1.0 / rate), p_(p), motor_(voltage_motor) {
-  const std::pair<const char*, double> gains[] = {
-      {"c1", spec.c1}, {"c2", spec.c2}, {"c3", spec.c3}, {"k1", spec.k1}, {"k2", spec.k2},
-      {"k3", spec.k3}, {"k4", spec.k4}, {"k5", spec.k5}, {"k6", spec.k6},
-      {"boundary_layer", spec.boundary_layer}, {"speed_kp", spec.speed_kp},
-      {"max_pitch_ref", spec.max_pitch_ref}};
-  for (const auto& [name, v] : gains) {
-    if (!std::isfinite(v) || v < 0)
-      throw std::invalid_argument(std::string(name) + " must be a finite number >= 0 (got " +
-                                  std::to_string(v) + ")");
-  }
-  if (spec.c2 == 0) throw std::invalid_argument("c2 must be > 0: the pitch surface needs it");
+  std::vector<FieldError> e = common::ValidateFields(spec);
+  if (e.empty()) e = ValidateSlidingModeRules(spec);
+  ThrowIfErrors(std::move(e));
 }
 
 InputValues SlidingModeController::Compute(double, const State& x, const ReferenceValues& ref) {

@@ -36,11 +36,15 @@ struct Estimation::Impl {
   std::optional<Imu> imu;
   std::optional<Encoders> encoders;
   std::optional<StateEstimator> estimator;
+  Estimator* custom = nullptr;
 };
 
 Estimation::Estimation(const SensorSpec& sensors, const EstimatorSpec& estimator, const Params& p,
-                       const State& x0)
+                       const State& x0, Estimator* custom)
     : impl_(std::make_unique<Impl>()), sensors_(sensors), estimator_(estimator) {
+  impl_->custom = custom;
+  if (custom && !sensors.enabled)
+    throw std::invalid_argument("a custom estimator needs sensors: enable [sensors]");
   if (estimator.kind != EstimatorKind::kTrueState && !sensors.enabled)
     throw std::invalid_argument("estimator type '" + std::string(EstimatorKindName(estimator.kind)) +
                                 "' needs sensors: add a [sensors] table");
@@ -48,7 +52,7 @@ Estimation::Estimation(const SensorSpec& sensors, const EstimatorSpec& estimator
     impl_->imu.emplace(sensors.imu, DeriveSeed(sensors.seed, 0));
     impl_->encoders.emplace(sensors.encoders);
   }
-  if (estimator.kind != EstimatorKind::kTrueState) {
+  if (!custom && estimator.kind != EstimatorKind::kTrueState) {
     StateEstimatorParams sp = estimator.params;
     sp.pitch_filter = estimator.kind == EstimatorKind::kKalman ? PitchFilterKind::kKalman
                                                                : PitchFilterKind::kComplementary;
@@ -76,7 +80,8 @@ void Estimation::SampleImu(double t, const Params& p, const State& x, const Acce
   const ImuReading r = impl_->imu->Sample(t, p, x, a);
   last_.gyro_y = r.gyro.y();
   last_.accel_pitch = AccelerometerPitch(r.accel);
-  if (impl_->estimator) impl_->estimator->OnImu(r);
+  if (impl_->custom) impl_->custom->OnImu(r);
+  else if (impl_->estimator) impl_->estimator->OnImu(r);
 }
 
 void Estimation::SampleEncoders(double t, const State& x) {
@@ -84,11 +89,15 @@ void Estimation::SampleEncoders(double t, const State& x) {
   const EncoderReading r = impl_->encoders->Sample(t, x);
   last_.encoder1 = r.angle1;
   last_.encoder2 = r.angle2;
-  if (impl_->estimator) impl_->estimator->OnEncoders(r);
+  if (impl_->custom) impl_->custom->OnEncoders(r);
+  else if (impl_->estimator) impl_->estimator->OnEncoders(r);
 }
 
 State Estimation::Estimate(const State& x_true) const {
+  if (impl_->custom) return impl_->custom->Estimate();
   return impl_->estimator ? impl_->estimator->Estimate() : x_true;
 }
+
+bool Estimation::Estimates() const { return impl_->custom || impl_->estimator; }
 
 }  // namespace twip::estimation

@@ -1,5 +1,7 @@
 #include "twip/estimation/sensors.hpp"
 
+#include "twip/common/field_visitors.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -8,24 +10,6 @@
 
 namespace twip::estimation {
 namespace {
-
-std::string Got(double v) {
-  std::ostringstream s;
-  s << " (got " << v << ")";
-  return s.str();
-}
-
-void CheckPositive(std::vector<ParamError>& e, const std::string& field, double v) {
-  if (!std::isfinite(v) || !(v > 0)) e.push_back({field, "must be finite and > 0" + Got(v)});
-}
-
-void CheckNonNegative(std::vector<ParamError>& e, const std::string& field, double v) {
-  if (!std::isfinite(v) || !(v >= 0)) e.push_back({field, "must be finite and >= 0" + Got(v)});
-}
-
-void CheckFinite(std::vector<ParamError>& e, const std::string& field, const Eigen::Vector3d& v) {
-  if (!v.allFinite()) e.push_back({field, "must be finite"});
-}
 
 Eigen::Vector3d Normal3(GaussianSource& rng) {
   // Drawn in a fixed order (x, y, z): no unspecified evaluation order of function arguments.
@@ -97,17 +81,7 @@ double GaussianSource::Normal() {
 
 // ---- IMU ----
 
-std::vector<ParamError> Validate(const ImuParams& imu) {
-  std::vector<ParamError> e;
-  CheckPositive(e, "imu.rate", imu.rate);
-  if (!std::isfinite(imu.height)) e.push_back({"imu.height", "must be finite" + Got(imu.height)});
-  CheckNonNegative(e, "imu.gyro_noise", imu.gyro_noise);
-  CheckFinite(e, "imu.gyro_bias", imu.gyro_bias);
-  CheckNonNegative(e, "imu.gyro_bias_drift", imu.gyro_bias_drift);
-  CheckNonNegative(e, "imu.accel_noise", imu.accel_noise);
-  CheckFinite(e, "imu.accel_bias", imu.accel_bias);
-  return e;
-}
+std::vector<ParamError> Validate(const ImuParams& imu) { return common::ValidateFields(imu); }
 
 Imu::Imu(const ImuParams& params, std::uint64_t seed)
     : params_(params), rng_(seed), bias_(params.gyro_bias) {
@@ -135,18 +109,11 @@ ImuReading Imu::Sample(double t, const Params& p, const State& x, const Accelera
 
 // ---- encoders ----
 
-std::vector<ParamError> Validate(const EncoderParams& enc) {
-  std::vector<ParamError> e;
-  CheckPositive(e, "encoders.rate", enc.rate);
-  if (enc.counts_per_rev <= 0)
-    e.push_back({"encoders.counts_per_rev",
-                 "must be a positive integer (got " + std::to_string(enc.counts_per_rev) + ")"});
-  return e;
-}
+std::vector<ParamError> Validate(const EncoderParams& enc) { return common::ValidateFields(enc); }
 
 long QuantizeEncoderAngle(double angle, int counts_per_rev) {
   if (counts_per_rev <= 0)
-    throw std::invalid_argument("encoders.counts_per_rev must be a positive integer");
+    throw std::invalid_argument("encoder_counts must be a positive integer");
   if (!std::isfinite(angle))
     throw std::invalid_argument("QuantizeEncoderAngle: angle must be finite");
   const double q = 2 * std::numbers::pi / counts_per_rev;

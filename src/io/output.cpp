@@ -72,10 +72,10 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
   }
 }
 
-std::string FormatCsv(const SimulationResult& result) {
+std::string FormatCsv(const sim::SimulationResult& result) {
   std::string out;
   const bool with_motor = !result.samples.empty() && result.samples.front().motor.has_value();
-  const auto signals = Signals(with_motor, result.closed_loop.has_value());
+  const auto signals = sim::Signals(with_motor, result.closed_loop.has_value());
   out.reserve((result.samples.size() + 1) * signals.size() * 20);
   for (std::size_t i = 0; i < signals.size(); ++i) {
     if (i) out += ',';
@@ -86,7 +86,7 @@ std::string FormatCsv(const SimulationResult& result) {
     out += ']';
   }
   out += '\n';
-  for (const Sample& s : result.samples) {
+  for (const sim::Sample& s : result.samples) {
     for (std::size_t i = 0; i < signals.size(); ++i) {
       if (i) out += ',';
       AppendNumber(out, signals[i].get(s));
@@ -97,8 +97,8 @@ std::string FormatCsv(const SimulationResult& result) {
 }
 
 namespace {
-nlohmann::json ClosedLoopJson(const Scenario& sc, const ClosedLoopSummary& c) {
-  const control::ClosedLoopSpec& cl = *sc.closed_loop;
+nlohmann::json ClosedLoopJson(const scenario::Scenario& sc, const sim::ClosedLoopSummary& c) {
+  const sim::ClosedLoopSpec& cl = *sc.run.loop;
   nlohmann::json j;
   j["controller"] = {{"type", c.controller},
                      {"rate", cl.controller.rate},
@@ -120,7 +120,7 @@ nlohmann::json ClosedLoopJson(const Scenario& sc, const ClosedLoopSummary& c) {
   j["energy_drawn"] = c.energy_drawn;
   j["ticks"] = c.ticks;
   j["tracking"] = nlohmann::json::array();
-  for (const TrackingMetric& m : c.tracking) {
+  for (const sim::TrackingMetric& m : c.tracking) {
     j["tracking"].push_back({{"name", m.name},
                              {"unit", m.unit},
                              {"rms", m.rms},
@@ -141,47 +141,49 @@ nlohmann::json ClosedLoopJson(const Scenario& sc, const ClosedLoopSummary& c) {
 }
 }  // namespace
 
-nlohmann::json SummaryJson(const Scenario& sc, const SimulationResult& r,
-                           const IntegrationError* error) {
+nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationResult& r,
+                           const sim::IntegrationError* error) {
+  const sim::RunSpec& run = sc.run;
   nlohmann::json j;
   j["twip_version"] = "0.1.0";
   j["scenario"] = {{"name", sc.name},
                    {"source", sc.source},
                    {"description", sc.description},
                    {"preset", sc.preset},
-                   {"variant", VariantName(sc.variant)},
-                   {"duration", sc.duration},
-                   {"output_step", sc.output_step},
-                   {"integrator", sc.integrator == IntegratorKind::kRk4 ? "rk4" : "dopri5"},
-                   {"step", sc.step},
-                   {"rtol", sc.rtol},
-                   {"atol", sc.atol},
-                   {"max_step", sc.max_step},
-                   {"pitch_limit", sc.pitch_limit ? nlohmann::json(*sc.pitch_limit) : nlohmann::json()},
-                   {"floor_contact", sc.floor_contact},
-                   {"input_quantity", InputQuantityName(sc.input_quantity)},
-                   {"friction_coefficient", sc.friction_coefficient}};
+                   {"variant", VariantName(run.plant.variant)},
+                   {"duration", run.solver.duration},
+                   {"output_step", run.solver.output_step},
+                   {"integrator", run.solver.method == sim::Method::kRk4 ? "rk4" : "dopri5"},
+                   {"step", run.solver.Step()},
+                   {"rtol", run.solver.rtol},
+                   {"atol", run.solver.atol},
+                   {"max_step", run.solver.MaxStep()},
+                   {"pitch_limit", run.events.pitch_limit ? nlohmann::json(*run.events.pitch_limit)
+                                                          : nlohmann::json()},
+                   {"floor_contact", run.events.floor_contact},
+                   {"input_quantity", InputQuantityName(sim::DrivingQuantity(run))},
+                   {"friction_coefficient", run.checks.friction_coefficient}};
   nlohmann::json params;
   for (const ParamField& f : ParamFields()) {
-    params[std::string(f.name)] = {{"value", sc.params.*f.member}, {"unit", f.unit}};
+    params[std::string(f.name)] = {{"value", run.plant.robot.*f.member}, {"unit", f.unit}};
   }
   j["parameters"] = params;
-  if (sc.motor) {
+  if (run.plant.motor) {
     nlohmann::json mp;
     for (const drive::MotorParamField& f : drive::MotorParamFields()) {
-      mp[std::string(f.name)] = {{"value", MaybeFinite((*sc.motor).*f.member)}, {"unit", f.unit}};
+      mp[std::string(f.name)] = {{"value", MaybeFinite((*run.plant.motor).*f.member)}, {"unit", f.unit}};
     }
     j["motor"] = {{"preset", sc.motor_preset},
-                  {"back_emf_side", drive::BackEmfSideName(sc.motor->back_emf_side)},
-                  {"driven", sc.input_quantity == InputQuantity::kVoltage},
+                  {"back_emf_side", drive::BackEmfSideName(run.plant.motor->back_emf_side)},
+                  {"driven", sim::DrivingQuantity(run) == InputQuantity::kVoltage},
                   {"parameters", mp}};
   }
-  j["initial_state"] = StateJson(sc.initial);
+  j["initial_state"] = StateJson(run.initial);
   j["status"] = StatusName(r.status);
   if (!r.message.empty()) j["message"] = r.message;
   if (!r.samples.empty()) {
-    const Sample& first = r.samples.front();
-    const Sample& last = r.samples.back();
+    const sim::Sample& first = r.samples.front();
+    const sim::Sample& last = r.samples.back();
     j["final_time"] = last.t;
     j["final_state"] = StateJson(last.x);
     j["energy"] = {{"initial", EnergyJson(first.energy)},
@@ -234,10 +236,10 @@ nlohmann::json ComparisonJson(const RunComparison& c) {
           {"circle_fit_b", CircleJson(c.path_b)}};
 }
 
-std::string FormatSummaryText(const Scenario& sc, const SimulationResult& r) {
+std::string FormatSummaryText(const scenario::Scenario& sc, const sim::SimulationResult& r) {
   std::ostringstream os;
   os.precision(6);
-  os << sc.name << " [" << VariantName(sc.variant) << ", preset " << sc.preset << "]: "
+  os << sc.name << " [" << VariantName(sc.run.plant.variant) << ", preset " << sc.preset << "]: "
      << StatusName(r.status);
   if (!r.samples.empty()) os << " at t = " << r.samples.back().t << " s";
   os << " (" << r.stats.steps_accepted << " steps, " << r.wall_time * 1e3 << " ms)\n";
@@ -260,15 +262,16 @@ std::string FormatSummaryText(const Scenario& sc, const SimulationResult& r) {
        << " s in voltage saturation\n";
   }
   if (r.closed_loop) {
-    const ClosedLoopSummary& c = *r.closed_loop;
-    os << "  closed loop [" << c.controller << ", " << sc.closed_loop->controller.rate << " Hz, "
-       << estimation::EstimatorKindName(sc.closed_loop->estimator.kind) << "]: "
+    const sim::ClosedLoopSummary& c = *r.closed_loop;
+    const sim::ClosedLoopSpec& cl = *sc.run.loop;
+    os << "  closed loop [" << c.controller << ", " << cl.controller.rate << " Hz, "
+       << estimation::EstimatorKindName(cl.estimator.kind) << "]: "
        << (c.fell ? "fell at t = " + std::to_string(c.fall_time) + " s" : std::string("balanced"))
        << "; peak pitch " << c.peak_pitch << " rad, peak torque " << c.peak_torque << " N m";
-    if (sc.closed_loop->controller.output == InputQuantity::kVoltage)
+    if (cl.controller.output == InputQuantity::kVoltage)
       os << ", peak voltage " << c.peak_voltage << " V, peak current " << c.peak_current << " A";
     os << ", " << c.saturation_time << " s saturated, " << c.energy_drawn << " J drawn\n";
-    for (const TrackingMetric& m : c.tracking) {
+    for (const sim::TrackingMetric& m : c.tracking) {
       os << "    " << m.name << " error [" << m.unit << "]: rms " << m.rms << ", peak " << m.peak
          << ", final " << m.final << ", settled at " << m.settling_time << " s, overshoot "
          << m.overshoot << " %\n";
@@ -279,10 +282,10 @@ std::string FormatSummaryText(const Scenario& sc, const SimulationResult& r) {
   return os.str();
 }
 
-void WriteRun(const std::filesystem::path& dir, const Scenario& sc, const SimulationResult& r,
-              const IntegrationError* error) {
+void WriteRun(const std::filesystem::path& dir, const scenario::Scenario& sc, const sim::SimulationResult& r,
+              const sim::IntegrationError* error) {
   WriteFileAtomically(dir / "timeseries.csv", FormatCsv(r));
-  WriteFileAtomically(dir / "scenario.toml", ToToml(sc));
+  WriteFileAtomically(dir / "scenario.toml", scenario::ToToml(sc));
   WriteFileAtomically(dir / "summary.json", SummaryJson(sc, r, error).dump(2) + "\n");
 }
 

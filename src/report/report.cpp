@@ -59,7 +59,7 @@ bool ParseDouble(std::string_view s, double& v) {
 }
 
 std::string_view DescriptionOf(std::string_view name) {
-  for (const Signal& s : Signals(true))
+  for (const sim::Signal& s : sim::Signals(true))
     if (s.name == name) return s.description;
   return {};
 }

@@ -8,8 +8,8 @@
 
 #include "loop_run.hpp"
 
-namespace twip {
-namespace sim_detail {
+namespace twip::sim {
+namespace detail {
 namespace {
 
 // Error statistics of one quantity over the samples from t_start on.
@@ -71,16 +71,17 @@ std::vector<TrackingMetric> TrackingMetrics(const ClosedLoopSpec& cl, const std:
   return out;
 }
 
-}  // namespace sim_detail
+}  // namespace detail
 
 namespace {
 
-using sim_detail::LoopRun;
+using detail::LoopRun;
 
 // A run integrated on its own: SolveOde from instant to instant.
 template <int N>
-SimulationResult RunLoop(const Scenario& sc, const drive::MotorParams* motor) {
-  LoopRun<N> run(sc, motor);
+SimulationResult RunLoop(const RunSpec& spec, const drive::MotorParams* motor,
+                         control::Controller& controller, estimation::Estimator* estimator) {
+  LoopRun<N> run(spec, motor, controller, estimator);
   using V = typename LoopRun<N>::V;
   constexpr int M = LoopRun<N>::M;
   while (!run.Done()) {
@@ -88,10 +89,17 @@ SimulationResult RunLoop(const Scenario& sc, const drive::MotorParams* motor) {
     const std::vector<double>& seg_grid = run.SegmentGrid(t_next);
     auto rhs = [&run](double tt, const V& x, V& dx) { run.plant().Rhs(tt, x, dx); };
     auto observer = [&run](double ts, const V& zs) { run.Record(ts, zs); };
-    run.EndSegment(sim::SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid, observer,
-                                    run.Events()));
+    run.EndSegment(SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid, observer,
+                               run.Events()));
   }
   return run.Finish();
+}
+
+// Field errors of a controller design, named in the [controller] section.
+[[noreturn]] void RethrowInController(const SpecError& e) {
+  std::vector<FieldError> errors;
+  AppendPrefixed(errors, e.errors(), "controller.");
+  throw SpecError(std::move(errors));
 }
 
 }  // namespace
@@ -102,14 +110,56 @@ Params ParamsOnSlope(const Params& p, double slope) {
   return q;
 }
 
-SimulationResult SimulateClosedLoop(const Scenario& sc) {
-  if (!sc.closed_loop) throw std::invalid_argument("SimulateClosedLoop: the scenario has no [controller]");
-  const control::ControllerSpec& cs = sc.closed_loop->controller;
-  if (cs.output == InputQuantity::kTorque) return RunLoop<kStateSize>(sc, nullptr);
-  if (!sc.motor) throw std::invalid_argument("SimulateClosedLoop: voltage output needs [motor]");
-  SimulationResult r = sc.motor->L > 0 ? RunLoop<drive::kDrivenStateSize>(sc, &*sc.motor)
-                                       : RunLoop<kStateSize>(sc, &*sc.motor);
-  return r;
+namespace detail {
+
+std::unique_ptr<control::Controller> DesignLoopController(const RunSpec& spec) {
+  const control::ControllerSpec& cs = spec.loop->controller;
+  try {
+    return control::MakeController(
+        cs, spec.plant.robot, cs.output == InputQuantity::kVoltage ? spec.plant.motor : std::nullopt);
+  } catch (const SpecError& e) {
+    RethrowInController(e);
+  }
 }
 
-}  // namespace twip
+SimulationResult RunValidatedLoop(const RunSpec& spec, control::Controller& controller,
+                                  estimation::Estimator* estimator) {
+  const control::ControllerSpec& cs = spec.loop->controller;
+  if (cs.output == InputQuantity::kTorque)
+    return RunLoop<kStateSize>(spec, nullptr, controller, estimator);
+  const drive::MotorParams& m = *spec.plant.motor;
+  return m.L > 0 ? RunLoop<drive::kDrivenStateSize>(spec, &m, controller, estimator)
+                 : RunLoop<kStateSize>(spec, &m, controller, estimator);
+}
+
+}  // namespace detail
+
+namespace {
+
+void CheckLoopSpec(const RunSpec& spec) {
+  if (!spec.loop) throw SpecError("controller", "the run has no closed loop");
+  ThrowIfErrors(Validate(spec));
+}
+
+}  // namespace
+
+std::unique_ptr<control::Controller> MakeLoopController(const RunSpec& spec) {
+  CheckLoopSpec(spec);
+  return detail::DesignLoopController(spec);
+}
+
+SimulationResult SimulateClosedLoop(const RunSpec& spec, control::Controller& controller,
+                                    estimation::Estimator* estimator) {
+  CheckLoopSpec(spec);
+  if (estimator && !spec.loop->sensors.enabled)
+    throw SpecError("sensors.enabled", "a custom estimator needs the sensors enabled");
+  return detail::RunValidatedLoop(spec, controller, estimator);
+}
+
+SimulationResult SimulateClosedLoop(const RunSpec& spec) {
+  CheckLoopSpec(spec);
+  const std::unique_ptr<control::Controller> controller = detail::DesignLoopController(spec);
+  return detail::RunValidatedLoop(spec, *controller, nullptr);
+}
+
+}  // namespace twip::sim

@@ -18,40 +18,40 @@
 #include "twip/sim/closed_loop.hpp"
 #include "loop_run.hpp"
 
-namespace twip {
+namespace twip::sim {
 namespace {
 
-using sim_detail::kInf;
-using sim_detail::LoopRun;
+using detail::kInf;
+using detail::LoopRun;
 
 // |pitch| below which no terminal event of the run can fire, with a margin for the rounding of
 // the events' own functions: the pitch limit, and a quarter turn if the chassis can touch the
 // floor (its clearance r_w + extent cos(gamma) is positive for |gamma| < pi/2).
 template <int M>
-double SafePitch(const Scenario& sc, std::span<const sim::OdeEvent<M>> events) {
+double SafePitch(const EventSpec& ev, const Params& p, std::span<const OdeEvent<M>> events) {
   for (const auto& e : events)  // a new terminal event needs its bound here
     if (e.name != "pitch_limit" && e.name != "floor_contact")
       throw std::logic_error("SafePitch: no pitch bound for the event '" + e.name + "'");
   double safe = kInf;
-  if (sc.pitch_limit) safe = std::min(safe, *sc.pitch_limit);
-  if (sc.floor_contact && sc.params.chassis_extent > sc.params.r_w) safe = std::min(safe, std::numbers::pi / 2);
+  if (ev.pitch_limit) safe = std::min(safe, *ev.pitch_limit);
+  if (ev.floor_contact && p.chassis_extent > p.r_w) safe = std::min(safe, std::numbers::pi / 2);
   return safe * (1 - 1e-9) - 1e-9;
 }
 
 // A run's plant into lane i of the lanes' plant: its robot (and motors) and held input; and the
 // held input alone (the robot stays in its lane until its run changes it: a payload).
-void LoadLane(sim::TorquePlantLanes& lanes, int i, const sim_detail::LoopPlant<kStateSize>& p) {
+void LoadLane(sim::TorquePlantLanes& lanes, int i, const detail::LoopPlant<kStateSize>& p) {
   lanes.SetLane(i, p.k, Input{p.held.ch1, p.held.ch2});
 }
-void HoldLane(sim::TorquePlantLanes& lanes, int i, const sim_detail::LoopPlant<kStateSize>& p) {
+void HoldLane(sim::TorquePlantLanes& lanes, int i, const detail::LoopPlant<kStateSize>& p) {
   lanes.SetInput(i, Input{p.held.ch1, p.held.ch2});
 }
 template <int N>
-void LoadLane(sim::DrivenPlantLanes<N>& lanes, int i, const sim_detail::LoopPlant<N>& p) {
+void LoadLane(sim::DrivenPlantLanes<N>& lanes, int i, const detail::LoopPlant<N>& p) {
   lanes.SetLane(i, p.k, p.mc, p.AppliedVoltages());
 }
 template <int N>
-void HoldLane(sim::DrivenPlantLanes<N>& lanes, int i, const sim_detail::LoopPlant<N>& p) {
+void HoldLane(sim::DrivenPlantLanes<N>& lanes, int i, const detail::LoopPlant<N>& p) {
   lanes.SetInput(i, p.AppliedVoltages());
 }
 
@@ -301,24 +301,27 @@ namespace {
 // The plants the lanes have kernels for.
 enum class LanePlant { kTorque, kVoltage, kVoltageWithCurrents };
 
-std::optional<LanePlant> LanePlantOf(const Scenario& sc) {
-  if (!sc.closed_loop) return std::nullopt;
-  if (sc.closed_loop->controller.output == InputQuantity::kTorque) return LanePlant::kTorque;
-  if (!sc.motor) return std::nullopt;
-  return sc.motor->L > 0 ? LanePlant::kVoltageWithCurrents : LanePlant::kVoltage;
+std::optional<LanePlant> LanePlantOf(const RunSpec& spec) {
+  if (!spec.loop) return std::nullopt;
+  if (spec.loop->controller.output == InputQuantity::kTorque) return LanePlant::kTorque;
+  if (!spec.plant.motor) return std::nullopt;
+  return spec.plant.motor->L > 0 ? LanePlant::kVoltageWithCurrents : LanePlant::kVoltage;
 }
 
 // The runs of SimulateClosedLoopLanes, all with plant P8.
 template <class P8>
-std::vector<SimulationResult> RunInLanes(std::span<const Scenario* const> scenarios) {
+std::vector<SimulationResult> RunInLanes(std::span<const RunSpec* const> specs) {
   using Run = LoopRun<P8::kN>;
-  constexpr bool kVoltage = !std::is_same_v<P8, sim::TorquePlantLanes>;
-  const sim::ScopedFlushDenormals flush_denormals;
+  constexpr bool kVoltage = !std::is_same_v<P8, TorquePlantLanes>;
+  const ScopedFlushDenormals flush_denormals;
+  std::vector<std::unique_ptr<control::Controller>> controllers;
   std::vector<std::unique_ptr<Run>> runs;
   std::vector<double> safe;
-  for (const Scenario* sc : scenarios) {
-    runs.push_back(std::make_unique<Run>(*sc, kVoltage ? &*sc->motor : nullptr));
-    safe.push_back(SafePitch(*sc, runs.back()->Events()));
+  for (const RunSpec* spec : specs) {
+    controllers.push_back(detail::DesignLoopController(*spec));
+    runs.push_back(std::make_unique<Run>(*spec, kVoltage ? &*spec->plant.motor : nullptr,
+                                         *controllers.back(), nullptr));
+    safe.push_back(SafePitch(spec->events, spec->plant.robot, runs.back()->Events()));
   }
   std::vector<int> live;
   LaneWorkspace<P8> workspace;
@@ -345,60 +348,75 @@ std::vector<SimulationResult> RunInLanes(std::span<const Scenario* const> scenar
 
 }  // namespace
 
-bool CanRunInLanes(const Scenario& sc) {
-  return LanePlantOf(sc) && sc.integrator == IntegratorKind::kRk4;
+bool CanRunInLanes(const RunSpec& spec) {
+  return LanePlantOf(spec) && spec.solver.method == Method::kRk4;
 }
 
-bool SameTimeLine(const Scenario& a, const Scenario& b) {
-  if (!a.closed_loop || !b.closed_loop || LanePlantOf(a) != LanePlantOf(b)) return false;
-  const control::ClosedLoopSpec& ca = *a.closed_loop;
-  const control::ClosedLoopSpec& cb = *b.closed_loop;
-  const auto imu_period = [](const control::ClosedLoopSpec& c) { return c.sensors.enabled ? 1 / c.sensors.imu.rate : kInf; };
-  const auto enc_period = [](const control::ClosedLoopSpec& c) {
+bool SameTimeLine(const RunSpec& a, const RunSpec& b) {
+  if (!a.loop || !b.loop || LanePlantOf(a) != LanePlantOf(b)) return false;
+  const ClosedLoopSpec& ca = *a.loop;
+  const ClosedLoopSpec& cb = *b.loop;
+  const auto imu_period = [](const ClosedLoopSpec& c) {
+    return c.sensors.enabled ? 1 / c.sensors.imu.rate : kInf;
+  };
+  const auto enc_period = [](const ClosedLoopSpec& c) {
     return c.sensors.enabled ? 1 / c.sensors.encoders.rate : kInf;
   };
   // A push's start and end and a payload's time are instants too (their forces and masses may
   // differ from lane to lane).
-  const auto push_times = [](const control::ClosedLoopSpec& c) {
-    return c.disturbance.push ? std::array{c.disturbance.push->t, c.disturbance.push->duration} : std::array{kInf, kInf};
+  const auto push_times = [](const ClosedLoopSpec& c) {
+    return c.disturbance.push ? std::array{c.disturbance.push->t, c.disturbance.push->duration}
+                              : std::array{kInf, kInf};
   };
-  const auto payload_time = [](const control::ClosedLoopSpec& c) {
+  const auto payload_time = [](const ClosedLoopSpec& c) {
     return c.disturbance.payload ? c.disturbance.payload->t : kInf;
   };
-  return a.variant == b.variant && a.integrator == b.integrator && a.step == b.step && a.duration == b.duration &&
-         a.output_step == b.output_step && a.pitch_limit == b.pitch_limit && a.floor_contact == b.floor_contact &&
+  const SolverSpec &sa = a.solver, &sb = b.solver;
+  return a.plant.variant == b.plant.variant && sa.method == sb.method && sa.Step() == sb.Step() &&
+         sa.duration == sb.duration && sa.output_step == sb.output_step &&
+         a.events.pitch_limit == b.events.pitch_limit &&
+         a.events.floor_contact == b.events.floor_contact &&
          ca.controller.rate == cb.controller.rate && ca.controller.delay == cb.controller.delay &&
-         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb) && push_times(ca) == push_times(cb) &&
-         payload_time(ca) == payload_time(cb);
+         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb) &&
+         push_times(ca) == push_times(cb) && payload_time(ca) == payload_time(cb);
 }
 
-std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios) {
-  if (scenarios.empty()) return {};
-  if (scenarios.size() > static_cast<std::size_t>(sim::kLaneCount))
-    throw std::invalid_argument("SimulateClosedLoopLanes: more scenarios than lanes");
-  for (const Scenario* sc : scenarios) {
-    if (!CanRunInLanes(*sc)) throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' cannot run in lanes");
-    if (!SameTimeLine(*sc, *scenarios[0]))
-      throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' has another time line");
+std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const RunSpec* const> specs) {
+  if (specs.empty()) return {};
+  if (specs.size() > static_cast<std::size_t>(kLaneCount))
+    throw std::invalid_argument("SimulateClosedLoopLanes: more runs than lanes");
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const RunSpec& spec = *specs[k];
+    if (!CanRunInLanes(spec))
+      throw std::invalid_argument("SimulateClosedLoopLanes: run " + std::to_string(k) +
+                                  " cannot run in lanes");
+    if (!SameTimeLine(spec, *specs[0]))
+      throw std::invalid_argument("SimulateClosedLoopLanes: run " + std::to_string(k) +
+                                  " has another time line");
+    ThrowIfErrors(Validate(spec));
   }
-  switch (*LanePlantOf(*scenarios[0])) {
-    case LanePlant::kTorque: return RunInLanes<sim::TorquePlantLanes>(scenarios);
-    case LanePlant::kVoltage: return RunInLanes<sim::DrivenPlantLanes<kStateSize>>(scenarios);
-    case LanePlant::kVoltageWithCurrents: return RunInLanes<sim::DrivenPlantLanes<drive::kDrivenStateSize>>(scenarios);
+  switch (*LanePlantOf(*specs[0])) {
+    case LanePlant::kTorque: return RunInLanes<TorquePlantLanes>(specs);
+    case LanePlant::kVoltage: return RunInLanes<DrivenPlantLanes<kStateSize>>(specs);
+    case LanePlant::kVoltageWithCurrents:
+      return RunInLanes<DrivenPlantLanes<drive::kDrivenStateSize>>(specs);
   }
   return {};
 }
 
-std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<const Scenario* const> scenarios) {
-  std::vector<std::optional<SimulationResult>> out(scenarios.size());
+std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(
+    std::span<const RunSpec* const> specs) {
+  std::vector<std::optional<SimulationResult>> out(specs.size());
   std::vector<std::size_t> lanes;
-  for (std::size_t k = 0; k < scenarios.size() && lanes.size() < static_cast<std::size_t>(sim::kLaneCount); ++k) {
-    const Scenario* sc = scenarios[k];
-    if (sc && CanRunInLanes(*sc) && (lanes.empty() || SameTimeLine(*sc, *scenarios[lanes[0]]))) lanes.push_back(k);
+  for (std::size_t k = 0; k < specs.size() && lanes.size() < static_cast<std::size_t>(kLaneCount);
+       ++k) {
+    const RunSpec* spec = specs[k];
+    if (spec && CanRunInLanes(*spec) && (lanes.empty() || SameTimeLine(*spec, *specs[lanes[0]])))
+      lanes.push_back(k);
   }
   if (lanes.size() < 2) return out;
-  std::vector<const Scenario*> batch;
-  for (std::size_t k : lanes) batch.push_back(scenarios[k]);
+  std::vector<const RunSpec*> batch;
+  for (std::size_t k : lanes) batch.push_back(specs[k]);
   try {
     std::vector<SimulationResult> res = SimulateClosedLoopLanes(batch);
     for (std::size_t j = 0; j < lanes.size(); ++j) out[lanes[j]] = std::move(res[j]);
@@ -408,4 +426,4 @@ std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<cons
   return out;
 }
 
-}  // namespace twip
+}  // namespace twip::sim

@@ -21,9 +21,8 @@
 #include "run_common.hpp"
 #include "twip/sim/torque_plant.hpp"
 
-namespace twip::sim_detail {
+namespace twip::sim::detail {
 
-using control::ClosedLoopSpec;
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Instants that coincide up to rounding (k/rate computed for different rates) are one instant.
@@ -69,7 +68,8 @@ struct LoopPlant {
   double g_full = 9.81;                      // gravity before the slope split [m/s^2]
   InputValues held;                          // command on the plant [N m or V]
   bool push_active = false;
-  control::PushSpec push;
+  PushSpec push;
+  double push_height = 0;                    // push.height or the robot's h [m]
   double slope = 0, slope_direction = 0;
 
   long revision = 0;                         // counts SetParams (the lanes reload a changed robot)
@@ -91,9 +91,9 @@ struct LoopPlant {
   // Whether a push or a slope acts now.
   bool HasLoads() const { return push_active || slope != 0; }
   // The loads now: the push's force (zero when it is not acting) and the slope's pull.
-  sim::PlantLoads LoadValues() const {
-    sim::PlantLoads l;
-    if (push_active) l.push = {push.force_x, push.force_y, 0, push.height};
+  PlantLoads LoadValues() const {
+    PlantLoads l;
+    if (push_active) l.push = {push.force_x, push.force_y, 0, push_height};
     if (slope != 0) {
       l.slope_accel = g_full * std::sin(slope);
       l.slope_direction = slope_direction;
@@ -107,35 +107,35 @@ struct LoopPlant {
   // the along-floor gravity of a slope.
   int Loads(const State& x, std::array<AppliedForce, 3>& out) const {
     int n = 0;
-    if (push_active) out[n++] = {push.force_x, push.force_y, 0, push.height};
+    if (push_active) out[n++] = {push.force_x, push.force_y, 0, push_height};
     if (slope != 0) {
-      const auto s = sim::CalcSlopeLoads(LoadValues(), x);
+      const auto s = CalcSlopeLoads(LoadValues(), x);
       out[n++] = s[0];
       out[n++] = s[1];
     }
     return n;
   }
   GeneralizedForces Generalized(const State& x) const {
-    return HasLoads() ? sim::CalcLoadForces(LoadValues(), x) : GeneralizedForces{};
+    return HasLoads() ? CalcLoadForces(LoadValues(), x) : GeneralizedForces{};
   }
 
-  void Rhs(double, const sim::Vec<M>& z, sim::Vec<M>& dz) const {
+  void Rhs(double, const Vec<M>& z, Vec<M>& dz) const {
     const State q = z.template head<kStateSize>();
     const GeneralizedForces qe = Generalized(q);
     if constexpr (N == kStateSize) {
-      if (!motor) return sim::CalcTorquePlantTimeDerivatives(k, variant, Input{held.ch1, held.ch2}, qe, z, dz);
+      if (!motor) return CalcTorquePlantTimeDerivatives(k, variant, Input{held.ch1, held.ch2}, qe, z, dz);
     }
-    sim::CalcDrivenPlantTimeDerivatives<double, double, N>(k, mc, variant, AppliedVoltages(), qe, z, dz);
+    CalcDrivenPlantTimeDerivatives<double, double, N>(k, mc, variant, AppliedVoltages(), qe, z, dz);
   }
 
   // True accelerations at z under the held command (what an accelerometer feels).
-  AccelerationsT<double> Accelerations(const sim::Vec<M>& z) const {
-    sim::Vec<M> dz;
+  AccelerationsT<double> Accelerations(const Vec<M>& z) const {
+    Vec<M> dz;
     Rhs(0, z, dz);
     return {dz[kU], dz[kThetaDot], dz[kGammaDot]};
   }
 
-  Sample At(double t, const sim::Vec<M>& z) const {
+  Sample At(double t, const Vec<M>& z) const {
     const State q = z.template head<kStateSize>();
     std::array<AppliedForce, 3> loads;
     const int n = Loads(q, loads);
@@ -148,12 +148,12 @@ struct LoopPlant {
 
 // Which channels a run tracks (pitch, speed or position, yaw rate or heading, path), with their
 // error statistics over the samples.
-std::vector<TrackingMetric> TrackingMetrics(const control::ClosedLoopSpec& cl, const std::vector<Sample>& s);
+std::vector<TrackingMetric> TrackingMetrics(const ClosedLoopSpec& cl, const std::vector<Sample>& s);
 
 // One closed-loop run: everything but the integration of the plant between two instants, so that
 // the same code serves a run integrated on its own (SolveOde per segment, RunLoop below) and
 // runs integrated together in SIMD lanes (sim/batch.cpp). Use:
-//   LoopRun r(sc, motor);
+//   LoopRun r(spec, motor, controller, estimator);
 //   while (!r.Done()) { t_next = r.NextInstant(); grid = r.SegmentGrid(t_next);
 //                       ode = <integrate r.plant() from r.t(), r.z() to t_next, sampling grid
 //                              into r.Record and checking r.Events()>; r.EndSegment(ode); }
@@ -163,26 +163,27 @@ class LoopRun {
  public:
   using Plant = LoopPlant<N>;
   static constexpr int M = Plant::M;
-  using V = sim::Vec<M>;
+  using V = Vec<M>;
 
-  LoopRun(const Scenario& sc, const drive::MotorParams* motor)
-      : sc_(sc),
-        cl_(*sc.closed_loop),
+  /// `controller` (and `estimator`, when given) must outlive the run.
+  LoopRun(const RunSpec& spec, const drive::MotorParams* motor, control::Controller& controller,
+          estimation::Estimator* estimator)
+      : spec_(spec),
+        cl_(*spec.loop),
         cs_(cl_.controller),
         dist_(cl_.disturbance),
         wall_start_(std::chrono::steady_clock::now()),
-        // The controller is designed on the nominal robot (no payload, flat floor).
-        controller_(control::MakeController(cs_, sc.params,
-                                            cs_.output == InputQuantity::kVoltage ? sc.motor : std::nullopt)),
-        reference_(cl_.reference, sc.params, sc.initial),
-        estimation_(cl_.sensors, cl_.estimator, sc.params, sc.initial) {
-    plant_.variant = sc.variant;
+        controller_(&controller),
+        reference_(cl_.reference, spec.plant.robot, spec.initial),
+        estimation_(cl_.sensors, cl_.estimator, spec.plant.robot, spec.initial, estimator) {
+    const Params& robot = spec.plant.robot;
+    plant_.variant = spec.plant.variant;
     plant_.SetMotor(motor);
-    plant_.SetParams(ParamsOnSlope(sc.params, dist_.slope));
-    plant_.g_full = sc.params.g;
+    plant_.SetParams(ParamsOnSlope(robot, dist_.slope));
+    plant_.g_full = robot.g;
     plant_.slope = dist_.slope;
     plant_.slope_direction = dist_.slope_direction;
-    if (dist_.push) plant_.push = *dist_.push;
+    if (dist_.push) plant_.push = *dist_.push, plant_.push_height = dist_.push->height.value_or(robot.h);
     limit_ = cs_.output == InputQuantity::kVoltage ? motor->V_max : cs_.torque_limit;
     tick_ = Periodic(1.0 / cs_.rate);
     imu_ = Periodic(estimation_.ImuPeriod());
@@ -190,29 +191,25 @@ class LoopRun {
     if (dist_.push) push_start_ = dist_.push->t, push_end_ = dist_.push->t + dist_.push->duration;
     if (dist_.payload) payload_time_ = dist_.payload->t;
 
-    opt_.method = sc.integrator == IntegratorKind::kRk4 ? sim::Method::kRk4 : sim::Method::kDormandPrince54;
-    opt_.step = sc.step;
-    opt_.rtol = sc.rtol;
-    opt_.atol = sc.atol;
-    opt_.max_step = sc.max_step;
-    events_ = sim_detail::TerminalEvents<M>(sc, plant_.p);
+    opt_ = ToOdeOptions(spec.solver);
+    events_ = TerminalEvents<M>(spec.events, plant_.p);
 
     summary_.controller = std::string(control::ControllerKindName(cs_.kind));
     summary_.design_poles = controller_->DesignPoles();
     summary_.gain = controller_->Gain();
-    grid_ = sim_detail::OutputGrid(sc.duration, sc.output_step);
+    grid_ = OutputGrid(spec.solver.duration, spec.solver.output_step);
     res_.samples.reserve(grid_.size());
-    z_.template head<kStateSize>() = sc.initial;
+    z_.template head<kStateSize>() = spec.initial;
     Instant(0);
     if (gi_ < grid_.size() && SameInstant(grid_[gi_], 0)) Record(0, z_), ++gi_;
-    done_ = !(0 < sc.duration && !SameInstant(0, sc.duration));
+    done_ = !(0 < spec.solver.duration && !SameInstant(0, spec.solver.duration));
   }
   LoopRun(const LoopRun&) = delete;
   LoopRun& operator=(const LoopRun&) = delete;
 
   const Plant& plant() const { return plant_; }
-  const sim::OdeOptions& options() const { return opt_; }
-  std::span<const sim::OdeEvent<M>> Events() const { return events_; }
+  const OdeOptions& options() const { return opt_; }
+  std::span<const OdeEvent<M>> Events() const { return events_; }
   double t() const { return t_; }
   const V& z() const { return z_; }
   bool Done() const { return done_; }
@@ -240,7 +237,7 @@ class LoopRun {
 
   /// Takes the segment's outcome: a completed one goes on with the instant at its end, a failed
   /// one or a terminal event ends the run.
-  void EndSegment(const sim::OdeResult<M>& ode) {
+  void EndSegment(const OdeResult<M>& ode) {
     stats_.steps_accepted += ode.stats.steps_accepted;
     stats_.steps_rejected += ode.stats.steps_rejected;
     stats_.rhs_evaluations += ode.stats.rhs_evaluations;
@@ -249,17 +246,17 @@ class LoopRun {
     if (held_saturated_) summary_.saturation_time += ode.t_final - t_;
     z_ = ode.x_final;
     t_ = ode.t_final;
-    if (ode.status != sim::OdeStatus::kCompleted) {
+    if (ode.status != OdeStatus::kCompleted) {
       status_ = ode.status;
       message_ = ode.message;
-      for (const auto& e : ode.events) res_.events.push_back(sim_detail::DescribeEvent(sc_, e.name, e.t));
+      for (const auto& e : ode.events) res_.events.push_back(DescribeEvent(spec_.events, e.name, e.t));
       if (res_.samples.empty() || res_.samples.back().t < t_) Record(t_, z_);
       done_ = true;
       return;
     }
     Instant(t_);
     if (gi_ < grid_.size() && SameInstant(grid_[gi_], t_)) Record(t_, z_), ++gi_;
-    done_ = !(t_ < sc_.duration && !SameInstant(t_, sc_.duration));
+    done_ = !(t_ < spec_.solver.duration && !SameInstant(t_, spec_.solver.duration));
   }
 
   /// The result with its figures of merit.
@@ -267,7 +264,7 @@ class LoopRun {
     res_.status = status_;
     res_.message = message_;
     res_.stats = stats_;
-    sim_detail::CheckSamples(sc_, res_);
+    CheckSamples(spec_.checks, res_);
     for (const SimulationEvent& e : res_.events) {
       summary_.fell = true;
       summary_.fall_time = e.t;
@@ -297,7 +294,10 @@ class LoopRun {
   // Everything that happens at instant t, in the documented order.
   void Instant(double now) {
     if (SameInstant(now, payload_time_) || (payload_time_ < now)) {
-      plant_.SetParams(ParamsOnSlope(WithPayload(sc_.params, dist_.payload->mass, dist_.payload->height), dist_.slope));
+      const Params& robot = spec_.plant.robot;
+      plant_.SetParams(ParamsOnSlope(
+          WithPayload(robot, dist_.payload->mass, dist_.payload->height.value_or(robot.h)),
+          dist_.slope));
       payload_time_ = kInf;
     }
     if (SameInstant(now, push_start_) || push_start_ < now) plant_.push_active = true, push_start_ = kInf;
@@ -344,18 +344,18 @@ class LoopRun {
     loop_.encoder1 = m.encoder1;
     loop_.encoder2 = m.encoder2;
     next_instant_ = std::min({tick_.Next(), imu_.Next(), enc_.Next(), push_start_, push_end_, payload_time_,
-                              sc_.duration});
+                              spec_.solver.duration});
     if (!pending_.empty()) next_instant_ = std::min(next_instant_, pending_.front().t);
     if (!(next_instant_ > now)) next_instant_ = std::nextafter(now, kInf);  // guard; instants are processed at t
   }
 
-  const Scenario& sc_;
+  const RunSpec& spec_;
   const ClosedLoopSpec& cl_;
   const control::ControllerSpec& cs_;
-  const control::DisturbanceSpec& dist_;
+  const DisturbanceSpec& dist_;
   std::chrono::steady_clock::time_point wall_start_;
   Plant plant_;
-  std::unique_ptr<control::Controller> controller_;
+  control::Controller* controller_;
   control::Reference reference_;
   estimation::Estimation estimation_;
   double limit_ = kInf;
@@ -363,8 +363,8 @@ class LoopRun {
   std::deque<Pending> pending_;  // delayed commands
   double push_start_ = kInf, push_end_ = kInf, payload_time_ = kInf;
   double next_instant_ = kInf;  // NextInstant(), set by each Instant
-  sim::OdeOptions opt_;
-  std::vector<sim::OdeEvent<M>> events_;
+  OdeOptions opt_;
+  std::vector<OdeEvent<M>> events_;
   SimulationResult res_;
   ClosedLoopSummary summary_;
   LoopSample loop_;  // the controller's view, held between instants
@@ -373,10 +373,10 @@ class LoopRun {
   std::size_t gi_ = 0;
   V z_ = V::Zero();
   double t_ = 0;
-  sim::OdeStats stats_;
-  sim::OdeStatus status_ = sim::OdeStatus::kCompleted;
+  OdeStats stats_;
+  OdeStatus status_ = OdeStatus::kCompleted;
   std::string message_;
   bool done_ = false;  // Done(): stopped, or t() at the end (set where t() changes)
 };
 
-}  // namespace twip::sim_detail
+}  // namespace twip::sim::detail

@@ -3,14 +3,15 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "twip/scenario/scenario.hpp"
+#include "twip/sim/spec.hpp"
 #include "twip/numerics/ode.hpp"
 #include "twip/sim/simulate.hpp"
 
-namespace twip::sim_detail {
+namespace twip::sim::detail {
 
 /// 0, step, 2 step, ... up to duration, and duration itself [s].
 std::vector<double> OutputGrid(double duration, double step);
@@ -18,21 +19,24 @@ std::vector<double> OutputGrid(double duration, double step);
 /// "0.25 s"
 std::string FormatTime(double t);
 
-/// The scenario's terminal events (pitch limit, chassis on the floor) on the first 9 components
+/// The integrator settings of a solver spec.
+OdeOptions ToOdeOptions(const SolverSpec& s);
+
+/// The run's terminal events (pitch limit, chassis on the floor) on the first 9 components
 /// of an M-component state; `p` must outlive the events.
 template <int M>
-std::vector<sim::OdeEvent<M>> TerminalEvents(const Scenario& sc, const Params& p) {
-  using V = sim::Vec<M>;
-  std::vector<sim::OdeEvent<M>> events;
-  if (sc.pitch_limit) {
-    const double lim = *sc.pitch_limit;
+std::vector<OdeEvent<M>> TerminalEvents(const EventSpec& ev, const Params& p) {
+  using V = Vec<M>;
+  std::vector<OdeEvent<M>> events;
+  if (ev.pitch_limit) {
+    const double lim = *ev.pitch_limit;
     events.push_back({"pitch_limit",
                       [lim](double, const V& x) {
                         return lim - std::abs(std::atan2(std::sin(x[kGamma]), std::cos(x[kGamma])));
                       },
                       -1, true});
   }
-  if (sc.floor_contact && p.chassis_extent > p.r_w) {
+  if (ev.floor_contact && p.chassis_extent > p.r_w) {
     events.push_back({"floor_contact",
                       [&p](double, const V& x) {
                         return CalcChassisClearance(p, State(x.template head<kStateSize>()));
@@ -43,9 +47,15 @@ std::vector<sim::OdeEvent<M>> TerminalEvents(const Scenario& sc, const Params& p
 }
 
 /// The SimulationEvent for a located terminal event.
-SimulationEvent DescribeEvent(const Scenario& sc, const std::string& name, double t);
+SimulationEvent DescribeEvent(const EventSpec& ev, const std::string& name, double t);
+
+/// The controller of spec.loop (a spec that Validate accepts), or SpecError naming the field.
+std::unique_ptr<control::Controller> DesignLoopController(const RunSpec& spec);
+/// The closed loop of a spec that Validate accepts.
+SimulationResult RunValidatedLoop(const RunSpec& spec, control::Controller& controller,
+                                  estimation::Estimator* estimator);
 
 /// Energy change, friction and lift-off figures and warnings over res.samples.
-void CheckSamples(const Scenario& sc, SimulationResult& res);
+void CheckSamples(const CheckSpec& checks, SimulationResult& res);
 
-}  // namespace twip::sim_detail
+}  // namespace twip::sim::detail

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace twip {
+namespace twip::sim {
 namespace {
 
 // Motor columns of a sample without motors read 0 (only torque-driven samples lack them).
@@ -121,19 +121,19 @@ const std::array<Signal, 25> kLoopSignals{{
 // Torque inputs: the mechanics alone.
 struct TorquePlant {
   static constexpr int N = kStateSize;
-  const Scenario& sc;
-  ModelConstants k{sc.params};  // the constant mass-matrix terms, computed once
+  const RunSpec& spec;
+  ModelConstants k{spec.plant.robot};  // the constant mass-matrix terms, computed once
 
   Input Torques(double t) const {
-    const InputValues v = sc.input.At(t);
+    const InputValues v = spec.input.signal.At(t);
     return {v.ch1, v.ch2};
   }
-  sim::Vec<N> Initial() const { return sc.initial; }
-  void Rhs(double t, const sim::Vec<N>& x, sim::Vec<N>& dx) const {
-    dx = CalcTimeDerivatives(k, sc.variant, State(x), Torques(t));
+  Vec<N> Initial() const { return spec.initial; }
+  void Rhs(double t, const Vec<N>& x, Vec<N>& dx) const {
+    dx = CalcTimeDerivatives(k, spec.plant.variant, State(x), Torques(t));
   }
-  Sample At(double t, const sim::Vec<N>& x) const {
-    return MakeSample(sc.params, sc.variant, t, State(x), Torques(t));
+  Sample At(double t, const Vec<N>& x) const {
+    return MakeSample(spec.plant.robot, spec.plant.variant, t, State(x), Torques(t));
   }
 };
 
@@ -141,70 +141,63 @@ struct TorquePlant {
 template <int Size>
 struct VoltagePlant {
   static constexpr int N = Size;
-  const Scenario& sc;
+  const RunSpec& spec;
   const drive::MotorParams& m;
 
   drive::VoltageInput Voltages(double t) const {
-    const InputValues v = sc.input.At(t);
+    const InputValues v = spec.input.signal.At(t);
     return {v.ch1, v.ch2};
   }
-  sim::Vec<N> Initial() const {
-    sim::Vec<N> x = sim::Vec<N>::Zero();
-    x.template head<kStateSize>() = sc.initial;
+  Vec<N> Initial() const {
+    Vec<N> x = Vec<N>::Zero();
+    x.template head<kStateSize>() = spec.initial;
     return x;
   }
-  void Rhs(double t, const sim::Vec<N>& x, sim::Vec<N>& dx) const {
-    dx = drive::CalcDrivenTimeDerivatives<double, N>(sc.params, m, sc.variant, x, Voltages(t));
+  void Rhs(double t, const Vec<N>& x, Vec<N>& dx) const {
+    dx = drive::CalcDrivenTimeDerivatives<double, N>(spec.plant.robot, m, spec.plant.variant, x,
+                                                     Voltages(t));
   }
-  Sample At(double t, const sim::Vec<N>& x) const {
-    return MakeDrivenSample<N>(sc.params, m, sc.variant, t, x, Voltages(t));
+  Sample At(double t, const Vec<N>& x) const {
+    return MakeDrivenSample<N>(spec.plant.robot, m, spec.plant.variant, t, x, Voltages(t));
   }
 };
 
 template <class Plant>
-SimulationResult Run(const Scenario& sc, const Plant& plant) {
+SimulationResult Run(const RunSpec& spec, const Plant& plant) {
   constexpr int N = Plant::N;
-  using V = sim::Vec<N>;
+  using V = Vec<N>;
   const auto wall_start = std::chrono::steady_clock::now();
-  const Params& p = sc.params;
+  const SolverSpec& sol = spec.solver;
 
   auto rhs = [&plant](double t, const V& x, V& dx) { plant.Rhs(t, x, dx); };
-
-  sim::OdeOptions opt;
-  opt.method = sc.integrator == IntegratorKind::kRk4 ? sim::Method::kRk4
-                                                      : sim::Method::kDormandPrince54;
-  opt.step = sc.step;
-  opt.rtol = sc.rtol;
-  opt.atol = sc.atol;
-  opt.max_step = sc.max_step;
-
-  const std::vector<sim::OdeEvent<N>> events = sim_detail::TerminalEvents<N>(sc, p);
+  const OdeOptions opt = detail::ToOdeOptions(sol);
+  const std::vector<OdeEvent<N>> events = detail::TerminalEvents<N>(spec.events, spec.plant.robot);
 
   SimulationResult res;
-  const std::vector<double> grid = sim_detail::OutputGrid(sc.duration, sc.output_step);
+  const std::vector<double> grid = detail::OutputGrid(sol.duration, sol.output_step);
   res.samples.reserve(grid.size());
   auto observer = [&](double t, const V& x) { res.samples.push_back(plant.At(t, x)); };
-  const std::vector<double> breaks = sc.input.Breakpoints(0.0, sc.duration);
-  const sim::OdeResult<N> ode =
-      sim::SolveOde<N>(rhs, 0.0, sc.duration, plant.Initial(), opt, grid, observer,
-                       std::span<const sim::OdeEvent<N>>(events), breaks);
+  const std::vector<double> breaks = spec.input.signal.Breakpoints(0.0, sol.duration);
+  const OdeResult<N> ode = SolveOde<N>(rhs, 0.0, sol.duration, plant.Initial(), opt, grid,
+                                       observer, std::span<const OdeEvent<N>>(events), breaks);
   res.status = ode.status;
   res.message = ode.message;
   res.stats = ode.stats;
-  for (const auto& e : ode.events) res.events.push_back(sim_detail::DescribeEvent(sc, e.name, e.t));
+  for (const auto& e : ode.events)
+    res.events.push_back(detail::DescribeEvent(spec.events, e.name, e.t));
   // The event time itself is the run's last sample, so its final state is recorded.
-  if (ode.status == sim::OdeStatus::kTerminalEvent &&
+  if (ode.status == OdeStatus::kTerminalEvent &&
       (res.samples.empty() || res.samples.back().t < ode.t_final)) {
     res.samples.push_back(plant.At(ode.t_final, ode.x_final));
   }
 
-  sim_detail::CheckSamples(sc, res);
+  detail::CheckSamples(spec.checks, res);
   res.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;
 }
 
-MotorSummary SummariseMotors(const Scenario& sc, const SimulationResult& r) {
+MotorSummary SummariseMotors(const RunSpec& spec, const SimulationResult& r) {
   MotorSummary m;
   for (const Sample& s : r.samples) {
     const drive::MotorOutputs& o = *s.motor;
@@ -213,13 +206,23 @@ MotorSummary SummariseMotors(const Scenario& sc, const SimulationResult& r) {
     m.peak_power = std::max(m.peak_power, std::abs(o.P1 + o.P2));
   }
   const double t_end = r.samples.empty() ? 0.0 : r.samples.back().t;
-  m.saturation_time = sc.input.TimeBeyond(sc.motor->V_max, 0.0, t_end);
+  m.saturation_time = spec.input.signal.TimeBeyond(spec.plant.motor->V_max, 0.0, t_end);
   return m;
 }
 
 }  // namespace
 
-namespace sim_detail {
+namespace detail {
+
+OdeOptions ToOdeOptions(const SolverSpec& s) {
+  OdeOptions opt;
+  opt.method = s.method;
+  opt.step = s.Step();
+  opt.rtol = s.rtol;
+  opt.atol = s.atol;
+  opt.max_step = s.MaxStep();
+  return opt;
+}
 
 std::vector<double> OutputGrid(double duration, double step) {
   std::vector<double> grid;
@@ -237,16 +240,16 @@ std::string FormatTime(double t) {
   return os.str();
 }
 
-SimulationEvent DescribeEvent(const Scenario& sc, const std::string& name, double t) {
+SimulationEvent DescribeEvent(const EventSpec& ev, const std::string& name, double t) {
   if (name == "pitch_limit") {
     return {name, t,
-            "the chassis fell past the pitch limit of " + std::to_string(*sc.pitch_limit) +
+            "the chassis fell past the pitch limit of " + std::to_string(*ev.pitch_limit) +
                 " rad at t = " + FormatTime(t)};
   }
   return {name, t, "the chassis touched the floor at t = " + FormatTime(t)};
 }
 
-void CheckSamples(const Scenario& sc, SimulationResult& res) {
+void CheckSamples(const CheckSpec& checks, SimulationResult& res) {
   res.min_normal_force = std::numeric_limits<double>::infinity();
   double first_slip = -1, first_lift = -1;
   if (!res.samples.empty()) {
@@ -270,13 +273,13 @@ void CheckSamples(const Scenario& sc, SimulationResult& res) {
       }
       const double mu = std::max(s.forces.mu1, s.forces.mu2);
       res.max_mu_required = std::max(res.max_mu_required, mu);
-      if (mu > sc.friction_coefficient && first_slip < 0) first_slip = s.t;
+      if (mu > checks.friction_coefficient && first_slip < 0) first_slip = s.t;
     }
   }
   if (first_slip >= 0) {
     std::ostringstream os;
     os << "rolling without slip needs a friction coefficient up to " << res.max_mu_required
-       << ", above mu = " << sc.friction_coefficient << " (first at t = " << FormatTime(first_slip)
+       << ", above mu = " << checks.friction_coefficient << " (first at t = " << FormatTime(first_slip)
        << "): the no-slip model is not valid there";
     res.warnings.push_back(os.str());
   }
@@ -288,7 +291,7 @@ void CheckSamples(const Scenario& sc, SimulationResult& res) {
   }
 }
 
-}  // namespace sim_detail
+}  // namespace detail
 
 std::span<const Signal> Signals(bool with_motor, bool with_loop) {
   static const std::array<std::vector<Signal>, 4> lists = [] {
@@ -335,26 +338,29 @@ template Sample MakeDrivenSample<drive::kDrivenStateSize>(
     const Eigen::Matrix<double, drive::kDrivenStateSize, 1>&, const drive::VoltageInput&,
     std::span<const AppliedForce>);
 
-SimulationResult Simulate(const Scenario& sc) {
-  if (sc.closed_loop) return SimulateClosedLoop(sc);
-  if (sc.input_quantity == InputQuantity::kTorque) return Run(sc, TorquePlant{sc});
-  if (!sc.motor) throw std::invalid_argument("Simulate: voltage inputs need Scenario::motor");
-  const drive::MotorParams& m = *sc.motor;
-  SimulationResult r = m.L > 0 ? Run(sc, VoltagePlant<drive::kDrivenStateSize>{sc, m})
-                               : Run(sc, VoltagePlant<kStateSize>{sc, m});
-  r.motor = SummariseMotors(sc, r);
+SimulationResult Simulate(const RunSpec& spec) {
+  ThrowIfErrors(Validate(spec));
+  if (spec.loop) {
+    const std::unique_ptr<control::Controller> controller = detail::DesignLoopController(spec);
+    return detail::RunValidatedLoop(spec, *controller, nullptr);
+  }
+  if (spec.input.quantity == InputQuantity::kTorque) return Run(spec, TorquePlant{spec});
+  const drive::MotorParams& m = *spec.plant.motor;
+  SimulationResult r = m.L > 0 ? Run(spec, VoltagePlant<drive::kDrivenStateSize>{spec, m})
+                               : Run(spec, VoltagePlant<kStateSize>{spec, m});
+  r.motor = SummariseMotors(spec, r);
   return r;
 }
 
-IntegrationError EstimateIntegrationError(const Scenario& scenario, const SimulationResult& run) {
-  Scenario ref = scenario;
+IntegrationError EstimateIntegrationError(const RunSpec& spec, const SimulationResult& run) {
+  RunSpec ref = spec;
   IntegrationError e;
-  if (ref.integrator == IntegratorKind::kRk4) {
-    ref.step /= 4;
+  if (ref.solver.method == Method::kRk4) {
+    ref.solver.step = ref.solver.Step() / 4;
     e.reference = "rk4 at step/4";
   } else {
-    ref.rtol /= 1000;
-    ref.atol /= 1000;
+    ref.solver.rtol /= 1000;
+    ref.solver.atol /= 1000;
     e.reference = "dopri5 at rtol/1000, atol/1000";
   }
   const SimulationResult r = Simulate(ref);
@@ -369,4 +375,4 @@ IntegrationError EstimateIntegrationError(const Scenario& scenario, const Simula
   return e;
 }
 
-}  // namespace twip
+}  // namespace twip::sim

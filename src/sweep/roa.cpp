@@ -23,10 +23,10 @@ namespace twip::sweep {
 namespace {
 
 // The resolved value of a numeric scenario field, from the canonical TOML of the scenario.
-double NominalValue(const Scenario& sc, const std::string& key) {
-  if (const std::string why = CheckOverrideKey(key); !why.empty())
+double NominalValue(const scenario::Scenario& sc, const std::string& key) {
+  if (const std::string why = scenario::CheckOverrideKey(key); !why.empty())
     throw std::invalid_argument("--uncertainty " + key + ": " + why);
-  const toml::table t = toml::parse(ToToml(sc));
+  const toml::table t = toml::parse(scenario::ToToml(sc));
   const auto dot = key.find('.');
   const toml::node* n = t.at_path(key.substr(0, dot) + "." + key.substr(dot + 1)).node();
   if (n) {
@@ -57,8 +57,8 @@ class Runner {
   // together in batches of up to sim::kLaneCount (same results as on their own).
   std::vector<int> RunGroup(std::span<const Job> jobs) const {
     std::vector<int> out(jobs.size(), -1);
-    std::vector<std::optional<Scenario>> scs(jobs.size());
-    std::vector<const Scenario*> ptrs(jobs.size(), nullptr);
+    std::vector<std::optional<scenario::Scenario>> scs(jobs.size());
+    std::vector<const sim::RunSpec*> ptrs(jobs.size(), nullptr);
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       std::vector<std::string> o = *jobs[j].extra;
       o.push_back("initial.gamma=" + TomlText(Value::Float(jobs[j].gamma)));
@@ -66,17 +66,17 @@ class Runner {
       runs_.fetch_add(1);
       try {
         scs[j] = template_.With(o);
-        ptrs[j] = &*scs[j];
+        ptrs[j] = &scs[j]->run;
       } catch (const std::exception&) {
       }
     }
-    const std::vector<std::optional<SimulationResult>> lanes = SimulateGroupInLanes(ptrs);
+    const std::vector<std::optional<sim::SimulationResult>> lanes = sim::SimulateGroupInLanes(ptrs);
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       if (lanes[j]) {
         out[j] = Classify(*lanes[j]);
       } else if (scs[j]) {
         try {
-          out[j] = Classify(Simulate(*scs[j]));
+          out[j] = Classify(scenario::Simulate(*scs[j]));
         } catch (const std::exception&) {
           out[j] = -1;
         }
@@ -87,13 +87,13 @@ class Runner {
   std::int64_t runs() const { return runs_.load(); }
 
  private:
-  int Classify(const SimulationResult& r) const {
+  int Classify(const sim::SimulationResult& r) const {
     if (!r.ok() || !r.closed_loop) return -1;
     if (r.closed_loop->fell || r.samples.empty()) return 0;
     return std::abs(r.samples.back().x.gamma()) <= final_pitch_ ? 1 : 0;
   }
 
-  ScenarioTemplate template_;  // the scenario text, parsed once with the fixed overrides
+  scenario::Template template_;  // the scenario text, parsed once with the fixed overrides
   double final_pitch_;
   mutable std::atomic<std::int64_t> runs_{0};
 };
@@ -136,9 +136,9 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source, const std
     throw std::invalid_argument("need --gamma-max > 0, --rate-max >= 0, --n >= 2, tolerance > 0, --final-pitch > 0");
   if (!o.uncertainty.empty() && o.samples < 1) throw std::invalid_argument("--samples must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();
-  const Scenario base = ParseScenario(text, source, overrides, base_dir);
-  if (!base.closed_loop) {
-    throw ScenarioError(source, 0, "", "no [controller]: the region of attraction needs a closed-loop scenario");
+  const scenario::Scenario base = scenario::Parse(text, source, overrides, base_dir);
+  if (!base.run.loop) {
+    throw scenario::ScenarioError(source, 0, "", "no [controller]: the region of attraction needs a closed-loop scenario");
   }
   RoaResult res;
   for (const auto& [key, std] : o.uncertainty) {

@@ -177,7 +177,7 @@ class Parser {
   Parser(std::string file) : file_(std::move(file)) {}
 
   [[noreturn]] void Fail(int line, const std::string& key, const std::string& message) const {
-    throw ScenarioError(file_, line, key, message);
+    throw scenario::ScenarioError(file_, line, key, message);
   }
   [[noreturn]] void Fail(const toml::node& n, const std::string& key, const std::string& message) const {
     Fail(static_cast<int>(n.source().begin.line), key, message);
@@ -254,7 +254,7 @@ Parameter ReadParameter(const Parser& ps, const toml::table& t, const std::strin
   if (!key) ps.Fail(header_line, prefix + ".key", "missing key 'key' (the scenario field, e.g. \"robot.m_ch\")");
   p.key = ps.String(*key, prefix + ".key");
   p.line = static_cast<int>(key->source().begin.line);
-  if (const std::string why = CheckOverrideKey(p.key); !why.empty()) ps.Fail(*key, prefix + ".key", p.key + ": " + why);
+  if (const std::string why = scenario::CheckOverrideKey(p.key); !why.empty()) ps.Fail(*key, prefix + ".key", p.key + ": " + why);
 
   const auto get = [&](std::string_view k) { return t.get(k); };
   const auto forbid = [&](std::string_view k, const std::string& why) {
@@ -387,7 +387,7 @@ SweepSpec ParseSweep(std::string_view text, const std::filesystem::path& source)
       const auto eq = o.find('=');
       if (eq == std::string::npos) ps.Fail(e, "sweep.set", "'" + o + "': expected \"table.key=VALUE\"");
       const std::string k = o.substr(0, eq);
-      if (const std::string why = CheckOverrideKey(k); !why.empty()) ps.Fail(e, "sweep.set", k + ": " + why);
+      if (const std::string why = scenario::CheckOverrideKey(k); !why.empty()) ps.Fail(e, "sweep.set", k + ": " + why);
       spec.set.push_back(o);
     }
   }
@@ -457,7 +457,7 @@ SweepSpec LoadSweep(const std::filesystem::path& path) {
   std::error_code ec;
   if (!f || std::filesystem::is_directory(path, ec)) {
     const std::string why = std::filesystem::is_directory(path, ec) ? "is a directory" : std::strerror(errno);
-    throw ScenarioError(path.string(), 0, "", "cannot read the sweep file: " + why);
+    throw scenario::ScenarioError(path.string(), 0, "", "cannot read the sweep file: " + why);
   }
   std::ostringstream text;
   text << f.rdbuf();

@@ -62,7 +62,7 @@ std::string_view OutcomeName(Outcome o) {
   return "error";
 }
 
-std::vector<std::pair<Metric, double>> ClosedLoopMetrics(const ClosedLoopSummary& s, bool voltage) {
+std::vector<std::pair<Metric, double>> ClosedLoopMetrics(const sim::ClosedLoopSummary& s, bool voltage) {
   std::vector<std::pair<Metric, double>> m = {
       {{"peak_pitch", "rad"}, s.peak_pitch},
       {{"peak_torque", "N m"}, s.peak_torque},
@@ -73,7 +73,7 @@ std::vector<std::pair<Metric, double>> ClosedLoopMetrics(const ClosedLoopSummary
     m.push_back({{"peak_voltage", "V"}, s.peak_voltage});
     m.push_back({{"peak_current", "A"}, s.peak_current});
   }
-  for (const TrackingMetric& t : s.tracking) {
+  for (const sim::TrackingMetric& t : s.tracking) {
     m.push_back({{t.name + "_rms", t.unit}, t.rms});
     m.push_back({{t.name + "_peak", t.unit}, t.peak});
     m.push_back({{t.name + "_final", t.unit}, t.final});
@@ -160,27 +160,27 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)), runs_(spec_.runs)
   bool ok = false;
   base_text_ = ReadText(spec_.scenario, &ok);
   if (!ok) {
-    throw ScenarioError(file, spec_.scenario_line, "sweep.scenario",
+    throw scenario::ScenarioError(file, spec_.scenario_line, "sweep.scenario",
                         "cannot read the scenario file " + spec_.scenario.string() + ": " + base_text_);
   }
   // The base scenario must be valid as it stands (its own errors name its file and line).
   // Its fixed overrides ([sweep] set) too: errors name the sweep file's line of `set`.
-  Scenario probe;
+  scenario::Scenario probe;
   try {
-    probe = ParseScenario(base_text_, spec_.scenario.string(), spec_.set, spec_.scenario.parent_path());
-  } catch (const ScenarioError& e) {
+    probe = scenario::Parse(base_text_, spec_.scenario.string(), spec_.set, spec_.scenario.parent_path());
+  } catch (const scenario::ScenarioError& e) {
     if (e.file != "--set") throw;
-    throw ScenarioError(file, spec_.set_line, "sweep.set", e.what());
+    throw scenario::ScenarioError(file, spec_.set_line, "sweep.set", e.what());
   }
-  if (!probe.closed_loop) {
-    throw ScenarioError(file, spec_.scenario_line, "sweep.scenario",
+  if (!probe.run.loop) {
+    throw scenario::ScenarioError(file, spec_.scenario_line, "sweep.scenario",
                         spec_.scenario.string() + " has no [controller]: a sweep runs closed-loop scenarios");
   }
-  voltage_ = probe.input_quantity == InputQuantity::kVoltage;
+  voltage_ = sim::DrivingQuantity(probe.run) == InputQuantity::kVoltage;
   template_.emplace(base_text_, spec_.scenario.string(), spec_.set, spec_.scenario.parent_path());
   // The metric columns: those of a probe run of one output step.
-  probe.duration = probe.output_step;
-  const SimulationResult r = Simulate(probe);
+  probe.run.solver.duration = probe.run.solver.output_step;
+  const sim::SimulationResult r = scenario::Simulate(probe);
   if (!r.closed_loop) throw std::logic_error("closed-loop run without a closed-loop summary");
   std::vector<Metric> all;
   for (auto& [m, v] : ClosedLoopMetrics(*r.closed_loop, voltage_)) all.push_back(m);
@@ -192,11 +192,11 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)), runs_(spec_.runs)
       if (it == all.end()) {
         std::string list;
         for (const Metric& m : all) list += (list.empty() ? "" : ", ") + m.name;
-        throw ScenarioError(file, spec_.metrics_line, "sweep.metrics.include",
+        throw scenario::ScenarioError(file, spec_.metrics_line, "sweep.metrics.include",
                             "unknown metric '" + name + "' (available for this scenario: " + list + ")");
       }
       if (std::any_of(metrics_.begin(), metrics_.end(), [&](const Metric& m) { return m.name == name; }))
-        throw ScenarioError(file, spec_.metrics_line, "sweep.metrics.include", "metric '" + name + "' is listed twice");
+        throw scenario::ScenarioError(file, spec_.metrics_line, "sweep.metrics.include", "metric '" + name + "' is listed twice");
       metrics_.push_back(*it);
     }
   }
@@ -237,7 +237,7 @@ std::vector<std::string> SweepPlan::Overrides(std::int64_t index) const {
 struct SweepPlan::Prepared {
   std::int64_t index = 0;
   std::vector<Value> values;
-  std::optional<Scenario> scenario;
+  std::optional<scenario::Scenario> sc;
   std::string error;
 };
 
@@ -247,15 +247,15 @@ SweepPlan::Prepared SweepPlan::Prepare(std::int64_t index) const {
   try {
     p.values = SampleRun(spec_, index);
     // The scenario text was parsed once, with the [sweep] set overrides (template_).
-    p.scenario = template_->With(ParameterOverrides(p.values));
+    p.sc = template_->With(ParameterOverrides(p.values));
   } catch (const std::exception& e) {
-    p.scenario.reset();
+    p.sc.reset();
     p.error = e.what();
   }
   return p;
 }
 
-RunRecord SweepPlan::MakeRecord(const Prepared& p, const SimulationResult* res, std::string error) const {
+RunRecord SweepPlan::MakeRecord(const Prepared& p, const sim::SimulationResult* res, std::string error) const {
   RunRecord r;
   r.index = p.index;
   if (res) r.steps = res->stats.steps_accepted;
@@ -269,7 +269,7 @@ RunRecord SweepPlan::MakeRecord(const Prepared& p, const SimulationResult* res, 
     r.outcome = Outcome::kError;
     r.message = "the run has no closed loop (a parameter removed the controller?)";
   } else {
-    const ClosedLoopSummary& cl = *res->closed_loop;
+    const sim::ClosedLoopSummary& cl = *res->closed_loop;
     r.outcome = cl.fell ? Outcome::kFell : Outcome::kOk;
     r.fall_time = cl.fall_time;
     const auto got = ClosedLoopMetrics(cl, voltage_);
@@ -306,9 +306,9 @@ RunRecord SweepPlan::MakeRecord(const Prepared& p, const SimulationResult* res, 
 }
 
 RunRecord SweepPlan::RunOnItsOwn(const Prepared& p) const {
-  if (!p.scenario) return MakeRecord(p, nullptr, p.error);
+  if (!p.sc) return MakeRecord(p, nullptr, p.error);
   try {
-    const SimulationResult res = Simulate(*p.scenario);
+    const sim::SimulationResult res = scenario::Simulate(*p.sc);
     return MakeRecord(p, &res, "");
   } catch (const std::exception& e) {
     return MakeRecord(p, nullptr, e.what());
@@ -324,9 +324,9 @@ std::vector<RunRecord> SweepPlan::RunGroup(std::int64_t group) const {
   const std::int64_t count = std::min<std::int64_t>(kGroupSize, runs_ - first);
   std::vector<Prepared> prepared;
   for (std::int64_t i = first; i < first + count; ++i) prepared.push_back(Prepare(i));
-  std::vector<const Scenario*> scs;
-  for (const Prepared& p : prepared) scs.push_back(lanes_ && p.scenario ? &*p.scenario : nullptr);
-  const std::vector<std::optional<SimulationResult>> res = SimulateGroupInLanes(scs);
+  std::vector<const sim::RunSpec*> runs;
+  for (const Prepared& p : prepared) runs.push_back(lanes_ && p.sc ? &p.sc->run : nullptr);
+  const std::vector<std::optional<sim::SimulationResult>> res = sim::SimulateGroupInLanes(runs);
   std::vector<std::optional<RunRecord>> records(prepared.size());
   for (std::size_t k = 0; k < prepared.size(); ++k) {
     if (!res[k]) continue;

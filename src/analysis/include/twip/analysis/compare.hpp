@@ -19,6 +19,6 @@ struct RunComparison {
 };
 
 /// Compares the samples the two runs share (same output times, up to the shorter run).
-RunComparison CompareRuns(const SimulationResult& a, const SimulationResult& b);
+RunComparison CompareRuns(const sim::SimulationResult& a, const sim::SimulationResult& b);
 
 }  // namespace twip

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "twip/common/fields.hpp"
 #include "twip/model/params.hpp"
 #include "twip/model/state.hpp"
 
@@ -27,6 +28,45 @@ struct ReferenceSpec {
   double lookahead = 0.5;           ///< [m] pure-pursuit look-ahead distance
   double arrive_radius = 0.1;       ///< [m] the last waypoint counts as reached within this
 };
+
+/// [reference]: a pitch, speed or position, yaw-rate or heading reference from t_step on, or a
+/// path of waypoints. position replaces u, theta replaces theta_dot, and waypoints replace all
+/// four (a file may give only one of each pair).
+template <class V>
+void VisitFields(ReferenceSpec& r, V& v) {
+  v.Number({.key = "t_step", .unit = "s", .doc = "the references apply from this time on",
+            .bound = common::Bound::kNonNegative},
+           r.t_step);
+  v.Number({.key = "gamma", .unit = "rad", .doc = "pitch reference", .angle = true}, r.gamma);
+  v.Points({.key = "waypoints", .unit = "m", .doc = "path [[x, y], ...] from the start, followed "
+                                                    "by pure pursuit"},
+           r.waypoints);
+  v.When(r.waypoints.empty(), "no waypoints", [&] {
+    v.OptionalNumber({.key = "position", .unit = "m", .doc = "travelled-distance reference "
+                                                             "(instead of u)"},
+                     r.position, std::nullopt);
+    v.When(!r.position, "no position", [&] {
+      v.Number({.key = "u", .unit = "m/s", .doc = "speed reference"}, r.u);
+    });
+    v.OptionalNumber({.key = "theta", .unit = "rad", .doc = "heading reference (instead of "
+                                                            "theta_dot)",
+                      .angle = true},
+                     r.theta, std::nullopt);
+    v.When(!r.theta, "no theta", [&] {
+      v.Number({.key = "theta_dot", .unit = "rad/s", .doc = "heading-rate reference",
+                .angle = true},
+               r.theta_dot);
+    });
+  });
+  v.Number({.key = "speed", .unit = "m/s", .doc = "cruise speed along the waypoints"}, r.speed);
+  v.Number({.key = "lookahead", .unit = "m", .doc = "pure-pursuit look-ahead distance",
+            .bound = common::Bound::kPositive},
+           r.lookahead);
+  v.Number({.key = "arrive_radius", .unit = "m", .doc = "the last waypoint counts as reached "
+                                                        "within this",
+            .bound = common::Bound::kPositive},
+           r.arrive_radius);
+}
 
 /// Travelled distance along the heading, xi = r_w (phi1 + phi2) / 2 [m] (xi' = u exactly, by the
 /// rolling constraints (8)), the longitudinal coordinate of the paper's e3 = xi - xi_d (33).

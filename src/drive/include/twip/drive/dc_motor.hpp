@@ -9,6 +9,8 @@
 // plant, so the mechanics stay in one place (twip::CalcAccelerations).
 #pragma once
 
+#include "twip/common/fields.hpp"
+
 #include <Eigen/Core>
 #include <array>
 #include <limits>
@@ -69,6 +71,22 @@ std::span<const MotorParamField> MotorParamFields();
 /// Checks each field: not NaN, finite unless the field allows infinity (V_max), R, K_t, K_e, n1,
 /// V_max strictly positive, L non-negative. Returns an empty list for a valid set.
 std::vector<ParamError> Validate(const MotorParams& m);
+
+/// The names of BackEmfSide, in enum order.
+inline constexpr std::string_view kBackEmfSideNames[] = {"motor_shaft", "wheel_side"};
+
+/// The fields for readers and writers (twip/common/fields.hpp): MotorParamFields(), then
+/// back_emf_side; their requirements are Validate(const MotorParams&)'s.
+template <class V>
+void VisitFields(MotorParams& m, V& v) {
+  for (const MotorParamField& f : MotorParamFields())
+    v.Number({.key = f.name, .unit = f.unit, .doc = f.description, .bound = common::Bound::kAny},
+             m.*f.member);
+  v.Choice({.key = "back_emf_side",
+            .doc = "which side of the gear the back-EMF constant K_e is on",
+            .choices = kBackEmfSideNames, .choice_what = "back-EMF side"},
+           m.back_emf_side);
+}
 
 /// A named motor set; its name matches the robot preset (twip::FindPreset) with the mechanics.
 struct MotorPreset {

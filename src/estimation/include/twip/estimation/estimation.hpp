@@ -18,10 +18,10 @@ namespace twip::estimation {
 /// The scenario's [sensors] table. Without it (or with enabled = false) the estimator kind must
 /// be "true_state".
 struct SensorSpec {
-  bool enabled = false;
+  bool enabled = false;    ///< a scenario's [sensors] table sets it (enabled = false clears it)
   std::uint64_t seed = 1;  ///< seeds every noise source (each sensor derives its own stream)
-  ImuParams imu;
-  EncoderParams encoders;
+  ImuParams imu{.rate = 500};
+  EncoderParams encoders{.rate = 500};
 };
 
 enum class EstimatorKind {
@@ -48,6 +48,54 @@ struct EstimatorSpec {
   double accel_inflation = 0;
 };
 
+namespace fields {
+inline constexpr std::string_view kEstimatorKinds[] = {"true_state", "complementary", "kalman"};
+inline constexpr std::string_view kHeadingRateSources[] = {"encoders", "gyro"};
+}  // namespace fields
+
+/// [sensors]
+template <class V>
+void VisitFields(SensorSpec& s, V& v) {
+  v.Bool({.key = "enabled", .doc = "simulate the sensors (the table's presence enables them)"},
+         s.enabled);
+  v.Integer({.key = "seed", .unit = "1", .doc = "seeds every noise source",
+             .bound = common::Bound::kNonNegative, .range_text = "must be an integer >= 0"},
+            s.seed);
+  VisitFields(s.imu, v);
+  VisitFields(s.encoders, v);
+}
+
+/// [estimator]
+template <class V>
+void VisitFields(EstimatorSpec& e, V& v) {
+  v.Choice({.key = "type", .doc = "what the controller sees: the true state, or a filter of the "
+                                  "sensors (needs [sensors])",
+            .choices = fields::kEstimatorKinds, .choice_what = "estimator type"},
+           e.kind);
+  v.Number({.key = "time_constant", .unit = "s", .doc = "complementary filter time constant",
+            .bound = common::Bound::kPositive},
+           e.params.time_constant);
+  v.Choice({.key = "heading_rate", .doc = "heading rate from the encoders or from the gyro",
+            .choices = fields::kHeadingRateSources, .choice_what = "heading-rate source"},
+           e.params.heading_rate);
+  v.Integer({.key = "rate_window", .unit = "1", .doc = "encoder periods the wheel rates are "
+                                                       "differenced over",
+             .bound = common::Bound::kRange, .lo = 1, .hi = 1000,
+             .range_text = "must be an integer in [1, 1000] (encoder periods)"},
+            e.params.rate_window);
+  v.Number({.key = "accel_pitch_std", .unit = "rad", .doc = "Kalman: std of the accelerometer "
+                                                            "pitch",
+            .bound = common::Bound::kPositive},
+           e.accel_pitch_std);
+  v.Number({.key = "initial_bias_std", .unit = "rad/s", .doc = "Kalman: prior std of the gyro "
+                                                               "bias",
+            .bound = common::Bound::kPositive},
+           e.initial_bias_std);
+  v.Number({.key = "accel_inflation", .unit = "1", .doc = "Kalman: inflation gain of the "
+                                                          "measurement noise under acceleration",
+            .bound = common::Bound::kNonNegative},
+           e.accel_inflation);
+}
 
 /// The last raw readings, for the record.
 struct Measurements {
@@ -59,8 +107,10 @@ struct Measurements {
 class Estimation {
  public:
   /// Throws std::invalid_argument naming the field for invalid sensor or estimator settings.
+  /// With `custom`, it is fed the readings and asked for the estimate instead of the built-in
+  /// estimator of `estimator` (which is then not built); it must outlive this object.
   Estimation(const SensorSpec& sensors, const EstimatorSpec& estimator, const Params& p,
-             const State& x0);
+             const State& x0, Estimator* custom = nullptr);
   ~Estimation();
   Estimation(const Estimation&) = delete;
   Estimation& operator=(const Estimation&) = delete;
@@ -75,6 +125,9 @@ class Estimation {
 
   /// The controller's state estimate; x_true is returned for EstimatorKind::kTrueState.
   State Estimate(const State& x_true) const;
+
+  /// Whether the estimate comes from the sensors (a built-in or custom estimator).
+  bool Estimates() const;
 
   Measurements Last() const { return last_; }
 

@@ -137,6 +137,18 @@ struct StateEstimatorParams {
   int rate_window = 1;
 };
 
+/// What a closed loop asks of a state estimator (sim::SimulateClosedLoop): the sensor readings
+/// in time order, and the controller's state estimate at each tick. StateEstimator is the
+/// built-in one; a library user can supply their own.
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  virtual void OnImu(const ImuReading& r) = 0;
+  virtual void OnEncoders(const EncoderReading& r) = 0;
+  /// The estimate of the full state now (after the readings so far).
+  virtual State Estimate() const = 0;
+};
+
 /// Full-state estimate for a controller, from the IMU and the encoders (docs §7):
 ///   gamma, gamma' from the pitch filter;
 ///   phi_i = angle_i + gamma (the encoders see phi_i - gamma);
@@ -147,7 +159,7 @@ struct StateEstimatorParams {
 ///   angle1) / (2 l) (encoders) or theta' Delta t (gyro), and the exact arc
 ///   Delta (x, y) = Delta s sinc(Delta theta / 2) (cos, sin)(theta + Delta theta / 2).
 /// Until the first readings the values come from Reset's x0 (zero by default).
-class StateEstimator {
+class StateEstimator final : public Estimator {
  public:
   /// Throws std::invalid_argument naming the field on bad parameters.
   StateEstimator(const Params& robot, const ImuParams& imu, const EncoderParams& encoders,
@@ -156,9 +168,9 @@ class StateEstimator {
   /// Starts again from the known state x0: pose, wheel angles and speeds until measured; the
   /// pitch filter re-initialises from the next IMU reading.
   void Reset(const State& x0);
-  void OnImu(const ImuReading& r);
-  void OnEncoders(const EncoderReading& r);
-  State Estimate() const;
+  void OnImu(const ImuReading& r) override;
+  void OnEncoders(const EncoderReading& r) override;
+  State Estimate() const override;
   /// The pitch part (gamma, gamma', the pitch filter's gyro bias).
   PitchEstimate Pitch() const;
 

@@ -18,6 +18,7 @@
 #include <random>
 #include <vector>
 
+#include "twip/common/fields.hpp"
 #include "twip/model/dynamics.hpp"
 #include "twip/model/params.hpp"
 #include "twip/model/state.hpp"
@@ -86,8 +87,49 @@ struct ImuParams {
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();
 };
 
-/// Checks: rate finite and > 0, height and biases finite, the noise and drift values finite and
-/// >= 0. Fields are named "imu.<field>". Empty for a valid set.
+/// The IMU's fields as a scenario's [sensors] names them (twip/common/fields.hpp). A bias is one
+/// number for the three axes there; code may set the axes apart.
+template <class V>
+void VisitFields(ImuParams& p, V& v) {
+  v.Number({.key = "imu_rate", .unit = "Hz", .doc = "IMU sample rate",
+            .bound = common::Bound::kPositive},
+           p.rate);
+  v.Number({.key = "imu_height", .unit = "m", .doc = "IMU position on the chassis axis above the "
+                                                     "axle"},
+           p.height);
+  v.Number({.key = "gyro_noise", .unit = "rad/s", .doc = "std of the white gyro noise, per "
+                                                         "sample and axis",
+            .bound = common::Bound::kNonNegative},
+           p.gyro_noise);
+  // The first non-finite axis, so that a validator sees it.
+  const auto one = [](const Eigen::Vector3d& b) {
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(b[i])) return b[i];
+    return b.x();
+  };
+  double gyro_bias = one(p.gyro_bias), accel_bias = one(p.accel_bias);
+  v.Number({.key = "gyro_bias", .unit = "rad/s", .doc = "initial gyro bias, each body axis"},
+           gyro_bias);
+  v.Number({.key = "gyro_bias_drift", .unit = "rad/s/sqrt(s)",
+            .doc = "density of the gyro bias random walk, per axis",
+            .bound = common::Bound::kNonNegative},
+           p.gyro_bias_drift);
+  v.Number({.key = "accel_noise", .unit = "m/s^2", .doc = "std of the white accelerometer noise, "
+                                                          "per sample and axis",
+            .bound = common::Bound::kNonNegative},
+           p.accel_noise);
+  v.Number({.key = "accel_bias", .unit = "m/s^2", .doc = "constant accelerometer bias, each body "
+                                                         "axis"},
+           accel_bias);
+  if constexpr (common::kWritesFields<V>) {
+    p.gyro_bias.setConstant(gyro_bias);
+    p.accel_bias.setConstant(accel_bias);
+  }
+}
+
+/// Checks every field against its bound (VisitFields): rate > 0, height and biases finite, the
+/// noise and drift values >= 0. Fields are named by their [sensors] keys ("imu_rate"). Empty for
+/// a valid set.
 std::vector<ParamError> Validate(const ImuParams& imu);
 
 /// One IMU sample, body frame.
@@ -130,7 +172,20 @@ struct EncoderParams {
   int counts_per_rev = 2048;  ///< N: counts per wheel revolution (after the gearbox, at the wheel)
 };
 
-/// Checks: rate finite and > 0, counts_per_rev > 0. Fields are named "encoders.<field>".
+/// The encoders' fields as a scenario's [sensors] names them.
+template <class V>
+void VisitFields(EncoderParams& p, V& v) {
+  v.Number({.key = "encoder_rate", .unit = "Hz", .doc = "encoder sample rate",
+            .bound = common::Bound::kPositive},
+           p.rate);
+  v.Integer({.key = "encoder_counts", .unit = "1", .doc = "counts per wheel revolution",
+             .bound = common::Bound::kRange, .lo = 1, .hi = 1 << 30,
+             .range_text = "must be a positive integer (counts per wheel revolution)"},
+            p.counts_per_rev);
+}
+
+/// Checks every field against its bound: rate > 0, counts_per_rev in [1, 2^30]. Fields are named
+/// by their [sensors] keys ("encoder_rate").
 std::vector<ParamError> Validate(const EncoderParams& enc);
 
 /// Encoder count of an angle: floor(angle / q) with q = 2 pi / N, made exact with respect to the
@@ -161,7 +216,7 @@ class Encoders {
   EncoderParams params_;
 };
 
-/// Throws std::invalid_argument with all the messages joined by "; " if errors is not empty.
+/// Throws SpecError (a std::invalid_argument: "FIELD: message; ...") if errors is not empty.
 void ThrowIfInvalid(const std::vector<ParamError>& errors);
 
 }  // namespace twip::estimation

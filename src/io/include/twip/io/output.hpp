@@ -18,7 +18,7 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 
 /// One header line "t[s],x[m],...", then one row per sample, every value round-trip exact. The
 /// columns are Signals(), with the motor columns for a voltage-driven run.
-std::string FormatCsv(const SimulationResult& result);
+std::string FormatCsv(const sim::SimulationResult& result);
 
 /// Parameters, scenario, initial/final state, energies, events, warnings, solver statistics.
 /// With a [motor] table, "motor": its preset, back_emf_side, whether it drove this run and its
@@ -26,15 +26,15 @@ std::string FormatCsv(const SimulationResult& result);
 /// peak_current [A], peak_voltage [V], peak_electrical_power [W], time_in_voltage_saturation [s].
 /// energy.max_relative_drift is the mechanical energy change (see SimulationResult).
 /// With `error`, also the estimated global integration error.
-nlohmann::json SummaryJson(const Scenario& scenario, const SimulationResult& result,
-                           const IntegrationError* error = nullptr);
+nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationResult& result,
+                           const sim::IntegrationError* error = nullptr);
 nlohmann::json ComparisonJson(const RunComparison& c);
 
 /// A few lines for the terminal: status, energies, drift, events, warnings.
-std::string FormatSummaryText(const Scenario& scenario, const SimulationResult& result);
+std::string FormatSummaryText(const scenario::Scenario& sc, const sim::SimulationResult& result);
 
 /// Run folder layout: timeseries.csv, summary.json, scenario.toml (the resolved scenario).
-void WriteRun(const std::filesystem::path& dir, const Scenario& scenario,
-              const SimulationResult& result, const IntegrationError* error = nullptr);
+void WriteRun(const std::filesystem::path& dir, const scenario::Scenario& sc,
+              const sim::SimulationResult& result, const sim::IntegrationError* error = nullptr);
 
 }  // namespace twip

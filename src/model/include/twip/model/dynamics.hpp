@@ -22,8 +22,19 @@ enum class Variant {
   kConventional,  ///< the same without m_ch*h*theta_dot*u*sin(gamma) in (14b): the paper's CM
 };
 
+/// The names of Variant, in enum order.
+inline constexpr std::string_view kVariantNames[] = {"modified", "conventional"};
 std::string_view VariantName(Variant v);                      ///< "modified" / "conventional"
 std::optional<Variant> ParseVariant(std::string_view name);   ///< inverse of VariantName
+
+/// [model] of a scenario: the variant.
+template <class V>
+void VisitFields(Variant& variant, V& v) {
+  v.Choice({.key = "variant", .doc = "equations: the paper's MM (complete) or CM (without "
+                                     "m_ch h theta' u sin(gamma))",
+            .choices = kVariantNames, .choice_what = "variant"},
+           variant);
+}
 
 /// The three independent accelerations (time derivatives of the generalized speeds (17)).
 template <class S>

@@ -6,6 +6,9 @@
 #include <string_view>
 #include <vector>
 
+#include "twip/common/errors.hpp"
+#include "twip/common/fields.hpp"
+
 namespace twip {
 
 /// Physical parameters of the two-wheeled robot, all in SI units.
@@ -49,11 +52,17 @@ struct ParamField {
 /// All parameter fields, in a fixed documented order.
 std::span<const ParamField> ParamFields();
 
+/// The fields for readers and writers (twip/common/fields.hpp): every ParamFields() entry as a
+/// number; their requirements are Validate(const Params&)'s, which also relates them.
+template <class V>
+void VisitFields(Params& p, V& v) {
+  for (const ParamField& f : ParamFields())
+    v.Number({.key = f.name, .unit = f.unit, .doc = f.description, .bound = common::Bound::kAny},
+             p.*f.member);
+}
+
 /// A violated physical requirement, naming the offending field.
-struct ParamError {
-  std::string field;
-  std::string message;
-};
+using ParamError = FieldError;
 
 /// Checks finiteness, positivity, and the triangle inequalities of both bodies' principal
 /// inertias (chassis: each <= sum of the other two; axisymmetric wheel: I1w <= 2*I2w).

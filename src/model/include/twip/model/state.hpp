@@ -6,6 +6,8 @@
 #include <numbers>
 #include <string_view>
 
+#include "twip/common/fields.hpp"
+
 namespace twip {
 
 /// Index of each state component. Configuration first, then the three independent speeds
@@ -28,6 +30,17 @@ inline constexpr std::array<std::string_view, kStateSize> kStateNames{
     "x", "y", "theta", "gamma", "phi1", "phi2", "u", "theta_dot", "gamma_dot"};
 inline constexpr std::array<std::string_view, kStateSize> kStateUnits{
     "m", "m", "rad", "rad", "rad", "rad", "m/s", "rad/s", "rad/s"};
+/// One line of meaning per state component, in StateIndex order.
+inline constexpr std::array<std::string_view, kStateSize> kStateDescriptions{
+    "axle midpoint along the inertial X0 axis",
+    "axle midpoint along the inertial Y0 axis",
+    "heading, from X0 about Z0",
+    "chassis pitch from the upward vertical (0 = upright)",
+    "spin angle of wheel 1 (left)",
+    "spin angle of wheel 2 (right)",
+    "forward speed of the axle midpoint",
+    "heading rate",
+    "pitch rate"};
 
 /// State vector; an Eigen vector (so integrators treat it as plain numbers) with named accessors.
 template <class Scalar>
@@ -89,5 +102,16 @@ struct InputT {
   Scalar tau2 = 0;
 };
 using Input = InputT<double>;
+
+/// [initial] of a scenario: the nine components by kStateNames; angles and rates also as "pi/5".
+template <class V>
+void VisitFields(State& x, V& v) {
+  for (int i = 0; i < kStateSize; ++i) {
+    const std::string_view name = kStateNames[i];
+    const bool angle = name != "x" && name != "y" && name != "u";
+    v.Number({.key = name, .unit = kStateUnits[i], .doc = kStateDescriptions[i], .angle = angle},
+             x[i]);
+  }
+}
 
 }  // namespace twip

@@ -3,33 +3,11 @@
 // voltages) is the InputQuantity that goes with the signal.
 #pragma once
 
-#include <optional>
-#include <string_view>
 #include <vector>
 
-namespace twip {
+#include "twip/model/input.hpp"
 
-/// What the two channels of an input signal are.
-enum class InputQuantity {
-  kTorque,   ///< wheel torques tau1, tau2 [N*m] applied directly (twip::Input)
-  kVoltage,  ///< motor terminal voltages V1, V2 [V] (twip::drive::VoltageInput), needs motors
-};
-
-std::string_view InputQuantityName(InputQuantity q);                     ///< "torque" / "voltage"
-std::optional<InputQuantity> ParseInputQuantity(std::string_view name);  ///< inverse
-
-/// Names and unit of the two channels of a quantity: "tau1", "tau2", "N*m" or "V1", "V2", "V".
-/// Channel 1 acts on wheel 1 (left), channel 2 on wheel 2 (right).
-struct InputChannelNames {
-  std::string_view ch1, ch2, unit;
-};
-InputChannelNames InputChannels(InputQuantity q);
-
-/// The two channel values at one instant, in the unit of the signal's quantity.
-struct InputValues {
-  double ch1 = 0;  ///< wheel 1 (left): tau1 [N*m] or V1 [V]
-  double ch2 = 0;  ///< wheel 2 (right): tau2 [N*m] or V2 [V]
-};
+namespace twip::sim {
 
 /// A two-channel signal of time t [s]; values in the unit of its quantity (N*m or V).
 ///
@@ -62,4 +40,4 @@ struct InputSignal {
   double TimeBeyond(double limit, double t0, double t1) const;
 };
 
-}  // namespace twip
+}  // namespace twip::sim

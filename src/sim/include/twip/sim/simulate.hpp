@@ -1,7 +1,9 @@
-// Open-loop simulation of a scenario: the plant, its input, an integrator, events and checks.
-// With torque inputs the plant is twip::CalcTimeDerivatives (9 states); with voltage inputs it is
+// Simulation of a RunSpec (twip/sim/spec.hpp) and what it records. Open loop: the plant, its
+// input, an integrator, events and checks; with torque inputs the plant is
+// twip::CalcTimeDerivatives (9 states), with voltage inputs
 // twip::drive::CalcDrivenTimeDerivatives (11 states with the armature currents when L > 0, 9 when
-// L = 0), driven by one integration loop for both.
+// L = 0), driven by one integration loop for both. A closed loop (spec.loop) runs
+// SimulateClosedLoop (twip/sim/closed_loop.hpp).
 #pragma once
 
 #include <complex>
@@ -14,10 +16,10 @@
 #include "twip/control/reference.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/model/dynamics.hpp"
-#include "twip/scenario/scenario.hpp"
 #include "twip/numerics/ode.hpp"
+#include "twip/sim/spec.hpp"
 
-namespace twip {
+namespace twip::sim {
 
 /// What a closed loop adds to a sample: the controller's view and action, held since its last
 /// tick (zero-order hold), and the last sensor readings.
@@ -131,11 +133,11 @@ struct ClosedLoopSummary {
 
 struct SimulationResult {
   std::vector<Sample> samples;  ///< on the output grid, up to the end or the terminal event
-  sim::OdeStatus status = sim::OdeStatus::kCompleted;
+  OdeStatus status = OdeStatus::kCompleted;
   std::string message;                   ///< the solver's message when it failed
   std::vector<SimulationEvent> events;   ///< the terminal event, if the run ended on one
   std::vector<std::string> warnings;     ///< no-slip friction, wheel lift-off
-  sim::OdeStats stats;
+  OdeStats stats;
   /// Mechanical energy change: max over the samples of |E(t) - E(0)| / |E(0)| (if E(0) = 0:
   /// divided by the largest |E(t)| of the run instead), E = kinetic +
   /// potential (CalcEnergy; the motors' magnetic energy is not in it). A conservation error only
@@ -147,15 +149,17 @@ struct SimulationResult {
   std::optional<MotorSummary> motor;  ///< voltage-driven runs only
   std::optional<ClosedLoopSummary> closed_loop;  ///< closed-loop runs only
   bool ok() const {
-    return status == sim::OdeStatus::kCompleted || status == sim::OdeStatus::kTerminalEvent;
+    return status == OdeStatus::kCompleted || status == OdeStatus::kTerminalEvent;
   }
 };
 
-/// Integrates the scenario from t = 0 to its duration (or its first terminal event). With
-/// input_quantity voltage the driven plant is integrated; its armature currents (L > 0) start at
-/// 0 A (motors de-energised at t = 0). Throws std::invalid_argument for voltage inputs without
-/// scenario.motor (the parser never produces that).
-SimulationResult Simulate(const Scenario& scenario);
+/// Integrates the run from t = 0 to spec.solver.duration (or its first terminal event). With
+/// voltage inputs the driven plant is integrated; its armature currents (L > 0) start at 0 A
+/// (motors de-energised at t = 0). A closed loop (spec.loop) is SimulateClosedLoop with the
+/// controller of spec.loop->controller. Throws SpecError naming the fields ("section.key") for a
+/// spec that Validate rejects, and for a controller that cannot be designed. A numerical failure
+/// is not thrown: it is the result's status and message.
+SimulationResult Simulate(const RunSpec& spec);
 
 /// Global integration error, estimated against a reference run of the same scenario with a
 /// tighter method: DOPRI5 at rtol/1000 and atol/1000, or RK4 at a quarter of the step.
@@ -166,6 +170,6 @@ struct IntegrationError {
   double max_speed = 0;         ///< max of |u| difference [m/s]
   double max_rate = 0;          ///< max of |theta_dot|, |gamma_dot| differences [rad/s]
 };
-IntegrationError EstimateIntegrationError(const Scenario& scenario, const SimulationResult& run);
+IntegrationError EstimateIntegrationError(const RunSpec& spec, const SimulationResult& run);
 
-}  // namespace twip
+}  // namespace twip::sim

@@ -39,7 +39,7 @@ struct Metric {
 /// The metrics of a closed-loop run, in column order: peak_pitch, peak_torque, saturation_time,
 /// energy_drawn, (voltage-driven: peak_voltage, peak_current), then for each tracked quantity
 /// Q: Q_rms, Q_peak, Q_final, Q_settling_time, Q_overshoot.
-std::vector<std::pair<Metric, double>> ClosedLoopMetrics(const ClosedLoopSummary& s, bool voltage);
+std::vector<std::pair<Metric, double>> ClosedLoopMetrics(const sim::ClosedLoopSummary& s, bool voltage);
 
 /// One run's result.
 struct RunRecord {
@@ -49,7 +49,7 @@ struct RunRecord {
   std::vector<std::optional<double>> metrics;  ///< the plan's columns; absent for error runs
   std::string message;   ///< error runs: why
   std::string row;       ///< the CSV line, ending in '\n'
-  bool in_lanes = false; ///< simulated in the SIMD lanes of a batch (SimulateClosedLoopLanes)
+  bool in_lanes = false; ///< simulated in the SIMD lanes of a batch (sim::SimulateClosedLoopLanes)
   std::int64_t steps = 0;  ///< integrator steps the run took (not in the CSV)
 };
 
@@ -94,14 +94,14 @@ class SweepPlan {
  private:
   struct Prepared;
   Prepared Prepare(std::int64_t index) const;
-  RunRecord MakeRecord(const Prepared& p, const SimulationResult* res, std::string error) const;
+  RunRecord MakeRecord(const Prepared& p, const sim::SimulationResult* res, std::string error) const;
   RunRecord RunOnItsOwn(const Prepared& p) const;
   std::vector<std::string> ParameterOverrides(const std::vector<Value>& values) const;
 
   SweepSpec spec_;
   std::int64_t runs_ = 0;
   std::string base_text_;
-  std::optional<ScenarioTemplate> template_;  // base_text_ parsed, with spec_.set applied
+  std::optional<scenario::Template> template_;  // base_text_ parsed, with spec_.set applied
   std::vector<Metric> metrics_;
   bool voltage_ = false;
   bool lanes_ = true;
