@@ -24,13 +24,14 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # baseline, which has no FMA.
 add_compile_options(-ffp-contract=off)
 
-# The report front end (report/src: uPlot, three.js), bundled by esbuild into one JS and one CSS
-# file and embedded in the library, so `twip report` needs no files at run time. The npm packages
-# come from `npm ci` in report/ (scripts/setup.sh).
-set(TWIP_REPORT_DIR ${PROJECT_SOURCE_DIR}/report)
+# The report front end (src/report/web: uPlot, three.js), bundled by esbuild into one JS and one
+# CSS file and embedded in the library, so `twip report` needs no files at run time. The npm
+# packages come from `npm ci` in src/report/web (scripts/setup.sh).
+set(TWIP_REPORT_DIR ${PROJECT_SOURCE_DIR}/src/report/web)
 set(TWIP_ESBUILD ${TWIP_REPORT_DIR}/node_modules/.bin/esbuild)
 if(NOT EXISTS ${TWIP_ESBUILD})
-  message(FATAL_ERROR "${TWIP_ESBUILD} is missing: run scripts/setup.sh (it runs npm ci in report/)")
+  message(FATAL_ERROR
+          "${TWIP_ESBUILD} is missing: run scripts/setup.sh (it runs npm ci in src/report/web)")
 endif()
 file(GLOB_RECURSE TWIP_REPORT_SOURCES CONFIGURE_DEPENDS ${TWIP_REPORT_DIR}/src/*)
 set(TWIP_BUNDLE_DIR ${CMAKE_CURRENT_BINARY_DIR}/report)
@@ -45,39 +46,51 @@ add_custom_command(
 add_custom_command(
   OUTPUT ${TWIP_BUNDLE_DIR}/report_bundle.cpp
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py report
-          ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css ${TWIP_BUNDLE_DIR}/report_bundle.cpp
-  DEPENDS ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
+          ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css
+          ${TWIP_BUNDLE_DIR}/report_bundle.cpp
+  DEPENDS ${TWIP_BUNDLE_DIR}/bundle.js ${TWIP_BUNDLE_DIR}/bundle.css
+          ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
   COMMENT "Embedding the report front end")
-
-# The example scenarios that `twip reproduce` runs, embedded in the library (the binary works from
-# any directory, and the examples are what it runs).
-set(TWIP_EMBEDDED_EXAMPLES ${PROJECT_SOURCE_DIR}/examples/ghaffari2015_table6.toml
-                           ${PROJECT_SOURCE_DIR}/examples/ghaffari2015_smc.toml)
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/reproduce
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py text
-          ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp twip::report::examples
-          kGhaffari2015Table6=${PROJECT_SOURCE_DIR}/examples/ghaffari2015_table6.toml
-          kGhaffari2015Smc=${PROJECT_SOURCE_DIR}/examples/ghaffari2015_smc.toml
-  DEPENDS ${TWIP_EMBEDDED_EXAMPLES} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
-  COMMENT "Embedding the example scenarios of twip reproduce")
 
 # The library (one folder per concern under src/, public headers in each folder's include/).
 file(GLOB TWIP_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*/*.cpp)
-add_library(twip_lib ${TWIP_LIB_SOURCES} apps/reproduce/reproduce.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/reproduce/examples.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp)
+add_library(twip_lib ${TWIP_LIB_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/report/report_bundle.cpp)
 file(GLOB TWIP_INCLUDE_DIRS LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/src/*/include)
-target_include_directories(twip_lib PUBLIC ${TWIP_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/apps PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
+target_include_directories(twip_lib PUBLIC ${TWIP_INCLUDE_DIRS}
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
 find_package(Threads REQUIRED)
 target_link_libraries(twip_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_link_libraries(twip_lib PRIVATE tomlplusplus::tomlplusplus PkgConfig::RSVG)
 set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip)
 
+# The paper reproductions of `twip reproduce` (apps/reproduce), an application of the library.
+# The example scenarios they run and the papers' data files (printed numbers, claims,
+# tolerances) are embedded, so the binary works from any directory and judges by what it ships.
+set(TWIP_REPRODUCE_DIR ${PROJECT_SOURCE_DIR}/apps/reproduce)
+set(TWIP_REPRODUCE_EMBEDDED
+    kGhaffari2015Table6=${PROJECT_SOURCE_DIR}/examples/ghaffari2015_table6.toml
+    kGhaffari2015Smc=${PROJECT_SOURCE_DIR}/examples/ghaffari2015_smc.toml
+    kGhaffari2015Data=${TWIP_REPRODUCE_DIR}/data/ghaffari2015.toml
+    kAppendixAData=${TWIP_REPRODUCE_DIR}/data/appendix_a.toml)
+set(TWIP_REPRODUCE_EMBEDDED_FILES ${TWIP_REPRODUCE_EMBEDDED})
+list(TRANSFORM TWIP_REPRODUCE_EMBEDDED_FILES REPLACE "^[^=]*=" "")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/reproduce/embedded.cpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/reproduce
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py text
+          ${CMAKE_CURRENT_BINARY_DIR}/reproduce/embedded.cpp twip::report::embedded
+          ${TWIP_REPRODUCE_EMBEDDED}
+  DEPENDS ${TWIP_REPRODUCE_EMBEDDED_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
+  COMMENT "Embedding the scenarios and the paper data of twip reproduce")
+file(GLOB TWIP_REPRODUCE_SOURCES CONFIGURE_DEPENDS ${TWIP_REPRODUCE_DIR}/*.cpp)
+add_library(twip_reproduce STATIC ${TWIP_REPRODUCE_SOURCES}
+            ${CMAKE_CURRENT_BINARY_DIR}/reproduce/embedded.cpp)
+target_include_directories(twip_reproduce PUBLIC ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(twip_reproduce PUBLIC twip_lib PRIVATE tomlplusplus::tomlplusplus)
+
 # The command line: a thin layer over the library.
 add_executable(twip apps/cli/main.cpp apps/cli/sweep_commands.cpp)
-target_link_libraries(twip PRIVATE twip_lib CLI11::CLI11)
+target_link_libraries(twip PRIVATE twip_reproduce twip_lib CLI11::CLI11)
 
 # The same sweeps across MPI ranks (OpenMPI from Debian: libopenmpi-dev, openmpi-bin), built only
 # when MPI is found. docs/sweeps.md.

@@ -41,8 +41,8 @@ twip_test(test_minimal minimal_test.cpp)
 add_test(NAME cli_linear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_linear_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR})
 
 # The HTML report: runs and reports built with twip, bad input at the command line, then every
-# page opened in Debian's headless Chromium (playwright-core from report/node_modules). Runs,
-# reports, screenshots and the measured load times stay in build/tests/report_out.
+# page opened in Debian's headless Chromium (playwright-core from src/report/web/node_modules).
+# Runs, reports, screenshots and the measured load times stay in build/tests/report_out.
 add_test(NAME report
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/report_out)
@@ -64,7 +64,8 @@ add_test(NAME reproduce
                  ${CMAKE_CURRENT_BINARY_DIR}/reproduce_out)
 set_tests_properties(reproduce PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_executable(test_figures figures_unit_test.cpp)
-target_link_libraries(test_figures PRIVATE twip_lib GTest::gtest GTest::gtest_main PkgConfig::RSVG)
+target_link_libraries(test_figures PRIVATE twip_reproduce twip_lib GTest::gtest GTest::gtest_main
+                      PkgConfig::RSVG)
 gtest_discover_tests(test_figures TEST_PREFIX "figures." DISCOVERY_TIMEOUT 60)
 
 # Sweeps and the region of attraction (src/twip/sweep): sampler, sweep-file errors, ordered

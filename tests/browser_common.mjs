@@ -1,7 +1,7 @@
 // What the browser tests (tests/report/browser_test.mjs, tests/reproduce/browser_test.mjs) share:
 // the pass/fail count, Debian's headless Chromium through playwright-core from
-// SOURCE_DIR/report/node_modules (no downloaded browser) with every request other than file://
-// aborted and recorded, and the console and page errors of a page.
+// SOURCE_DIR/src/report/web/node_modules (no downloaded browser) with every request other than
+// file:// aborted and recorded, and the console and page errors of a page.
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -25,7 +25,8 @@ export function finish(shots) {
 // Starts Chromium in a fresh profile. `blocked` collects the URLs of the aborted requests;
 // close() closes the browser and removes the profile.
 export async function launchBrowser(src) {
-  const { chromium } = await import(pathToFileURL(path.join(src, 'report/node_modules/playwright-core/index.mjs')).href);
+  const playwright = path.join(src, 'src/report/web/node_modules/playwright-core/index.mjs');
+  const { chromium } = await import(pathToFileURL(playwright).href);
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'twip-chromium-'));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: '/usr/bin/chromium',

@@ -14,7 +14,8 @@ check "simulate --report writes DIR/report.html" test -s "$out/table6/report.htm
 "$twip" compare -o "$out/compare" --report -q
 check "compare --report exits 0" test $? -eq 0
 check "compare --report writes DIR/report.html" test -s "$out/compare/report.html"
-"$twip" simulate "$src/examples/ghaffari2015_table6.toml" -o "$out/long" -q --set simulation.output_step=0.001
+"$twip" simulate "$src/examples/ghaffari2015_table6.toml" -o "$out/long" -q \
+  --set simulation.output_step=0.001
 "$twip" report "$out/long" -q
 check "report of one run writes RUN_DIR/report.html" test -s "$out/long/report.html"
 check "long run has 100001 rows" test "$(($(wc -l <"$out/long/timeseries.csv") - 1))" -eq 100001
@@ -22,16 +23,20 @@ check "long run has 100001 rows" test "$(($(wc -l <"$out/long/timeseries.csv") -
 check "voltage run report" test -s "$out/voltage/report.html"
 
 # Markup in the scenario text and the title must come out as text.
-"$twip" simulate --set simulation.duration=1 --set 'scenario.description=</script><b>x</b>' -o "$out/xss" -q
+"$twip" simulate --set simulation.duration=1 --set 'scenario.description=</script><b>x</b>' \
+  -o "$out/xss" -q
 "$twip" report "$out/xss" -o "$out/xss/report.html" --title '</title><b>t</b>' -q
 check "report with markup in the description" test -s "$out/xss/report.html"
 check "no raw </script><b> in the page" test -z "$(grep -F '</script><b>' "$out/xss/report.html")"
 
-# A run with columns twip does not write yet (closed-loop signals): grouped by the name rule.
+# A run with columns an open-loop run does not write (closed-loop signals, a measured heading,
+# an unknown foo): grouped by the name rule.
 mkdir -p "$out/future"
 cp "$out/xss/summary.json" "$out/xss/scenario.toml" "$out/future/"
-awk -F, 'NR == 1 { print $0 ",gamma_est[rad],gamma_ref[rad],u_cmd1[N*m],x_dot_meas[m/s],foo[1]"; next }
-         { print $0 "," $5 * 0.9 ",0," $2 * 0.1 "," $13 ",1" }' "$out/xss/timeseries.csv" >"$out/future/timeseries.csv"
+awk -F, 'NR == 1 { print $0 ",gamma_est[rad],gamma_ref[rad],cmd1[N*m],x_dot_meas[m/s]," \
+                           "theta_meas[rad],foo[1]"; next }
+         { print $0 "," $5 * 0.9 ",0," $2 * 0.1 "," $13 "," $4 ",1" }' "$out/xss/timeseries.csv" \
+  >"$out/future/timeseries.csv"
 "$twip" report "$out/future" -q
 check "report of a run with unknown columns" test -s "$out/future/report.html"
 
@@ -50,13 +55,15 @@ head -4 "$out/xss/timeseries.csv" >"$out/badcsv/timeseries.csv"
 echo "0.03,1,2,oops" >>"$out/badcsv/timeseries.csv"
 "$twip" report "$out/badcsv" -o "$out/bad2.html" 2>"$out/err"
 check "short CSV row exits 2" test $? -eq 2
-check "short CSV row names file and line" grep -q "badcsv/timeseries.csv:5: expected .* values" "$out/err"
+check "short CSV row names file and line" \
+  grep -q "badcsv/timeseries.csv:5: expected .* values" "$out/err"
 check "short CSV row writes nothing" test ! -e "$out/bad2.html"
 head -4 "$out/xss/timeseries.csv" >"$out/badcsv/timeseries.csv"
 sed -n 5p "$out/xss/timeseries.csv" | sed 's/,[^,]*$/,abc/' >>"$out/badcsv/timeseries.csv"
 "$twip" report "$out/badcsv" -o "$out/bad2.html" 2>"$out/err"
 check "non-number exits 2" test $? -eq 2
-check "non-number names file, line and column" grep -q "timeseries.csv:5: column .*'abc' is not a number" "$out/err"
+check "non-number names file, line and column" \
+  grep -q "timeseries.csv:5: column .*'abc' is not a number" "$out/err"
 cp "$out/xss/timeseries.csv" "$out/badcsv/"
 echo "{ not json" >"$out/badcsv/summary.json"
 "$twip" report "$out/badcsv" -o "$out/bad2.html" 2>"$out/err"

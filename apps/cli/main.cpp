@@ -73,12 +73,17 @@ int RunReport(const std::vector<std::string>& dirs, const std::string& out, cons
   const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
   const std::filesystem::path file = out.empty() ? twip::report::DefaultReportPath(paths) : std::filesystem::path(out);
   const std::vector<twip::report::Run> runs = twip::report::ReadRuns(paths);
-  std::vector<std::filesystem::path> svgs;
-  if (!figures.empty()) svgs = twip::report::WriteFigures(twip::report::RunFigures(runs), figures);
+  std::size_t figure_count = 0;
+  if (!figures.empty()) {
+    const std::vector<twip::report::Figure> figs = twip::report::RunFigures(runs);
+    twip::report::WriteFigures(figs, figures);
+    figure_count = figs.size();
+  }
   twip::report::WriteReport(runs, file, {.title = title});
   if (!quiet) {
     std::cout << "report written to " << file.string() << "\n";
-    if (!figures.empty()) std::cout << svgs.size() << " figures (SVG) written to " << figures << "/\n";
+    if (!figures.empty())
+      std::cout << figure_count << " figures (SVG and PNG) written to " << figures << "/\n";
   }
   return 0;
 }
@@ -87,7 +92,8 @@ int RunReproduce(const std::string& name, const std::string& out, const std::str
   const twip::report::ReproductionResult r = twip::report::Reproduce(name, {.out_dir = out, .figures_dir = figures});
   if (!quiet) {
     std::cout << r.text << "written to " << r.dir.string() << "/ (report.html, reproduction.json)\n";
-    if (!figures.empty()) std::cout << r.figures.size() << " figures (SVG) written to " << figures << "/\n";
+    if (!figures.empty())
+      std::cout << r.figure_count << " figures (SVG and PNG) written to " << figures << "/\n";
   }
   return 0;
 }
@@ -375,7 +381,8 @@ int main(int argc, char** argv) {
   rep->add_option("-o,--output", report_out,
                   "HTML file (default: RUN_DIR/report.html for one run, else report.html beside the first)");
   rep->add_option("--title", report_title, "page title");
-  rep->add_option("--figures", report_figures, "also write one SVG per plot into this folder");
+  rep->add_option("--figures", report_figures,
+                  "also write each plot as SVG and PNG into this folder");
   rep->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   auto* repro = app.add_subcommand("reproduce", "run every experiment of a paper; one HTML report with claims and verdicts");
@@ -383,7 +390,8 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"ghaffari2015", "appendix-a"}));
   repro->add_option("-o,--output", repro_out, "output folder (default: results/reproduce-PAPER)");
-  repro->add_option("--figures", repro_figures, "also write one SVG per figure into this folder");
+  repro->add_option("--figures", repro_figures,
+                    "also write each figure as SVG and PNG into this folder");
   repro->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   auto* pre = app.add_subcommand("presets", "list the parameter presets, or print one as TOML");

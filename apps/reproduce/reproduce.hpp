@@ -5,15 +5,19 @@
 //                 energies of Section 2.4, the closed loop of Section 3.4 (Figs. 7-10).
 //   appendix-a:   the appendix's transfer functions (A45)-(A47) beside twip's, poles and zeros,
 //                 frequency and step responses.
-// See docs/reproduce.md.
+// The experiments are apps/reproduce/ghaffari2015.cpp and appendix_a.cpp; the papers' printed
+// numbers, claims and tolerances apps/reproduce/data/*.toml. See docs/reproduce.md.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "twip/report/page.hpp"  // the verdict words kReproduced, kDiffers, kNotReproduced
 
 namespace twip::report {
 
@@ -25,13 +29,14 @@ std::filesystem::path DefaultReproductionDir(std::string_view name);
 
 struct ReproduceOptions {
   std::filesystem::path out_dir;      ///< empty: DefaultReproductionDir(name)
-  std::filesystem::path figures_dir;  ///< non-empty: also one SVG per figure there
+  std::filesystem::path figures_dir;  ///< non-empty: also each figure as SVG and PNG there
 };
 
 struct ReproductionResult {
   std::filesystem::path dir;                   ///< the output folder
   std::filesystem::path report;                ///< DIR/report.html
-  std::vector<std::filesystem::path> figures;  ///< SVG files written (with figures_dir)
+  std::vector<std::filesystem::path> figures;  ///< with figures_dir: the SVG and PNG files
+  std::size_t figure_count = 0;                ///< figures written (each as SVG and PNG)
   nlohmann::json json;                         ///< what DIR/reproduction.json holds
   std::string text;                            ///< the summary `twip reproduce` prints
   int verdicts[3] = {0, 0, 0};                 ///< rows reproduced, differs, not reproduced
@@ -45,10 +50,5 @@ ReproductionResult Reproduce(std::string_view name, const ReproduceOptions& opti
 /// True when `value` rounded to `digits` significant digits gives `printed` (read as the paper
 /// prints it, also to `digits` digits): |value - printed| <= half a unit in the last printed digit.
 bool MatchesPrinted(double printed, double value, int digits = 4);
-
-/// The verdict words of the claim tables.
-inline constexpr const char* kReproduced = "reproduced";
-inline constexpr const char* kDiffers = "differs";
-inline constexpr const char* kNotReproduced = "not reproduced";
 
 }  // namespace twip::report

@@ -22,8 +22,9 @@ namespace {
 
 constexpr const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                     "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+constexpr const char* kSignalPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                          "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
 constexpr const char* kDashes[] = {"", "7,4", "2,3", "10,3,2,3", "4,2"};
-
 
 const char* KindName(FigureKind k) {
   switch (k) {
@@ -74,6 +75,8 @@ Range Padded(Range r) {
 }  // namespace
 
 std::span<const char* const> Palette() { return kPalette; }
+std::span<const char* const> SignalPalette() { return kSignalPalette; }
+std::span<const char* const> Dashes() { return kDashes; }
 
 std::string EscapeXml(std::string_view s) { return EscapeHtml(s); }
 
@@ -149,9 +152,14 @@ nlohmann::json FigureJson(const Figure& f, std::size_t max_points) {
                       {"x", RoundedValues(s.x, idx, f.kind == FigureKind::kTime ? 10 : 7)},
                       {"y", RoundedValues(s.y, idx, 7)}});
   }
-  nlohmann::json j = {{"id", f.id},         {"title", f.title},   {"kind", KindName(f.kind)},
-                      {"x_label", f.x_label}, {"y_label", f.y_label}, {"log_x", f.log_x},
-                      {"equal_axes", f.equal_axes}, {"series", std::move(series)}};
+  nlohmann::json j = {{"id", f.id},
+                      {"title", f.title},
+                      {"kind", KindName(f.kind)},
+                      {"x_label", f.x_label},
+                      {"y_label", f.y_label},
+                      {"log_x", f.log_x},
+                      {"equal_axes", f.equal_axes},
+                      {"series", std::move(series)}};
   if (!f.x_track.empty()) {
     j["x_track"] = f.x_track;
     j["y_track"] = f.y_track;
@@ -163,7 +171,10 @@ std::string FigureSvg(const Figure& f, const SvgOptions& opt) {
   const double W = opt.width, H = opt.height;
   const double font = 12, title_font = 14;
   // Legend layout: items left to right, wrapping.
-  struct Item { double x, y; std::size_t s; };
+  struct Item {
+    double x, y;
+    std::size_t s;
+  };
   std::vector<Item> items;
   const double left = 74, right = 22, top = 34;
   {
@@ -181,7 +192,8 @@ std::string FigureSvg(const Figure& f, const SvgOptions& opt) {
   const double legend_h = items.empty() ? 0 : items.back().y + 18;
   const double bottom = 50 + legend_h;
   const double pw = W - left - right, ph = H - top - bottom;
-  if (pw < 40 || ph < 40) throw std::invalid_argument("FigureSvg: the figure is too small for its legend");
+  if (pw < 40 || ph < 40)
+    throw std::invalid_argument("FigureSvg: the figure is too small for its legend");
 
   // Data ranges.
   Range rx, ry;
@@ -195,9 +207,12 @@ std::string FigureSvg(const Figure& f, const SvgOptions& opt) {
     }
   }
   if (f.log_x && rx.empty() && !f.series.empty())
-    throw std::invalid_argument("FigureSvg: " + f.id + ": a logarithmic axis needs positive x values");
-  Range X = f.log_x ? (rx.empty() ? Range{0, 1} : (rx.lo == rx.hi ? Range{rx.lo - 0.5, rx.hi + 0.5} : rx))
-                    : (f.kind == FigureKind::kXY ? Padded(rx) : (rx.empty() || rx.lo == rx.hi ? Padded(rx) : rx));
+    throw std::invalid_argument("FigureSvg: " + f.id +
+                                ": a logarithmic axis needs positive x values");
+  Range X =
+      f.log_x ? (rx.empty() ? Range{0, 1} : (rx.lo == rx.hi ? Range{rx.lo - 0.5, rx.hi + 0.5} : rx))
+              : (f.kind == FigureKind::kXY ? Padded(rx)
+                                           : (rx.empty() || rx.lo == rx.hi ? Padded(rx) : rx));
   Range Y = Padded(ry);
   if (f.equal_axes) {  // the same metres per pixel on both axes, centred on the data
     const double scale = std::max((X.hi - X.lo) / pw, (Y.hi - Y.lo) / ph);
@@ -211,21 +226,22 @@ std::string FigureSvg(const Figure& f, const SvgOptions& opt) {
   std::string o;
   o.reserve(4096);
   o += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  o += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + Px(W) + "\" height=\"" + Px(H) +
-       "\" viewBox=\"0 0 " + Px(W) + " " + Px(H) + "\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"" +
-       Px(font) + "\">\n";
+  o += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + Px(W) +
+       "\" height=\"" + Px(H) + "\" viewBox=\"0 0 " + Px(W) + " " + Px(H) +
+       "\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"" + Px(font) +
+       "\">\n";
   o += "<title>" + EscapeXml(f.title) + "</title>\n";
   o += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
-  o += "<defs><clipPath id=\"plot\"><rect x=\"" + Px(left) + "\" y=\"" + Px(top) + "\" width=\"" + Px(pw) +
-       "\" height=\"" + Px(ph) + "\"/></clipPath></defs>\n";
-  o += "<text x=\"" + Px(left + pw / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"" + Px(title_font) +
-       "\" font-weight=\"bold\">" + EscapeXml(f.title) + "</text>\n";
+  o += "<defs><clipPath id=\"plot\"><rect x=\"" + Px(left) + "\" y=\"" + Px(top) + "\" width=\"" +
+       Px(pw) + "\" height=\"" + Px(ph) + "\"/></clipPath></defs>\n";
+  o += "<text x=\"" + Px(left + pw / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"" +
+       Px(title_font) + "\" font-weight=\"bold\">" + EscapeXml(f.title) + "</text>\n";
 
   // Grid and ticks.
   std::string grid, ticks, labels;
   const auto vline = [&](double x, bool major) {
-    grid += "<line x1=\"" + Px(x) + "\" y1=\"" + Px(top) + "\" x2=\"" + Px(x) + "\" y2=\"" + Px(top + ph) +
-            "\" stroke=\"" + (major ? "#d9dde2" : "#eef0f2") + "\"/>\n";
+    grid += "<line x1=\"" + Px(x) + "\" y1=\"" + Px(top) + "\" x2=\"" + Px(x) + "\" y2=\"" +
+            Px(top + ph) + "\" stroke=\"" + (major ? "#d9dde2" : "#eef0f2") + "\"/>\n";
     ticks += "<line x1=\"" + Px(x) + "\" y1=\"" + Px(top + ph) + "\" x2=\"" + Px(x) + "\" y2=\"" +
              Px(top + ph + (major ? 5 : 3)) + "\" stroke=\"#333\"/>\n";
   };
@@ -234,7 +250,8 @@ std::string FigureSvg(const Figure& f, const SvgOptions& opt) {
       vline(px(k), true);
       char buf[32];
       std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, k));
-      labels += "<text x=\"" + Px(px(k)) + "\" y=\"" + Px(top + ph + 18) + "\" text-anchor=\"middle\">" + buf + "</text>\n";
+      labels += "<text x=\"" + Px(px(k)) + "\" y=\"" + Px(top + ph + 18) +
+                "\" text-anchor=\"middle\">" + buf + "</text>\n";
     }
     for (double k = std::floor(X.lo); k <= X.hi; k += 1)
       for (int m = 2; m <= 9; ++m) {
@@ -243,20 +260,22 @@ std::string FigureSvg(const Figure& f, const SvgOptions& opt) {
       }
   } else {
     double step = 1;
-    for (double v : NiceTicks(X.lo, X.hi, static_cast<int>(std::clamp(pw / 90, 3.0, 10.0)), &step)) {
+    for (double v :
+         NiceTicks(X.lo, X.hi, static_cast<int>(std::clamp(pw / 90, 3.0, 10.0)), &step)) {
       vline(px(v), true);
-      labels += "<text x=\"" + Px(px(v)) + "\" y=\"" + Px(top + ph + 18) + "\" text-anchor=\"middle\">" +
-                EscapeXml(TickLabel(v, step)) + "</text>\n";
+      labels += "<text x=\"" + Px(px(v)) + "\" y=\"" + Px(top + ph + 18) +
+                "\" text-anchor=\"middle\">" + EscapeXml(TickLabel(v, step)) + "</text>\n";
     }
   }
   {
     double step = 1;
-    for (double v : NiceTicks(Y.lo, Y.hi, static_cast<int>(std::clamp(ph / 55, 3.0, 10.0)), &step)) {
+    for (double v :
+         NiceTicks(Y.lo, Y.hi, static_cast<int>(std::clamp(ph / 55, 3.0, 10.0)), &step)) {
       const double y = py(v);
-      grid += "<line x1=\"" + Px(left) + "\" y1=\"" + Px(y) + "\" x2=\"" + Px(left + pw) + "\" y2=\"" + Px(y) +
-              "\" stroke=\"#d9dde2\"/>\n";
-      ticks += "<line x1=\"" + Px(left - 5) + "\" y1=\"" + Px(y) + "\" x2=\"" + Px(left) + "\" y2=\"" + Px(y) +
-               "\" stroke=\"#333\"/>\n";
+      grid += "<line x1=\"" + Px(left) + "\" y1=\"" + Px(y) + "\" x2=\"" + Px(left + pw) +
+              "\" y2=\"" + Px(y) + "\" stroke=\"#d9dde2\"/>\n";
+      ticks += "<line x1=\"" + Px(left - 5) + "\" y1=\"" + Px(y) + "\" x2=\"" + Px(left) +
+               "\" y2=\"" + Px(y) + "\" stroke=\"#333\"/>\n";
       labels += "<text x=\"" + Px(left - 8) + "\" y=\"" + Px(y + 4) + "\" text-anchor=\"end\">" +
                 EscapeXml(TickLabel(v, step)) + "</text>\n";
     }
@@ -264,21 +283,26 @@ std::string FigureSvg(const Figure& f, const SvgOptions& opt) {
   o += "<g class=\"grid\">\n" + grid + "</g>\n";
 
   // Series.
-  o += "<g class=\"series\" clip-path=\"url(#plot)\" fill=\"none\" stroke-width=\"1.4\" stroke-linejoin=\"round\">\n";
+  o += "<g class=\"series\" clip-path=\"url(#plot)\" fill=\"none\" stroke-width=\"1.4\" "
+       "stroke-linejoin=\"round\">\n";
   for (const FigureSeries& s : f.series) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
-    const char* colour = kPalette[static_cast<std::size_t>(std::max(s.colour, 0)) % std::size(kPalette)];
+    const char* colour =
+        kPalette[static_cast<std::size_t>(std::max(s.colour, 0)) % std::size(kPalette)];
     const char* dash = kDashes[static_cast<std::size_t>(std::max(s.dash, 0)) % std::size(kDashes)];
     std::string pts;
     double lx = 0, ly = 0;
     const auto flush = [&] {
       if (pts.empty()) return;
       o += std::string("<polyline stroke=\"") + colour + "\"" +
-           (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) + " points=\"" + pts + "\"/>\n";
+           (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) +
+           " points=\"" + pts + "\"/>\n";
       pts.clear();
     };
     const bool columns = f.kind != FigureKind::kXY;  // x ascending: min/max per pixel column
-    struct Pt { double x, y; };
+    struct Pt {
+      double x, y;
+    };
     std::vector<Pt> bucket;  // the points of the current pixel column
     double column = NAN;
     const auto emit = [&](double X1, double Y1) {
@@ -328,26 +352,30 @@ std::string FigureSvg(const Figure& f, const SvgOptions& opt) {
   o += "</g>\n";
 
   // Frame, ticks, labels, axis titles.
-  o += "<rect x=\"" + Px(left) + "\" y=\"" + Px(top) + "\" width=\"" + Px(pw) + "\" height=\"" + Px(ph) +
-       "\" fill=\"none\" stroke=\"#333\"/>\n";
-  o += "<g class=\"ticks\">\n" + ticks + "</g>\n<g class=\"labels\" fill=\"#222\">\n" + labels + "</g>\n";
-  o += "<text x=\"" + Px(left + pw / 2) + "\" y=\"" + Px(top + ph + 38) + "\" text-anchor=\"middle\">" +
-       EscapeXml(f.x_label) + "</text>\n";
-  o += "<text transform=\"translate(16 " + Px(top + ph / 2) + ") rotate(-90)\" text-anchor=\"middle\">" +
-       EscapeXml(f.y_label) + "</text>\n";
+  o += "<rect x=\"" + Px(left) + "\" y=\"" + Px(top) + "\" width=\"" + Px(pw) + "\" height=\"" +
+       Px(ph) + "\" fill=\"none\" stroke=\"#333\"/>\n";
+  o += "<g class=\"ticks\">\n" + ticks + "</g>\n<g class=\"labels\" fill=\"#222\">\n" + labels +
+       "</g>\n";
+  o += "<text x=\"" + Px(left + pw / 2) + "\" y=\"" + Px(top + ph + 38) +
+       "\" text-anchor=\"middle\">" + EscapeXml(f.x_label) + "</text>\n";
+  o += "<text transform=\"translate(16 " + Px(top + ph / 2) +
+       ") rotate(-90)\" text-anchor=\"middle\">" + EscapeXml(f.y_label) + "</text>\n";
 
   // Legend.
   o += "<g class=\"legend\">\n";
   const double ly0 = top + ph + 56;
   for (const Item& it : items) {
     const FigureSeries& s = f.series[it.s];
-    const char* colour = kPalette[static_cast<std::size_t>(std::max(s.colour, 0)) % std::size(kPalette)];
+    const char* colour =
+        kPalette[static_cast<std::size_t>(std::max(s.colour, 0)) % std::size(kPalette)];
     const char* dash = kDashes[static_cast<std::size_t>(std::max(s.dash, 0)) % std::size(kDashes)];
     const double y = ly0 + it.y;
-    o += std::string("<line x1=\"") + Px(it.x) + "\" y1=\"" + Px(y - 4) + "\" x2=\"" + Px(it.x + 24) + "\" y2=\"" +
-         Px(y - 4) + "\" stroke=\"" + colour + "\" stroke-width=\"2\"" +
+    o += std::string("<line x1=\"") + Px(it.x) + "\" y1=\"" + Px(y - 4) + "\" x2=\"" +
+         Px(it.x + 24) + "\" y2=\"" + Px(y - 4) + "\" stroke=\"" + colour +
+         "\" stroke-width=\"2\"" +
          (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) + "/>\n";
-    o += "<text x=\"" + Px(it.x + 30) + "\" y=\"" + Px(y) + "\">" + EscapeXml(s.label) + "</text>\n";
+    o +=
+        "<text x=\"" + Px(it.x + 30) + "\" y=\"" + Px(y) + "\">" + EscapeXml(s.label) + "</text>\n";
   }
   o += "</g>\n</svg>\n";
   return o;
@@ -362,20 +390,31 @@ struct GroupDef {
   const char* title;
   const char* pattern;
 };
+// Each signal twip writes matches one pattern, or ends in _ref, _est, _meas or _err (optionally
+// followed by digits) after a name that does (GroupOf).
 const GroupDef kGroups[] = {
-    {"position", "Position x, y", "^(x|y)$"},
+    {"position", "Position x, y, travelled distance ξ", "^(x|y|xi|cross_track)$"},
     {"heading", "Heading θ, θ̇", "^theta(_dot)?$"},
-    {"pitch", "Pitch γ, γ̇", "^gamma(_dot|_wrapped)?$"},
+    {"pitch", "Pitch γ, γ̇", "^(gamma(_dot|_wrapped)?|gyro_y|accel_pitch)$"},
     {"speed", "Speeds u, ẋ, ẏ", "^(u|x_dot|y_dot)$"},
-    {"wheels", "Wheel angles and rates φ", "^phi\\d*(_dot)?$"},
-    {"inputs", "Inputs τ, V", "^((tau|V)\\d*|u_cmd.*)$"},
+    {"wheels", "Wheel angles and rates φ, encoders", "^(phi\\d*(_dot)?|enc\\d+)$"},
+    {"inputs", "Inputs τ, V and commands", "^(tau|V|cmd|applied)\\d*$"},
     {"motors", "Motors: currents, shaft speeds, power", "^(i\\d+|omega_m\\d*|P_el)$"},
     {"energy", "Energies", "^E_.*"},
     {"forces", "Contact forces and needed friction", "^(N\\d+|F_\\w+|mu\\d*)$"},
     {"contacts", "Wheel floor contact points", "^[xy]_c\\d*$"},
 };
-constexpr const char* kGroupKeys[] = {"position", "heading", "pitch",  "speed",    "wheels", "inputs",
-                                      "motors",   "energy",  "forces", "contacts", "other"};
+constexpr const char* kGroupKeys[] = {"position", "heading",  "pitch",  "speed",
+                                      "wheels",   "inputs",   "motors", "energy",
+                                      "forces",   "contacts", "other"};
+
+const PhasePair kPhasePairs[] = {
+    {"path", "Path on the floor (y vs x)", "x", "y", "x [m]", "y [m]", true},
+    {"phase-x", "Phase portrait x – ẋ", "x", "x_dot", "x [m]", "ẋ [m/s]", false},
+    {"phase-y", "Phase portrait y – ẏ", "y", "y_dot", "y [m]", "ẏ [m/s]", false},
+    {"phase-theta", "Phase portrait θ – θ̇", "theta", "theta_dot", "θ [rad]", "θ̇ [rad/s]", false},
+    {"phase-gamma", "Phase portrait γ – γ̇", "gamma", "gamma_dot", "γ [rad]", "γ̇ [rad/s]", false},
+};
 
 const std::vector<std::regex>& GroupRegexes() {
   static const std::vector<std::regex> r = [] {
@@ -396,12 +435,14 @@ std::string UnitSlug(const std::string& unit) {
 
 std::span<const char* const> GroupKeys() { return kGroupKeys; }
 
+std::span<const PhasePair> PhasePairs() { return kPhasePairs; }
+
 std::string GroupOf(std::string_view column) {
   const std::string name(column);
   const auto& re = GroupRegexes();
   for (std::size_t i = 0; i < re.size(); ++i)
     if (std::regex_match(name, re[i])) return kGroups[i].key;
-  static const std::regex suffix("^(.+)_(ref|est|meas|cmd|sp|err)\\d*$");
+  static const std::regex suffix("^(.+)_(ref|est|meas|err)\\d*$");
   std::smatch m;
   if (std::regex_match(name, m, suffix)) {
     const std::string base = GroupOf(m[1].str());
@@ -416,35 +457,65 @@ std::string GroupTitle(std::string_view key) {
   return "Other signals";
 }
 
+nlohmann::json DisplayRulesJson() {
+  nlohmann::json groups = nlohmann::json::array(), pairs = nlohmann::json::array();
+  for (const char* key : kGroupKeys) groups.push_back({{"key", key}, {"title", GroupTitle(key)}});
+  for (const PhasePair& p : kPhasePairs)
+    pairs.push_back({{"id", p.id},
+                     {"title", p.title},
+                     {"x", p.x},
+                     {"y", p.y},
+                     {"x_label", p.x_label},
+                     {"y_label", p.y_label},
+                     {"equal_axes", p.equal_axes}});
+  const auto strings = [](std::span<const char* const> v) {
+    return std::vector<std::string>(v.begin(), v.end());
+  };
+  return {{"groups", groups},
+          {"phase_pairs", pairs},
+          {"palette",
+           {{"runs", strings(kPalette)},
+            {"signals", strings(kSignalPalette)},
+            {"dashes", strings(kDashes)}}}};
+}
+
 std::vector<Figure> RunFigures(const std::vector<Run>& runs) {
   std::vector<Figure> out;
   const bool multi = runs.size() > 1;
-  const struct { const char* id; const char* title; const char* a; const char* b; const char* la; const char* lb; bool eq; } pairs[] = {
-      {"path", "Path on the floor (y vs x)", "x", "y", "x [m]", "y [m]", true},
-      {"phase-x", "Phase portrait x – ẋ", "x", "x_dot", "x [m]", "ẋ [m/s]", false},
-      {"phase-y", "Phase portrait y – ẏ", "y", "y_dot", "y [m]", "ẏ [m/s]", false},
-      {"phase-theta", "Phase portrait θ – θ̇", "theta", "theta_dot", "θ [rad]", "θ̇ [rad/s]", false},
-      {"phase-gamma", "Phase portrait γ – γ̇", "gamma", "gamma_dot", "γ [rad]", "γ̇ [rad/s]", false},
-  };
-  for (const auto& p : pairs) {
-    Figure f{.id = p.id, .title = p.title, .x_label = p.la, .y_label = p.lb, .kind = FigureKind::kXY,
-             .equal_axes = p.eq, .x_track = p.a, .y_track = p.b};
+  for (const PhasePair& p : kPhasePairs) {
+    Figure f{.id = p.id,
+             .title = p.title,
+             .x_label = p.x_label,
+             .y_label = p.y_label,
+             .kind = FigureKind::kXY,
+             .equal_axes = p.equal_axes,
+             .x_track = p.x,
+             .y_track = p.y};
     for (std::size_t r = 0; r < runs.size(); ++r) {
-      const Column* a = runs[r].Find(p.a);
-      const Column* b = runs[r].Find(p.b);
+      const Column* a = runs[r].Find(p.x);
+      const Column* b = runs[r].Find(p.y);
       if (a && b)
-        f.series.push_back({.label = runs[r].label, .x = a->values, .y = b->values, .colour = static_cast<int>(r),
+        f.series.push_back({.label = runs[r].label,
+                            .x = a->values,
+                            .y = b->values,
+                            .colour = static_cast<int>(r),
                             .run = static_cast<int>(r)});
     }
     if (!f.series.empty()) out.push_back(std::move(f));
   }
   {
-    Figure f{.id = "energy-total", .title = "Total mechanical energy E_total = E_kin + E_pot", .x_label = "t [s]",
-             .y_label = "E_total [J]", .kind = FigureKind::kTime};
+    Figure f{.id = "energy-total",
+             .title = "Total mechanical energy E_total = E_kin + E_pot",
+             .x_label = "t [s]",
+             .y_label = "E_total [J]",
+             .kind = FigureKind::kTime};
     for (std::size_t r = 0; r < runs.size(); ++r)
       if (const Column* e = runs[r].Find("E_total"))
-        f.series.push_back({.label = runs[r].label, .x = runs[r].columns.front().values, .y = e->values,
-                            .colour = static_cast<int>(r), .run = static_cast<int>(r)});
+        f.series.push_back({.label = runs[r].label,
+                            .x = runs[r].columns.front().values,
+                            .y = e->values,
+                            .colour = static_cast<int>(r),
+                            .run = static_cast<int>(r)});
     if (!f.series.empty()) out.push_back(std::move(f));
   }
   // One figure per group and unit, columns in first-seen order.
@@ -459,7 +530,8 @@ std::vector<Figure> RunFigures(const std::vector<Run>& runs) {
   for (const char* key : kGroupKeys) {
     std::vector<std::string> units;
     for (const auto& n : names)
-      if (GroupOf(n) == key && std::find(units.begin(), units.end(), unit_of[n]) == units.end()) units.push_back(unit_of[n]);
+      if (GroupOf(n) == key && std::find(units.begin(), units.end(), unit_of[n]) == units.end())
+        units.push_back(unit_of[n]);
     for (const std::string& unit : units) {
       Figure f{.id = "group-" + std::string(key) + (units.size() > 1 ? "-" + UnitSlug(unit) : ""),
                .title = GroupTitle(key) + (units.size() > 1 ? " [" + unit + "]" : ""),
@@ -471,12 +543,13 @@ std::vector<Figure> RunFigures(const std::vector<Run>& runs) {
         if (GroupOf(n) != key || unit_of[n] != unit) continue;
         for (std::size_t r = 0; r < runs.size(); ++r)
           if (const Column* c = runs[r].Find(n))
-            f.series.push_back({.label = n + " [" + unit + "]" + (multi ? " · " + runs[r].label : ""),
-                                .x = runs[r].columns.front().values,
-                                .y = c->values,
-                                .colour = multi ? static_cast<int>(r) : si,
-                                .dash = multi ? si : 0,
-                                .run = static_cast<int>(r)});
+            f.series.push_back(
+                {.label = n + " [" + unit + "]" + (multi ? " · " + runs[r].label : ""),
+                 .x = runs[r].columns.front().values,
+                 .y = c->values,
+                 .colour = multi ? static_cast<int>(r) : si,
+                 .dash = multi ? si : 0,
+                 .run = static_cast<int>(r)});
         ++si;
       }
       if (!f.series.empty()) out.push_back(std::move(f));
@@ -485,11 +558,13 @@ std::vector<Figure> RunFigures(const std::vector<Run>& runs) {
   return out;
 }
 
-std::vector<std::filesystem::path> WriteFigures(std::span<const Figure> figures, const std::filesystem::path& dir,
+std::vector<std::filesystem::path> WriteFigures(std::span<const Figure> figures,
+                                                const std::filesystem::path& dir,
                                                 const SvgOptions& options) {
   std::vector<std::filesystem::path> files;
   std::vector<std::string> svgs;
-  for (const Figure& f : figures) svgs.push_back(FigureSvg(f, options));  // all or nothing on errors
+  for (const Figure& f : figures)
+    svgs.push_back(FigureSvg(f, options));  // all or nothing on errors
   std::vector<std::string> pngs;
   for (const std::string& svg : svgs) pngs.push_back(SvgToPng(svg));
   for (std::size_t i = 0; i < figures.size(); ++i) {
@@ -512,7 +587,8 @@ std::string SvgToPng(std::string_view svg, double scale) {
   }
   gdouble w = 0, h = 0;
   if (!rsvg_handle_get_intrinsic_size_in_pixels(handle, &w, &h)) w = 720, h = 440;
-  const int pw = static_cast<int>(std::ceil(w * scale)), ph = static_cast<int>(std::ceil(h * scale));
+  const int pw = static_cast<int>(std::ceil(w * scale)),
+            ph = static_cast<int>(std::ceil(h * scale));
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, pw, ph);
   cairo_t* cr = cairo_create(surface);
   const RsvgRectangle viewport{0, 0, static_cast<double>(pw), static_cast<double>(ph)};

@@ -9,11 +9,12 @@
 #include <sstream>
 
 #include "twip/io/output.hpp"
+#include "twip/report/figures.hpp"
 #include "twip/sim/simulate.hpp"
 
 namespace twip::report {
 
-// The bundled front end (report/src, bundled by esbuild), generated at build time by
+// The front end (src/report/web, bundled by esbuild), generated at build time by
 // cmake/embed_text.py report into report_bundle.cpp.
 extern const char kBundleJs[];
 extern const std::size_t kBundleJsSize;
@@ -26,7 +27,8 @@ std::string ReadFile(const std::filesystem::path& path, bool required) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     if (!required) return {};
-    throw ReportError(path.string() + ": cannot open (not a run folder written by `twip simulate`?)");
+    throw ReportError(path.string() +
+                      ": cannot open (not a run folder written by `twip simulate`?)");
   }
   std::ostringstream os;
   os << in.rdbuf();
@@ -35,7 +37,8 @@ std::string ReadFile(const std::filesystem::path& path, bool required) {
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -45,7 +48,8 @@ void SplitCells(std::string_view line, std::vector<std::string_view>& cells) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    cells.push_back(Trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
+    cells.push_back(
+        Trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -117,7 +121,8 @@ std::vector<Column> ParseCsv(std::string_view text, const std::string& file) {
         const std::size_t open = cell.find('[');
         if (open != std::string_view::npos) {
           if (cell.back() != ']')
-            throw ReportError(where + "header cell '" + std::string(cell) + "': expected name[unit]");
+            throw ReportError(where + "header cell '" + std::string(cell) +
+                              "': expected name[unit]");
           c.name = std::string(Trim(cell.substr(0, open)));
           c.unit = std::string(cell.substr(open + 1, cell.size() - open - 2));
         } else {
@@ -129,15 +134,16 @@ std::vector<Column> ParseCsv(std::string_view text, const std::string& file) {
         cols.push_back(std::move(c));
       }
       if (cols.front().name != "t")
-        throw ReportError(where + "the first column must be the time t, found '" + cols.front().name + "'");
+        throw ReportError(where + "the first column must be the time t, found '" +
+                          cols.front().name + "'");
       header_done = true;
       continue;
     }
     if (line.empty()) continue;
     SplitCells(line, cells);
     if (cells.size() != cols.size())
-      throw ReportError(where + "expected " + std::to_string(cols.size()) + " values (as in the header), found " +
-                        std::to_string(cells.size()));
+      throw ReportError(where + "expected " + std::to_string(cols.size()) +
+                        " values (as in the header), found " + std::to_string(cells.size()));
     for (std::size_t i = 0; i < cells.size(); ++i) {
       double v = 0;
       if (!ParseDouble(cells[i], v))
@@ -147,10 +153,12 @@ std::vector<Column> ParseCsv(std::string_view text, const std::string& file) {
     }
     const double t = cols.front().values.back();
     if (!std::isfinite(t) || t < last_t)
-      throw ReportError(where + "time t = " + std::string(cells[0]) + " is not finite or goes backwards");
+      throw ReportError(where + "time t = " + std::string(cells[0]) +
+                        " is not finite or goes backwards");
     last_t = t;
   }
-  if (!header_done) throw ReportError(file + ": empty file (expected a header t[s],x[m],... and rows)");
+  if (!header_done)
+    throw ReportError(file + ": empty file (expected a header t[s],x[m],... and rows)");
   if (cols.front().values.empty()) throw ReportError(file + ": no data rows after the header");
   return cols;
 }
@@ -214,7 +222,8 @@ std::vector<std::size_t> MinMaxDecimate(std::span<const double> v, std::size_t m
 }
 
 nlohmann::json ReportData(const std::vector<Run>& runs, const ReportOptions& opt) {
-  nlohmann::json data;
+  nlohmann::json data = DisplayRulesJson();
+  data["schema_version"] = kPageSchemaVersion;
   data["title"] = opt.title;
   data["generator"] = "twip 0.1.0";
   data["max_points"] = opt.max_points;
@@ -246,12 +255,14 @@ nlohmann::json ReportData(const std::vector<Run>& runs, const ReportOptions& opt
       nlohmann::json pos = nlohmann::json::array();
       std::size_t prev = 0;
       for (std::size_t i : idx) {
-        const auto p = static_cast<std::size_t>(std::lower_bound(all.begin(), all.end(), i) - all.begin());
+        const auto p =
+            static_cast<std::size_t>(std::lower_bound(all.begin(), all.end(), i) - all.begin());
         pos.push_back(p - prev);
         prev = p;
       }
       cols.push_back({{"name", col.name},
                       {"unit", col.unit},
+                      {"group", GroupOf(col.name)},
                       {"description", std::string(DescriptionOf(col.name))},
                       {"n_full", col.values.size()},
                       {"n_shown", idx.size()},
@@ -266,9 +277,12 @@ nlohmann::json ReportData(const std::vector<Run>& runs, const ReportOptions& opt
     std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < n; i += stride) idx.push_back(i);
     if (idx.back() != n - 1) idx.push_back(n - 1);
-    nlohmann::json track = {{"n_full", n}, {"n_shown", idx.size()}, {"stride", stride}, {"t", RoundedValues(t, idx, 10)}};
-    for (const char* name : {"x", "y", "theta", "gamma", "phi1", "phi2", "u", "x_dot", "y_dot", "theta_dot",
-                             "gamma_dot", "E_total"}) {
+    nlohmann::json track = {{"n_full", n},
+                            {"n_shown", idx.size()},
+                            {"stride", stride},
+                            {"t", RoundedValues(t, idx, 10)}};
+    for (const char* name : {"x", "y", "theta", "gamma", "phi1", "phi2", "u", "x_dot", "y_dot",
+                             "theta_dot", "gamma_dot", "E_total"}) {
       if (const Column* col = run.Find(name)) track[name] = RoundedValues(col->values, idx, 7);
     }
     r["track"] = std::move(track);
@@ -297,14 +311,17 @@ std::string BuildPageHtml(const nlohmann::json& data, const std::string& title) 
   const std::string json = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string html;
   html.reserve(json.size() + kBundleJsSize + kBundleCssSize + 1024);
-  html += "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-          "<meta name=\"generator\" content=\"twip 0.1.0\">\n<title>";
+  html +=
+      "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      "<meta name=\"generator\" content=\"twip 0.1.0\">\n<title>";
   html += EscapeHtml(title);
   html += "</title>\n<style>\n";
   html.append(kBundleCss, kBundleCssSize);
-  html += "\n</style>\n</head>\n<body>\n<div id=\"app\"><noscript>This report needs JavaScript.</noscript></div>\n"
-          "<script type=\"application/json\" id=\"twip-data\">";
+  html +=
+      "\n</style>\n</head>\n<body>\n<div id=\"app\"><noscript>This report needs "
+      "JavaScript.</noscript></div>\n"
+      "<script type=\"application/json\" id=\"twip-data\">";
   html += ScriptSafe(json);
   html += "</script>\n<script>\n";
   html.append(kBundleJs, kBundleJsSize);
@@ -342,7 +359,8 @@ std::vector<Run> ReadRuns(const std::vector<std::filesystem::path>& dirs) {
   for (Run& r : runs) {
     const std::string name = StringAt(r.summary, "scenario", "name");
     const std::string variant = StringAt(r.summary, "scenario", "variant");
-    r.label = name.empty() ? r.dir.filename().string() : name + (variant.empty() ? "" : " (" + variant + ")");
+    r.label = name.empty() ? r.dir.filename().string()
+                           : name + (variant.empty() ? "" : " (" + variant + ")");
     ++count[r.label];
   }
   for (Run& r : runs)
@@ -350,7 +368,8 @@ std::vector<Run> ReadRuns(const std::vector<std::filesystem::path>& dirs) {
   return runs;
 }
 
-void WriteReport(const std::vector<Run>& runs, const std::filesystem::path& out, const ReportOptions& options) {
+void WriteReport(const std::vector<Run>& runs, const std::filesystem::path& out,
+                 const ReportOptions& options) {
   WriteFileAtomically(out, BuildReportHtml(runs, options));
 }
 
@@ -372,7 +391,8 @@ double Round(double v, int digits) {
 
 }  // namespace
 
-nlohmann::json RoundedValues(const std::vector<double>& v, const std::vector<std::size_t>& idx, int digits) {
+nlohmann::json RoundedValues(const std::vector<double>& v, const std::vector<std::size_t>& idx,
+                             int digits) {
   nlohmann::json a = nlohmann::json::array();
   a.get_ref<nlohmann::json::array_t&>().reserve(idx.size());
   for (std::size_t i : idx) {

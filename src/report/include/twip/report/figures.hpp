@@ -1,7 +1,9 @@
 // Figures as data: one model of a plot (title, axes, series of x-y points) that the HTML report
-// draws with uPlot and that FigureSvg writes as a static SVG file (`--figures DIR`). The
-// standard plots of a report (floor path, phase portraits, energy, one per signal group) come
-// from RunFigures. See docs/reproduce.md ("Static figures").
+// draws with uPlot and that FigureSvg writes as a static SVG file, rendered to PNG by SvgToPng
+// (librsvg; `--figures DIR` writes both). The standard plots of a report (floor path, phase
+// portraits, energy, one per signal group) come from RunFigures, and the rules they follow
+// (groups, phase pairs, palette) reach the page through DisplayRulesJson. See docs/reproduce.md
+// ("Static figures").
 #pragma once
 
 #include <cstddef>
@@ -16,15 +18,19 @@
 
 namespace twip::report {
 
-/// The run colours of the page (report/src/charts.js RUN_COLOURS), in the same order.
+/// The run colours of the page and of the figures, in order (CSS colours "#rrggbb").
 std::span<const char* const> Palette();
+/// The colours of the signals of a one-run time plot on the page, in order.
+std::span<const char* const> SignalPalette();
+/// The dash patterns of FigureSeries::dash: SVG stroke-dasharray values [px], "" solid.
+std::span<const char* const> Dashes();
 
 struct FigureSeries {
-  std::string label;           ///< legend text
-  std::vector<double> x, y;    ///< the points; a non-finite x or y breaks the line
-  int colour = 0;              ///< index into Palette() (the run's index for run data)
-  int dash = 0;                ///< 0 solid, 1.. dash patterns (as the page's DASHES)
-  int run = -1;                ///< index of the run the points come from (page markers), or -1
+  std::string label;         ///< legend text
+  std::vector<double> x, y;  ///< the points; a non-finite x or y breaks the line
+  int colour = 0;            ///< index into Palette() (the run's index for run data)
+  int dash = 0;              ///< index into Dashes(): 0 solid, 1.. dashed
+  int run = -1;              ///< index of the run the points come from (page markers), or -1
 };
 
 enum class FigureKind {
@@ -34,11 +40,11 @@ enum class FigureKind {
 };
 
 struct Figure {
-  std::string id;              ///< unique within a page and a figures folder: the file stem
+  std::string id;  ///< unique within a page and a figures folder: the file stem
   std::string title, x_label, y_label;
   FigureKind kind = FigureKind::kLine;
-  bool log_x = false;          ///< logarithmic x axis (x > 0)
-  bool equal_axes = false;     ///< the same scale on both axes (the floor path)
+  bool log_x = false;       ///< logarithmic x axis (x > 0)
+  bool equal_axes = false;  ///< the same scale on both axes (the floor path)
   /// For kXY figures of run data: the run track columns of x and y, so the page can put a dot at
   /// the current time (empty: no marker).
   std::string x_track, y_track;
@@ -70,14 +76,34 @@ std::vector<double> NiceTicks(double lo, double hi, int target = 6, double* step
 /// Tick label text: the tick rounded to the step's decimals ("0.25", "-3", "1e-05").
 std::string TickLabel(double value, double step);
 
-/// The signal group of a column (as report/src/groups.js groupOf): "position", "heading",
-/// "pitch", "speed", "wheels", "inputs", "motors", "energy", "forces", "contacts" or "other".
+/// The signal group of a column: "position", "heading", "pitch", "speed", "wheels", "inputs",
+/// "motors", "energy", "forces", "contacts" or "other". A name that no group's pattern matches
+/// but that ends in _ref, _est, _meas or _err (optionally followed by digits) joins the group of
+/// the name before that suffix (gamma_est: pitch); every signal twip writes has a group.
 std::string GroupOf(std::string_view column);
 /// Title of a group key ("Pitch γ, γ̇"); the keys in display order.
 std::string GroupTitle(std::string_view key);
 std::span<const char* const> GroupKeys();
 
-/// The plots of the report page of these runs: path, phase portraits x, y, θ, γ, total energy,
+/// A parametric plot of two run columns (the floor path, the phase portraits).
+struct PhasePair {
+  const char* id;  ///< "path", "phase-x", ...
+  const char* title;
+  const char* x;  ///< column on the x axis
+  const char* y;  ///< column on the y axis
+  const char* x_label;
+  const char* y_label;
+  bool equal_axes;  ///< the same scale on both axes
+};
+/// The parametric plots of a run report, in display order.
+std::span<const PhasePair> PhasePairs();
+
+/// The display rules the page shares with the figures, as the page reads them: "groups" (key and
+/// title in display order), "phase_pairs" (PhasePairs) and "palette" ("runs": Palette(),
+/// "signals": SignalPalette(), "dashes": Dashes()).
+nlohmann::json DisplayRulesJson();
+
+/// The plots of the report page of these runs: PhasePairs(), total energy,
 /// and one figure per signal group and unit (ids "path", "phase-x", ..., "energy-total",
 /// "group-pitch-rad", "group-pitch-rad_s", ...). Colours by run when there are several runs,
 /// else by signal.
@@ -88,7 +114,7 @@ std::vector<Figure> RunFigures(const std::vector<Run>& runs);
 std::string SvgToPng(std::string_view svg, double scale = 2.0);
 
 /// Writes DIR/ID.svg and DIR/ID.png (SvgToPng) for each figure (atomically, creating DIR);
-/// returns the files written.
+/// returns the files written: two per figure, the SVG first.
 std::vector<std::filesystem::path> WriteFigures(std::span<const Figure> figures,
                                                 const std::filesystem::path& dir,
                                                 const SvgOptions& options = {});

@@ -1,9 +1,11 @@
 // The page model of the reproduction and region-of-attraction reports: experiments made of
-// blocks, each block figures (figures.hpp) beside tables. report/src/reproduce.js draws it.
+// blocks, each block figures (figures.hpp) beside tables. src/report/web/src/reproduce.js draws
+// it.
 #pragma once
 
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,11 +14,19 @@
 
 namespace twip::report {
 
+/// The verdict words of claim tables, best first (the page styles them in this order).
+inline constexpr const char* kReproduced = "reproduced";
+inline constexpr const char* kDiffers = "differs";
+inline constexpr const char* kNotReproduced = "not reproduced";
+
+/// kReproduced, kDiffers, kNotReproduced.
+std::span<const char* const> VerdictWords();
+
 struct Table {
   std::string title;
   std::vector<std::string> headers;
   std::vector<std::vector<std::string>> rows;
-  int verdict_column = -1;  ///< the column holding a verdict (reproduced / differs / ...), or -1
+  int verdict_column = -1;  ///< the column holding a verdict (VerdictWords()), or -1
 };
 
 struct Block {
@@ -46,7 +56,8 @@ std::string Significant(double v, int digits = 4);
 /// without it only their ids and titles (for the JSON files next to the page).
 nlohmann::json PageJson(const Page& page, bool with_data, std::size_t max_points);
 
-/// The self-contained HTML page of `page` (the report front end, the figures' data embedded).
+/// The self-contained HTML page of `page` (the report front end, the figures' data embedded,
+/// under "reproduction" beside ReportData of the page's runs and "verdict_words").
 std::string BuildBlocksPageHtml(const Page& page);
 
 }  // namespace twip::report

@@ -1,6 +1,6 @@
 // The HTML report: reads run folders (timeseries.csv, summary.json, scenario.toml) and writes one
 // self-contained page (uPlot time series, phase portraits, three.js 3-D view; the front end in
-// report/ is bundled at build time and embedded in the binary). See docs/report.md.
+// src/report/web is bundled at build time and embedded in the binary). See docs/report.md.
 #pragma once
 
 #include <cstddef>
@@ -28,10 +28,10 @@ struct Column {
 /// One run folder, read.
 struct Run {
   std::filesystem::path dir;
-  std::string label;             // legend text; unique among the runs of one report
-  std::vector<Column> columns;   // in CSV order; the first is the time t
-  nlohmann::json summary;        // summary.json as written by `twip simulate`
-  std::string scenario_text;     // scenario.toml (empty when the folder has none)
+  std::string label;            // legend text; unique among the runs of one report
+  std::vector<Column> columns;  // in CSV order; the first is the time t
+  nlohmann::json summary;       // summary.json as written by `twip simulate`
+  std::string scenario_text;    // scenario.toml (empty when the folder has none)
 
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().values.size(); }
   const Column* Find(std::string_view name) const;
@@ -51,12 +51,19 @@ Run ReadRun(const std::filesystem::path& dir);
 std::vector<std::size_t> MinMaxDecimate(std::span<const double> values, std::size_t max_points);
 
 struct ReportOptions {
-  std::string title;               // empty: "twip report: " + the runs' scenario names
-  std::size_t max_points = 4000;   // per displayed trace
-  std::size_t max_frames = 4000;   // samples of the animation / phase-portrait track
+  std::string title;              // empty: "twip report: " + the runs' scenario names
+  std::size_t max_points = 4000;  // per displayed trace
+  std::size_t max_frames = 4000;  // samples of the animation / phase-portrait track
 };
 
-/// The data embedded in the page (JSON), as the front end reads it.
+/// The layout version of the page data (ReportData); the front end refuses data of another one.
+inline constexpr int kPageSchemaVersion = 1;
+
+/// The data embedded in the page (JSON), as the front end reads it: "schema_version"
+/// (kPageSchemaVersion), "title", "generator", "max_points", the display rules
+/// (DisplayRulesJson: "groups", "phase_pairs", "palette") and "runs", each with its label,
+/// folder, row count, summary, scenario text, decimated columns (name, unit, description,
+/// "group" (GroupOf), point counts, values) and the track of the 3-D view.
 nlohmann::json ReportData(const std::vector<Run>& runs, const ReportOptions& options);
 
 /// The whole page: HTML, the embedded front end, the data in <script type="application/json">.
@@ -72,7 +79,8 @@ std::string BuildPageHtml(const nlohmann::json& data, const std::string& title);
 std::vector<Run> ReadRuns(const std::vector<std::filesystem::path>& dirs);
 
 /// Builds the page of runs already read and writes it atomically to `out`.
-void WriteReport(const std::vector<Run>& runs, const std::filesystem::path& out, const ReportOptions& options);
+void WriteReport(const std::vector<Run>& runs, const std::filesystem::path& out,
+                 const ReportOptions& options);
 
 /// Reads the folders, builds the page and writes it atomically to `out`. Labels runs by scenario
 /// name and variant (by folder when those repeat). Throws ReportError on bad input (nothing
@@ -88,6 +96,7 @@ std::string EscapeHtml(std::string_view s);
 
 /// JSON array of v[i] for i in idx, each rounded to `digits` significant digits (so that the
 /// shortest round-trip form is short); non-finite values become null.
-nlohmann::json RoundedValues(const std::vector<double>& v, const std::vector<std::size_t>& idx, int digits);
+nlohmann::json RoundedValues(const std::vector<double>& v, const std::vector<std::size_t>& idx,
+                             int digits);
 
 }  // namespace twip::report

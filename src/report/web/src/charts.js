@@ -1,10 +1,9 @@
 // uPlot charts: time series (shared time cursor and zoom) and parametric x-y plots (floor path,
-// phase portraits) with a marker at the current time.
+// phase portraits) with a marker at the current time, and the box each sits in.
 import uPlot from 'uplot';
+import { h } from './dom.js';
+import { dashOf, runColour, signalColour } from './theme.js';
 
-export const RUN_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf'];
-const SIGNAL_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#7f7f7f', '#bcbd22'];
-const DASHES = [[], [7, 4], [2, 3], [10, 3, 2, 3], [4, 2]];
 const SYNC_KEY = 'twip-time';
 
 export function fmt(v) {
@@ -88,14 +87,13 @@ export function timeChart(el, title, traces, ctx) {
   const data = tables.length === 1 ? tables[0] : uPlot.join(tables);
   const series = [{ label: 't [s]', value: (u, v) => fmt(v) }];
   traces.forEach((tr) => {
-    const colour = ctx.multiRun ? RUN_COLOURS[tr.runIndex % RUN_COLOURS.length]
-                                : SIGNAL_COLOURS[tr.signalIndex % SIGNAL_COLOURS.length];
+    const colour = ctx.multiRun ? runColour(tr.runIndex) : signalColour(tr.signalIndex);
     series.push({
       label: `${tr.col.name} [${tr.col.unit}]${ctx.multiRun ? ' · ' + tr.run.label : ''}`,
       scale: tr.col.unit || '1',
       stroke: colour,
       width: 1.4,
-      dash: ctx.multiRun ? DASHES[tr.signalIndex % DASHES.length] : undefined,
+      dash: ctx.multiRun ? dashOf(tr.signalIndex) : undefined,
       spanGaps: true,
       points: { show: false },
       value: nearestValue,
@@ -105,7 +103,8 @@ export function timeChart(el, title, traces, ctx) {
   const axes = [{ label: 't [s]', size: 40 }];
   units.forEach((unit, i) => {
     scales[unit || '1'] = { auto: true };
-    axes.push({ scale: unit || '1', label: unit || '1', side: i % 2 ? 1 : 3, size: 60, grid: { show: i === 0 } });
+    axes.push({ scale: unit || '1', label: unit || '1', side: i % 2 ? 1 : 3, size: 60,
+      grid: { show: i === 0 } });
   });
   const opts = {
     title,
@@ -136,7 +135,8 @@ function polyline(u, sidx) {
     const a = xs[i], b = ys[i];
     if (a == null || b == null) { pen = false; continue; }
     const X = u.valToPos(a, 'x', true), Y = u.valToPos(b, 'y', true);
-    if (pen && Math.abs(X - lastX) < 0.7 && Math.abs(Y - lastY) < 0.7 && i < xs.length - 1) continue;  // same pixel
+    const samePixel = Math.abs(X - lastX) < 0.7 && Math.abs(Y - lastY) < 0.7;
+    if (pen && samePixel && i < xs.length - 1) continue;
     if (pen) p.lineTo(X, Y); else p.moveTo(X, Y);
     pen = true;
     lastX = X;
@@ -163,12 +163,17 @@ export function xyChart(el, title, xLabel, yLabel, curves, marker, equal) {
   if (equal) {
     let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
     for (const c of curves) {
-      for (const v of c.xs) if (v != null) { x0 = Math.min(x0, v); x1 = Math.max(x1, v); }
-      for (const v of c.ys) if (v != null) { y0 = Math.min(y0, v); y1 = Math.max(y1, v); }
+      for (const v of c.xs) {
+        if (v != null) { x0 = Math.min(x0, v); x1 = Math.max(x1, v); }
+      }
+      for (const v of c.ys) {
+        if (v != null) { y0 = Math.min(y0, v); y1 = Math.max(y1, v); }
+      }
     }
     // Same metres per pixel on both axes (approximately: the plotting area is a bit smaller).
     const plotW = width - 70, plotH = height - 90;
-    const span = Math.max((x1 - x0) / plotW, (y1 - y0) / plotH, 0.2 / Math.min(plotW, plotH)) * 1.05;
+    const span =
+      Math.max((x1 - x0) / plotW, (y1 - y0) / plotH, 0.2 / Math.min(plotW, plotH)) * 1.05;
     const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
     scales.x = { time: false, auto: false, range: [cx - span * plotW / 2, cx + span * plotW / 2] };
     scales.y = { auto: false, range: [cy - span * plotH / 2, cy + span * plotH / 2] };
@@ -176,8 +181,8 @@ export function xyChart(el, title, xLabel, yLabel, curves, marker, equal) {
   const series = [{}];
   curves.forEach((c) => series.push({
     label: c.run.label,
-    stroke: RUN_COLOURS[(c.colour ?? c.runIndex) % RUN_COLOURS.length],
-    dash: c.dash ? DASHES[c.dash % DASHES.length] : undefined,
+    stroke: runColour(c.colour ?? c.runIndex),
+    dash: c.dash ? dashOf(c.dash) : undefined,
     width: 1.2,
     paths: polyline,
     points: { show: false },
@@ -204,7 +209,7 @@ export function xyChart(el, title, xLabel, yLabel, curves, marker, equal) {
           const X = u.valToPos(m[0], 'x', true), Y = u.valToPos(m[1], 'y', true);
           ctx.beginPath();
           ctx.arc(X, Y, 5 * devicePixelRatio, 0, 2 * Math.PI);
-          ctx.fillStyle = RUN_COLOURS[(c.colour ?? c.runIndex) % RUN_COLOURS.length];
+          ctx.fillStyle = runColour(c.colour ?? c.runIndex);
           ctx.strokeStyle = '#000';
           ctx.lineWidth = devicePixelRatio;
           ctx.fill();
@@ -228,9 +233,9 @@ export function lineChart(el, title, xLabel, yLabel, series, opts = {}) {
   const ser = [{ label: xLabel, value: (u, v) => fmt(v) }];
   series.forEach((s) => ser.push({
     label: s.label,
-    stroke: RUN_COLOURS[(s.colour ?? 0) % RUN_COLOURS.length],
+    stroke: runColour(s.colour ?? 0),
     width: 1.4,
-    dash: s.dash ? DASHES[s.dash % DASHES.length] : undefined,
+    dash: s.dash ? dashOf(s.dash) : undefined,
     spanGaps: true,
     points: { show: false },
     value: nearestValue,
@@ -253,4 +258,24 @@ export function lineChart(el, title, xLabel, yLabel, series, opts = {}) {
     plugins: opts.logX ? [] : [zoomPan(false)],
     hooks,
   }, data, el);
+}
+
+/**
+ * A chart's box in `parent`: the plot element and, under it, how many points each trace shows of
+ * how many recorded. traces: [{run, name, n_full, n_shown}] (what the browser test reads from
+ * data-traces and window.twipReport.charts).
+ */
+export function chartBox(parent, id, kind, traces) {
+  const box = h('div', { class: `chart ${kind === 'xy' ? 'xy' : 'time'}`, id, 'data-kind': kind });
+  const plot = h('div', { class: 'plot' });
+  box.append(plot);
+  parent.append(box);
+  const full = traces.map((t) => t.n_full), shown = traces.map((t) => t.n_shown);
+  const same = (a) => a.every((x) => x === a[0]);
+  const text = same(full) && same(shown)
+    ? `${shown[0]} of ${full[0]} points shown per trace`
+    : traces.map((t) => `${t.name}: ${t.n_shown} of ${t.n_full}`).join(', ') + ' points shown';
+  box.append(h('p', { class: 'points', text }));
+  box.dataset.traces = JSON.stringify(traces);
+  return { box, plot };
 }

@@ -1,17 +1,7 @@
 // The run's facts as tables: summary figures, parameters, scenario settings, events, warnings,
 // signals, and the scenario text. Everything from the files goes in as text (textContent).
 import { fmt } from './charts.js';
-
-export function h(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') e.className = v;
-    else if (k === 'text') e.textContent = v;
-    else e.setAttribute(k, v);
-  }
-  for (const c of children) if (c != null) e.append(c);
-  return e;
-}
+import { h } from './dom.js';
 
 function cell(v) {
   if (v == null) return '—';
@@ -56,16 +46,15 @@ export function runSection(run, colour) {
   sw.style.background = colour;
   sec.append(h('summary', {}, sw, h('span', { text: run.label })));
 
+  const energy = (e) => `${fmt(e.kinetic)} / ${fmt(e.potential)} / ${fmt(e.total)}`;
   const figures = [
     ['folder', run.dir],
     ['status', s.status],
     ['message', s.message],
     ['final time [s]', s.final_time],
     ['samples (CSV rows)', run.rows],
-    ['energy at t=0: kinetic / potential / total [J]',
-      s.energy ? `${fmt(s.energy.initial.kinetic)} / ${fmt(s.energy.initial.potential)} / ${fmt(s.energy.initial.total)}` : null],
-    ['energy at end: kinetic / potential / total [J]',
-      s.energy ? `${fmt(s.energy.final.kinetic)} / ${fmt(s.energy.final.potential)} / ${fmt(s.energy.final.total)}` : null],
+    ['energy at t=0: kinetic / potential / total [J]', s.energy ? energy(s.energy.initial) : null],
+    ['energy at end: kinetic / potential / total [J]', s.energy ? energy(s.energy.final) : null],
     ['max relative energy change', s.energy?.max_relative_drift],
     ['max friction coefficient needed', s.contact?.max_mu_required],
     ['min normal force [N]', s.contact?.min_normal_force],
@@ -79,7 +68,8 @@ export function runSection(run, colour) {
 
   sec.append(h('h3', { text: `Events (${(s.events || []).length})` }));
   if ((s.events || []).length) {
-    sec.append(table(['name', 't [s]', 'description'], s.events.map((e) => [e.name, e.t, e.description])));
+    sec.append(table(['name', 't [s]', 'description'],
+      s.events.map((e) => [e.name, e.t, e.description])));
   } else sec.append(h('p', { class: 'note', text: 'none' }));
 
   const warnings = s.warnings || [];
@@ -98,7 +88,8 @@ export function runSection(run, colour) {
       table(['name', 'value', 'unit'], [...paramRows(s.motor.parameters),
         ['back_emf_side', s.motor.back_emf_side, ''], ['driven', s.motor.driven, '']])));
   }
-  cols.append(h('div', {}, h('h3', { text: 'Scenario settings' }), table(['key', 'value'], flatten(s.scenario), 'kv')));
+  cols.append(h('div', {}, h('h3', { text: 'Scenario settings' }),
+    table(['key', 'value'], flatten(s.scenario), 'kv')));
   cols.append(h('div', {}, h('h3', { text: 'Initial and final state' }),
     table(['state', 'initial', 'final'], Object.keys(s.initial_state || {}).map((k) =>
       [k, s.initial_state[k], s.final_state ? s.final_state[k] : null]))));
@@ -109,6 +100,7 @@ export function runSection(run, colour) {
       run.columns.map((c) => [c.name, c.unit, c.description, c.n_full, c.n_shown])));
 
   sec.append(h('h3', { text: 'scenario.toml' }));
-  sec.append(h('pre', { class: 'scenario', text: run.scenario_toml || '(no scenario.toml in the run folder)' }));
+  sec.append(h('pre', { class: 'scenario',
+    text: run.scenario_toml || '(no scenario.toml in the run folder)' }));
   return sec;
 }

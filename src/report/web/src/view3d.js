@@ -7,7 +7,7 @@ import {
   PerspectiveCamera, Scene, SphereGeometry, Vector3, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { RUN_COLOURS } from './charts.js';
+import { runColour } from './theme.js';
 
 function param(run, name, fallback) {
   const p = run.summary && run.summary.parameters && run.summary.parameters[name];
@@ -29,7 +29,8 @@ function buildRobot(run, colour) {
   const chassis = new Group();        // pitched by gamma about the axle (Y1)
   axle.add(chassis);
   const body = new Mesh(
-    new BoxGeometry(Math.max(0.35 * ext, 0.4 * r), Math.max(2 * l - 1.6 * wheelWidth, 0.2 * l), 1.1 * ext),
+    new BoxGeometry(Math.max(0.35 * ext, 0.4 * r), Math.max(2 * l - 1.6 * wheelWidth, 0.2 * l),
+      1.1 * ext),
     new MeshStandardMaterial({ color: new Color(colour), roughness: 0.6, metalness: 0.1 }));
   body.position.z = 0.45 * ext;
   chassis.add(body);
@@ -88,7 +89,8 @@ export function makeView3d(el, runs) {
     el.appendChild(note);
     return null;
   }
-  const width = el.clientWidth || 800, height = Math.round(Math.min(520, Math.max(320, width * 0.5)));
+  const width = el.clientWidth || 800;
+  const height = Math.round(Math.min(520, Math.max(320, width * 0.5)));
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setSize(width, height);
   renderer.setClearColor(0xf4f6f8);
@@ -103,7 +105,7 @@ export function makeView3d(el, runs) {
   // Floor extent from all paths.
   let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity, size = 0.1;
   const robots = runs.map((run, i) => {
-    const colour = RUN_COLOURS[i % RUN_COLOURS.length];
+    const colour = runColour(i);
     const robot = buildRobot(run, colour);
     size = Math.max(size, robot.size);
     scene.add(robot.base);
