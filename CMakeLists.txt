@@ -111,6 +111,6 @@ if(TWIP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 # GCC notes that 64-byte vectors change the calling convention between AVX-512 and other code;
-# batch.cpp's kernels inline all they call (flatten; objdump shows only libm's scalar sincos
-# called from them), so no vector crosses such a boundary.
+# batch.cpp's kernels inline all they call (flatten) but libm's scalar sincos, so no vector
+# crosses such a boundary.
 set_source_files_properties(src/sim/batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package twip needs to build and test, and the report front end's npm
-# packages (report/node_modules, from the committed package-lock.json). Idempotent; quiet when
-# everything is present.
+# packages (src/report/web/node_modules, from the committed package-lock.json). Idempotent; quiet
+# when everything is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(
@@ -23,13 +23,16 @@ if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
   $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}" >/dev/null
 fi
 
 # The report front end: npm ci when node_modules is missing or older than the lock file.
-stamp=report/node_modules/.package-lock.json
-if [ ! -f "$stamp" ] || [ report/package-lock.json -nt "$stamp" ] || [ ! -x report/node_modules/.bin/esbuild ]; then
-  echo "setup: npm ci in report/"
-  (cd report && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+web=src/report/web
+stamp=$web/node_modules/.package-lock.json
+if [ ! -f "$stamp" ] || [ $web/package-lock.json -nt "$stamp" ] ||
+   [ ! -x $web/node_modules/.bin/esbuild ]; then
+  echo "setup: npm ci in $web/"
+  (cd $web && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
   touch "$stamp"
 fi
