@@ -68,10 +68,11 @@ std::string FormatComparison(const twip::RunComparison& c) {
   return os.str();
 }
 
-int RunReport(const std::vector<std::string>& dirs, const std::string& out, const std::string& title,
-              const std::string& figures, bool quiet) {
+int RunReport(const std::vector<std::string>& dirs, const std::string& out,
+              const std::string& title, const std::string& figures, bool quiet) {
   const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
-  const std::filesystem::path file = out.empty() ? twip::report::DefaultReportPath(paths) : std::filesystem::path(out);
+  const std::filesystem::path file =
+      out.empty() ? twip::report::DefaultReportPath(paths) : std::filesystem::path(out);
   const std::vector<twip::report::Run> runs = twip::report::ReadRuns(paths);
   std::size_t figure_count = 0;
   if (!figures.empty()) {
@@ -88,10 +89,13 @@ int RunReport(const std::vector<std::string>& dirs, const std::string& out, cons
   return 0;
 }
 
-int RunReproduce(const std::string& name, const std::string& out, const std::string& figures, bool quiet) {
-  const twip::report::ReproductionResult r = twip::report::Reproduce(name, {.out_dir = out, .figures_dir = figures});
+int RunReproduce(const std::string& name, const std::string& out, const std::string& figures,
+                 bool quiet) {
+  const twip::report::ReproductionResult r =
+      twip::report::Reproduce(name, {.out_dir = out, .figures_dir = figures});
   if (!quiet) {
-    std::cout << r.text << "written to " << r.dir.string() << "/ (report.html, reproduction.json)\n";
+    std::cout << r.text << "written to " << r.dir.string()
+              << "/ (report.html, reproduction.json)\n";
     if (!figures.empty())
       std::cout << r.figure_count << " figures (SVG and PNG) written to " << figures << "/\n";
   }
