@@ -1,0 +1,3 @@
+# The applications of the library: the paper reproductions and the command line.
+add_subdirectory(reproduce)
+add_subdirectory(cli)

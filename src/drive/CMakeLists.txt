@@ -1,0 +1,1 @@
+twip_add_layer(drive DEPS twip::model)

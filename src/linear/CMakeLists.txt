@@ -1,0 +1,1 @@
+twip_add_layer(linear DEPS twip::drive)

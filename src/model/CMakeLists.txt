@@ -1,0 +1,1 @@
+twip_add_layer(model DEPS twip::common twip::numerics)

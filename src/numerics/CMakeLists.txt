@@ -1,0 +1,1 @@
+twip_add_layer(numerics DEPS Eigen3::Eigen)
