@@ -20,7 +20,7 @@
 namespace twip {
 namespace {
 
-using V9 = sim::Vec<kStateSize>;
+using V9 = numerics::Vec<kStateSize>;
 
 const Params& Table5() { return FindPreset("ghaffari2015")->params; }
 
@@ -69,11 +69,11 @@ BENCHMARK(BM_TimeDerivativesFromParams);
 // starts from the previous one's result, so this is the latency of a step.
 template <class F>
 void Rk4StepLoop(benchmark::State& st, const F& f) {
-  const sim::ScopedFlushDenormals ftz;
+  const numerics::ScopedFlushDenormals ftz;
   V9 x = Table6InitialState();
   double t = 0;
   for (auto _ : st) {
-    sim::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
+    numerics::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
     t += 1e-3;
     benchmark::DoNotOptimize(x);
   }
@@ -85,7 +85,7 @@ BENCHMARK(BM_Rk4Step);
 // a balancing robot's run; restarted every 128 steps (0.128 s: the pitch stays below 0.17 rad,
 // the heading below 0.24 rad).
 void BM_Rk4StepUpright(benchmark::State& st) {
-  const sim::ScopedFlushDenormals ftz;
+  const numerics::ScopedFlushDenormals ftz;
   const Rhs f{ModelConstants(Table5())};
   State x0;
   x0.gamma() = 0.1;
@@ -97,7 +97,7 @@ void BM_Rk4StepUpright(benchmark::State& st) {
   long n = 0;
   for (auto _ : st) {
     if ((++n & 127) == 0) x = x0, t = 0;
-    sim::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
+    numerics::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
     t += 1e-3;
     benchmark::DoNotOptimize(x);
   }
@@ -111,7 +111,8 @@ BENCHMARK(BM_Rk4StepFromParams);
 // `restart` steps (0: never); skipped when the CPU lacks the instruction set. items/s = lane
 // steps per second, to compare with 1 / BM_Rk4Step.
 template <class P>
-void LaneStepLoop(benchmark::State& st, const P& plant, const typename P::Vec& x0, double h, long restart) {
+void LaneStepLoop(benchmark::State& st, const P& plant, const typename P::Vec& x0, double h,
+                  long restart) {
   const sim::LaneIsa isa = static_cast<sim::LaneIsa>(st.range(0));
   if (!sim::LaneIsaSupported(isa)) {
     st.SkipWithError("this CPU lacks the instruction set");
@@ -119,7 +120,7 @@ void LaneStepLoop(benchmark::State& st, const P& plant, const typename P::Vec& x
   }
   const sim::LaneIsa saved = sim::ActiveLaneIsa();
   sim::SetLaneIsa(isa);
-  const sim::ScopedFlushDenormals ftz;
+  const numerics::ScopedFlushDenormals ftz;
   typename P::Vec x = x0, k1, x_out, f_out;
   sim::CalcPlantLanes(plant, x, k1);
   sim::LaneScalar bad;
@@ -148,7 +149,7 @@ void BM_Rk4StepLanes(benchmark::State& st) {
     Params p = Table5();
     p.m_ch *= 1 + 0.05 * i;  // eight different robots
     plant.SetLane(i, ModelConstants(p), Input{});
-    sim::Vec<sim::kTorquePlantSize> z = sim::Vec<sim::kTorquePlantSize>::Zero();
+    numerics::Vec<sim::kTorquePlantSize> z = numerics::Vec<sim::kTorquePlantSize>::Zero();
     z.head<kStateSize>() = V9(Table6InitialState());
     sim::SetLane(x, i, z);
   }
@@ -179,9 +180,9 @@ BENCHMARK(BM_Rk4StepDrivenLanes)->Arg(0)->Arg(1)->Arg(2);
 
 // One accepted DOPRI5 step (6 evaluations with FSAL) plus Accept (dense-output coefficients).
 void BM_DormandPrinceStep(benchmark::State& st) {
-  const sim::ScopedFlushDenormals ftz;
+  const numerics::ScopedFlushDenormals ftz;
   const Rhs f{ModelConstants(Table5())};
-  sim::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
+  numerics::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
   dp.Reset(f, 0.0, V9(Table6InitialState()));
   for (auto _ : st) {
     const double err = dp.TryStep(f, 1e-3);
@@ -196,15 +197,15 @@ BENCHMARK(BM_DormandPrinceStep);
 void BM_Solve100s(benchmark::State& st) {
   const bool rk4 = st.range(0) != 0;
   const Rhs f{ModelConstants(Table5()), Input{}};
-  sim::OdeOptions opt;
-  opt.method = rk4 ? sim::Method::kRk4 : sim::Method::kDormandPrince54;
+  numerics::OdeOptions opt;
+  opt.method = rk4 ? numerics::Method::kRk4 : numerics::Method::kDormandPrince54;
   opt.step = rk4 ? 1e-3 : 0;
   opt.rtol = 1e-10;
   opt.atol = 1e-12;
   long steps = 0;
   for (auto _ : st) {
-    const sim::OdeResult<kStateSize> r =
-        sim::SolveOde<kStateSize>(f, 0.0, 100.0, V9(Table6InitialState()), opt);
+    const numerics::OdeResult<kStateSize> r =
+        numerics::SolveOde<kStateSize>(f, 0.0, 100.0, V9(Table6InitialState()), opt);
     steps = r.stats.steps_accepted;
     benchmark::DoNotOptimize(r.x_final);
   }
@@ -238,7 +239,8 @@ void BM_ClosedLoopRun(benchmark::State& st) {
   const bool sensors = st.range(0) != 0;
   std::vector<std::string> sets;
   if (!sensors) sets = {"estimator.type=true_state", "sensors.enabled=false"};
-  const Scenario sc = LoadScenario(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets);
+  const Scenario sc =
+      LoadScenario(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets);
   for (auto _ : st) {
     SimulationResult r = Simulate(sc);
     benchmark::DoNotOptimize(r.samples.data());
@@ -256,7 +258,8 @@ void BM_ClosedLoopRunLanes(benchmark::State& st) {
   for (int i = 0; i < sim::kLaneCount; ++i) {
     std::vector<std::string> sets{"robot.m_ch=" + std::to_string(3.6 + 0.1 * i)};
     if (!sensors) sets.insert(sets.end(), {"estimator.type=true_state", "sensors.enabled=false"});
-    scs.push_back(LoadScenario(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets));
+    scs.push_back(LoadScenario(
+        std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets));
   }
   std::vector<const Scenario*> ptrs;
   for (const Scenario& sc : scs) ptrs.push_back(&sc);
@@ -279,7 +282,7 @@ BENCHMARK(BM_ClosedLoopRunLanes)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 void BM_DecayingState(benchmark::State& st) {
   const bool tiny = st.range(0) != 0;
   const bool flush = st.range(1) != 0;
-  using V18 = sim::Vec<18>;
+  using V18 = numerics::Vec<18>;
   auto f = [](double, const V18& x, V18& dx) {
     dx.head<9>() = x.tail<9>();
     dx.tail<9>() = -x.head<9>() - x.tail<9>();
@@ -289,7 +292,7 @@ void BM_DecayingState(benchmark::State& st) {
   long subnormal_steps = 0, steps = 0;
   auto run = [&] {
     for (int i = 0; i < 1000; ++i) {
-      sim::Rk4Step<18>(f, 0.0, x, 1e-2, x);
+      numerics::Rk4Step<18>(f, 0.0, x, 1e-2, x);
       const double m = x.cwiseAbs().maxCoeff();
       subnormal_steps += (m < DBL_MIN);
       if (m < (tiny ? 1e-320 : 1e-20)) x.setConstant(a0);  // restart the decay
@@ -298,7 +301,7 @@ void BM_DecayingState(benchmark::State& st) {
     benchmark::DoNotOptimize(x);
   };
   if (flush) {
-    const sim::ScopedFlushDenormals ftz;
+    const numerics::ScopedFlushDenormals ftz;
     for (auto _ : st) run();
   } else {
     for (auto _ : st) run();

@@ -13,7 +13,7 @@
 namespace {
 
 using namespace twip;
-using V9 = sim::Vec<kStateSize>;
+using V9 = numerics::Vec<kStateSize>;
 
 // Keeps the compiler from dropping or hoisting the work (as benchmark::DoNotOptimize).
 template <class T>
@@ -47,12 +47,12 @@ int main(int argc, char** argv) {
   } else if (std::strcmp(kernel, "rk4") == 0) {
     double t = 0;
     for (long i = 0; i < n; ++i) {
-      sim::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
+      numerics::Rk4Step<kStateSize>(f, t, x, 1e-3, x);
       t += 1e-3;
       Escape(x);
     }
   } else if (std::strcmp(kernel, "dopri5") == 0) {
-    sim::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
+    numerics::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
     dp.Reset(f, 0.0, x);
     for (long i = 0; i < n; ++i) {
       double err = dp.TryStep(f, 1e-3);
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
       Params pi = p;
       pi.m_ch *= 1 + 0.05 * i;
       plant.SetLane(i, ModelConstants(pi), in);
-      sim::Vec<sim::kTorquePlantSize> zi = sim::Vec<sim::kTorquePlantSize>::Zero();
+      numerics::Vec<sim::kTorquePlantSize> zi = numerics::Vec<sim::kTorquePlantSize>::Zero();
       zi.head<kStateSize>() = x;
       sim::SetLane(z, i, zi);
     }

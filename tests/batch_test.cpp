@@ -1,4 +1,4 @@
-// SIMD lanes (model/lanes.hpp, sim/batch.hpp, SimulateClosedLoopLanes): every lane must be bit
+// SIMD lanes (numerics/lanes.hpp, sim/batch.hpp, SimulateClosedLoopLanes): every lane must be bit
 // for bit what the scalar code computes for the same numbers, on every instruction set the CPU
 // has. The scalar code is the independent reference (it is checked against closed forms and the
 // Kane derivation elsewhere); equality is exact, not within a tolerance.
@@ -28,6 +28,8 @@ namespace {
 using sim::kLaneCount;
 using sim::LaneScalar;
 using sim::LaneVec;
+using numerics::SinCos;
+using numerics::SinCosT;
 
 std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
@@ -73,7 +75,7 @@ struct Case {
                                            ModelConstants(Params{}), ModelConstants(Params{}),
                                            ModelConstants(Params{}), ModelConstants(Params{})};
   std::array<Input, kLaneCount> tau;
-  std::array<sim::Vec<sim::kTorquePlantSize>, kLaneCount> z;
+  std::array<numerics::Vec<sim::kTorquePlantSize>, kLaneCount> z;
 };
 
 Case MakeCase(std::uint64_t seed) {
@@ -108,13 +110,13 @@ void StepLanes(const P& plant, typename P::Vec& x, typename P::Vec& k1, double h
   }
 }
 
-// The same n steps by the scalar code: detail::Rk4StepWithSlope on f from x.
+// The same n steps by the scalar code: numerics::Rk4StepWithSlope on f from x.
 template <class Z, class F>
 Z StepScalar(const F& f, Z x, double h, int n) {
   Z k, xo, fo;
   f(0, x, k);
   for (int step = 0; step < n; ++step) {
-    sim::detail::Rk4StepWithSlope(f, 0.0, x, k, h, h, xo, fo);
+    numerics::Rk4StepWithSlope(f, 0.0, x, k, h, h, xo, fo);
     x = xo;
     k = fo;
   }
@@ -135,9 +137,11 @@ TEST(Lanes, TorquePlantRhsIsTheScalarRhsLaneByLane) {
         }
         sim::CalcPlantLanes(plant, z, dz);
         for (int i = 0; i < kLaneCount; ++i) {
-          sim::Vec<sim::kTorquePlantSize> want;
-          sim::CalcTorquePlantTimeDerivatives(c.k[i], v, c.tau[i], GeneralizedForces{}, c.z[i], want);
-          for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(dz[j][i]), Bits(want[j])) << i << " " << j;
+          numerics::Vec<sim::kTorquePlantSize> want;
+          sim::CalcTorquePlantTimeDerivatives(c.k[i], v, c.tau[i], GeneralizedForces{}, c.z[i],
+                                              want);
+          for (int j = 0; j < sim::kTorquePlantSize; ++j)
+            ASSERT_EQ(Bits(dz[j][i]), Bits(want[j])) << i << " " << j;
         }
       }
     }
@@ -178,9 +182,10 @@ TEST(Lanes, TorquePlantUnderLoadsIsTheScalarPlantLaneByLane) {
         if (!none) {
           ASSERT_NE(q.Q_u, 0.0);  // the loads act
         }
-        sim::Vec<sim::kTorquePlantSize> want;
+        numerics::Vec<sim::kTorquePlantSize> want;
         sim::CalcTorquePlantTimeDerivatives(c.k[i], Variant::kModified, c.tau[i], q, c.z[i], want);
-        for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(dz[j][i]), Bits(want[j])) << i << " " << j;
+        for (int j = 0; j < sim::kTorquePlantSize; ++j)
+          ASSERT_EQ(Bits(dz[j][i]), Bits(want[j])) << i << " " << j;
       }
     }
   });
@@ -201,11 +206,14 @@ TEST(Lanes, Rk4StepIsTheScalarStepLaneByLane) {
       // 200 steps: rounding differences would grow and show.
       StepLanes(plant, x, k1, h, 200);
       for (int i = 0; i < kLaneCount; ++i) {
-        auto f = [&](double, const sim::Vec<sim::kTorquePlantSize>& z, sim::Vec<sim::kTorquePlantSize>& dz) {
-          sim::CalcTorquePlantTimeDerivatives(c.k[i], Variant::kModified, c.tau[i], GeneralizedForces{}, z, dz);
+        auto f = [&](double, const numerics::Vec<sim::kTorquePlantSize>& z,
+                     numerics::Vec<sim::kTorquePlantSize>& dz) {
+          sim::CalcTorquePlantTimeDerivatives(c.k[i], Variant::kModified, c.tau[i],
+                                              GeneralizedForces{}, z, dz);
         };
-        const sim::Vec<sim::kTorquePlantSize> xs = StepScalar(f, c.z[i], h, 200);
-        for (int j = 0; j < sim::kTorquePlantSize; ++j) ASSERT_EQ(Bits(x[j][i]), Bits(xs[j])) << i << " " << j;
+        const numerics::Vec<sim::kTorquePlantSize> xs = StepScalar(f, c.z[i], h, 200);
+        for (int j = 0; j < sim::kTorquePlantSize; ++j)
+          ASSERT_EQ(Bits(x[j][i]), Bits(xs[j])) << i << " " << j;
       }
     }
   });
@@ -243,12 +251,14 @@ void ExpectDrivenLanesEqualScalar() {
         if (i % 4 == 3) m[i].back_emf_side = drive::BackEmfSide::kWheelSide;
         v[i] = {8 * u(rng), 8 * u(rng)};  // beyond +-6 V in some lanes
         for (int j = 0; j < M; ++j) z[i][j] = 2 * u(rng);
-        plant.SetLane(i, ModelConstants(p[i]), drive::MotorConstants(m[i]), drive::ApplyVoltageLimit(m[i], v[i]));
+        plant.SetLane(i, ModelConstants(p[i]), drive::MotorConstants(m[i]),
+                      drive::ApplyVoltageLimit(m[i], v[i]));
         sim::SetLane(zl, i, z[i]);
       }
       const auto scalar_rhs = [&](int i, const Z& zi, Z& dz) {
         const Eigen::Matrix<double, N, 1> x = zi.template head<N>();
-        dz.template head<N>() = drive::CalcDrivenTimeDerivatives<double, N>(p[i], m[i], Variant::kModified, x, v[i]);
+        dz.template head<N>() =
+            drive::CalcDrivenTimeDerivatives<double, N>(p[i], m[i], Variant::kModified, x, v[i]);
         const drive::ArmatureT<double> a = drive::CalcArmature<double, N>(p[i], m[i], x, v[i]);
         dz[N] = a.v.V1 * a.i1 + a.v.V2 * a.i2;
       };
@@ -256,7 +266,8 @@ void ExpectDrivenLanesEqualScalar() {
       for (int i = 0; i < kLaneCount; ++i) {
         Z want;
         scalar_rhs(i, z[i], want);
-        for (int j = 0; j < M; ++j) ASSERT_EQ(Bits(dzl[j][i]), Bits(want[j])) << "rhs lane " << i << " " << j;
+        for (int j = 0; j < M; ++j)
+          ASSERT_EQ(Bits(dzl[j][i]), Bits(want[j])) << "rhs lane " << i << " " << j;
       }
       const double h = 1e-4;
       StepLanes(plant, zl, dzl, h, 200);
@@ -264,13 +275,16 @@ void ExpectDrivenLanesEqualScalar() {
         auto f = [&](double, const Z& zi, Z& dz) { scalar_rhs(i, zi, dz); };
         const Z xs = StepScalar(f, z[i], h, 200);
         ASSERT_NE(Bits(xs[kGamma]), Bits(z[i][kGamma]));  // the state moved
-        for (int j = 0; j < M; ++j) ASSERT_EQ(Bits(zl[j][i]), Bits(xs[j])) << "step lane " << i << " " << j;
+        for (int j = 0; j < M; ++j)
+          ASSERT_EQ(Bits(zl[j][i]), Bits(xs[j])) << "step lane " << i << " " << j;
       }
     }
   });
 }
 
-TEST(Lanes, VoltagePlantIsTheScalarDrivenPlantLaneByLane) { ExpectDrivenLanesEqualScalar<kStateSize>(); }
+TEST(Lanes, VoltagePlantIsTheScalarDrivenPlantLaneByLane) {
+  ExpectDrivenLanesEqualScalar<kStateSize>();
+}
 TEST(Lanes, VoltagePlantWithCurrentsIsTheScalarDrivenPlantLaneByLane) {
   ExpectDrivenLanesEqualScalar<drive::kDrivenStateSize>();
 }
@@ -303,7 +317,8 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
     };
     const auto expect_same = [](const LaneVec& a, const LaneVec& b) {
       for (int j = 0; j < sim::kTorquePlantSize; ++j)
-        for (int i = 0; i < kLaneCount; ++i) ASSERT_EQ(Bits(a[j][i]), Bits(b[j][i])) << j << " " << i;
+        for (int i = 0; i < kLaneCount; ++i)
+          ASSERT_EQ(Bits(a[j][i]), Bits(b[j][i])) << j << " " << i;
     };
     // 1. Nothing watched, no output time: it lands, all 50 steps.
     int cur = 0;
@@ -392,10 +407,12 @@ void ExpectSameRun(const SimulationResult& a, const SimulationResult& b) {
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t s = 0; s < a.samples.size(); ++s) {
     for (const Signal& sig : Signals(false, true))
-      ASSERT_EQ(Bits(sig.get(a.samples[s])), Bits(sig.get(b.samples[s]))) << "sample " << s << " " << sig.name;
+      ASSERT_EQ(Bits(sig.get(a.samples[s])), Bits(sig.get(b.samples[s])))
+          << "sample " << s << " " << sig.name;
   }
   ASSERT_EQ(a.events.size(), b.events.size());
-  for (std::size_t e = 0; e < a.events.size(); ++e) EXPECT_EQ(Bits(a.events[e].t), Bits(b.events[e].t));
+  for (std::size_t e = 0; e < a.events.size(); ++e)
+    EXPECT_EQ(Bits(a.events[e].t), Bits(b.events[e].t));
   EXPECT_EQ(a.stats.steps_accepted, b.stats.steps_accepted);
   EXPECT_EQ(a.stats.rhs_evaluations, b.stats.rhs_evaluations);
   EXPECT_EQ(Bits(a.stats.smallest_step), Bits(b.stats.smallest_step));
@@ -404,13 +421,15 @@ void ExpectSameRun(const SimulationResult& a, const SimulationResult& b) {
   const auto ma = sweep::ClosedLoopMetrics(*a.closed_loop, false);
   const auto mb = sweep::ClosedLoopMetrics(*b.closed_loop, false);
   ASSERT_EQ(ma.size(), mb.size());
-  for (std::size_t m = 0; m < ma.size(); ++m) EXPECT_EQ(Bits(ma[m].second), Bits(mb[m].second)) << ma[m].first.name;
+  for (std::size_t m = 0; m < ma.size(); ++m)
+    EXPECT_EQ(Bits(ma[m].second), Bits(mb[m].second)) << ma[m].first.name;
   EXPECT_EQ(a.closed_loop->fell, b.closed_loop->fell);
   EXPECT_EQ(a.closed_loop->ticks, b.closed_loop->ticks);
 }
 
 // Eight runs of one example with different robots, initial pitches (some fall) and seeds.
-std::vector<Scenario> Variations(const std::string& example, const std::vector<std::string>& common) {
+std::vector<Scenario> Variations(const std::string& example,
+                                 const std::vector<std::string>& common) {
   std::vector<Scenario> out;
   for (int i = 0; i < kLaneCount; ++i) {
     std::vector<std::string> o = common;
@@ -447,7 +466,8 @@ TEST(ClosedLoopLanes, LqrWithSensorsKalmanDelayAndLimitsEqualsScalarRuns) {
 }
 
 TEST(ClosedLoopLanes, EveryControllerKindEqualsScalarRuns) {
-  for (const char* ex : {"balance_dlqr.toml", "balance_place.toml", "balance_pid.toml", "balance_smc.toml"}) {
+  for (const char* ex :
+       {"balance_dlqr.toml", "balance_place.toml", "balance_pid.toml", "balance_smc.toml"}) {
     SCOPED_TRACE(ex);
     ExpectLanesEqualScalar(Variations(ex, {}));
   }
@@ -465,14 +485,18 @@ TEST(ClosedLoopLanes, PayloadFromTheStartEqualsScalarRuns) {
   // The controller designed on the nominal robot, a payload it does not know about on the plant
   // (examples/sweep_grid.toml): the payload is in the lane's robot from the start.
   std::vector<Scenario> scs = Variations(
-      "balance_lqr.toml", {"disturbance.payload_time=0", "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
+      "balance_lqr.toml", {"disturbance.payload_time=0", "disturbance.payload_height=0.3",
+                           "disturbance.payload_mass=1.5"});
   for (const Scenario& sc : scs) ASSERT_TRUE(CanRunInLanes(sc));
   ExpectLanesEqualScalar(scs);
   // The payload changes the runs (else this would not test it).
   const Scenario plain = Load("balance_lqr.toml", {"simulation.duration=2"});
-  const Scenario loaded = Load("balance_lqr.toml", {"simulation.duration=2", "disturbance.payload_time=0",
-                                                    "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
-  EXPECT_GT(std::abs(SimulateClosedLoop(plain).closed_loop->energy_drawn - SimulateClosedLoop(loaded).closed_loop->energy_drawn), 1e-3);
+  const Scenario loaded =
+      Load("balance_lqr.toml", {"simulation.duration=2", "disturbance.payload_time=0",
+                                "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
+  EXPECT_GT(std::abs(SimulateClosedLoop(plain).closed_loop->energy_drawn -
+                     SimulateClosedLoop(loaded).closed_loop->energy_drawn),
+            1e-3);
 }
 
 TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
@@ -487,8 +511,9 @@ TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
       // These loops recover from every pitch of Variations: two lanes start falling fast.
       for (int i : {0, 7}) {
         std::vector<std::string> far = o;
-        far.insert(far.end(), {"simulation.duration=2", std::string("initial.gamma=") + (i ? "1.4" : "-1.4"),
-                               std::string("initial.gamma_dot=") + (i ? "8" : "-8")});
+        far.insert(far.end(),
+                   {"simulation.duration=2", std::string("initial.gamma=") + (i ? "1.4" : "-1.4"),
+                    std::string("initial.gamma_dot=") + (i ? "8" : "-8")});
         scs[i] = Load(ex, far);
       }
       for (const Scenario& sc : scs) ASSERT_TRUE(CanRunInLanes(sc));
@@ -500,7 +525,8 @@ TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
 // Eight runs of one example under a push at 0.5 s and a payload from 1 s, with different push
 // forces (0 to 280 N), slopes (0 to 0.15 rad, towards different azimuths), payload masses (0 to
 // 1 kg), robots and initial pitches; the strongest pushes make the robot fall after them.
-std::vector<Scenario> DisturbedVariations(const std::string& example, const std::vector<std::string>& common) {
+std::vector<Scenario> DisturbedVariations(const std::string& example,
+                                          const std::vector<std::string>& common) {
   std::vector<Scenario> out;
   for (int i = 0; i < kLaneCount; ++i) {
     std::vector<std::string> o = common;
@@ -542,12 +568,17 @@ TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
   EXPECT_TRUE(CanRunInLanes(lqr));
   EXPECT_TRUE(CanRunInLanes(Load("disturbances.toml")));
   // A push's and a payload's times are instants of the time line; their sizes are not.
-  const Scenario pushed = Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=5"});
-  EXPECT_TRUE(SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=9"})));
-  EXPECT_FALSE(SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1.5", "disturbance.push_force_x=5"})));
+  const Scenario pushed =
+      Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=5"});
+  EXPECT_TRUE(SameTimeLine(
+      pushed, Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=9"})));
+  EXPECT_FALSE(SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1.5",
+                                                              "disturbance.push_force_x=5"})));
   EXPECT_FALSE(SameTimeLine(pushed, lqr));
-  const Scenario loaded = Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"});
-  EXPECT_TRUE(SameTimeLine(loaded, Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=2"})));
+  const Scenario loaded =
+      Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"});
+  EXPECT_TRUE(SameTimeLine(loaded, Load("balance_lqr.toml", {"disturbance.payload_time=1",
+                                                             "disturbance.payload_mass=2"})));
   EXPECT_FALSE(SameTimeLine(loaded, lqr));
   EXPECT_TRUE(SameTimeLine(lqr, Load("balance_lqr.toml", {"disturbance.slope=0.1"})));
   // Torques, voltages with and without current states: three plants, never in one batch.
@@ -555,7 +586,8 @@ TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
   const Scenario volts_l0 = Load("balance_lqr_voltage.toml", {"motor.L=0"});
   EXPECT_TRUE(CanRunInLanes(volts));
   EXPECT_FALSE(SameTimeLine(volts, volts_l0));
-  EXPECT_FALSE(SameTimeLine(volts, Load("balance_lqr_voltage.toml", {"controller.output=torque", "motor.L=0"})));
+  EXPECT_FALSE(SameTimeLine(
+      volts, Load("balance_lqr_voltage.toml", {"controller.output=torque", "motor.L=0"})));
   EXPECT_FALSE(CanRunInLanes(Load("balance_lqr.toml", {"simulation.integrator=dopri5"})));
   const Scenario other_rate = Load("balance_lqr.toml", {"controller.rate=250"});
   EXPECT_FALSE(SameTimeLine(lqr, other_rate));

@@ -113,7 +113,8 @@ TEST(MotorParams, FieldTableAndEmfSideNames) {
   for (const drive::MotorParamField& f : drive::MotorParamFields()) names.emplace_back(f.name);
   EXPECT_EQ(names, (std::vector<std::string>{"L", "R", "K_t", "K_e", "n1", "V_max"}));
   MotorParams m;
-  for (const drive::MotorParamField& f : drive::MotorParamFields()) m.*f.member = 7;  // each distinct
+  for (const drive::MotorParamField& f : drive::MotorParamFields())
+    m.*f.member = 7;  // each distinct
   EXPECT_EQ(m.L + m.R + m.K_t + m.K_e + m.n1 + m.V_max, 42);
   for (BackEmfSide s : {BackEmfSide::kMotorShaft, BackEmfSide::kWheelSide})
     EXPECT_EQ(drive::ParseBackEmfSide(drive::BackEmfSideName(s)), s);
@@ -151,7 +152,8 @@ TEST(DcMotor, AlgebraicCurrentAndPowerBalance) {
     const double emf_power = o.P1 + o.P2 - tab1::R * (o.i1 * o.i1 + o.i2 * o.i2);
     EXPECT_NEAR(emf_power, side == BackEmfSide::kMotorShaft ? mech : mech / tab1::n1, 1e-12);
     // The driven plant is the torque plant under these torques.
-    const Eigen::Matrix<double, 9, 1> xd = drive::CalcDrivenTimeDerivatives(p, m, Variant::kModified, x, v);
+    const Eigen::Matrix<double, 9, 1> xd =
+        drive::CalcDrivenTimeDerivatives(p, m, Variant::kModified, x, v);
     const State xt = CalcTimeDerivatives(p, Variant::kModified, q, Input{o.tau1, o.tau2});
     EXPECT_EQ(xd, xt);
   }
@@ -339,7 +341,8 @@ struct Coordinates {
 };
 Coordinates MeanDifference(int n) {
   Coordinates c{Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Identity(n, n)};
-  for (auto [a, b] : {std::pair{int(kPhi1), int(kPhi2)}, std::pair{int(drive::kI1), int(drive::kI2)}}) {
+  for (auto [a, b] :
+       {std::pair{int(kPhi1), int(kPhi2)}, std::pair{int(drive::kI1), int(drive::kI2)}}) {
     if (b >= n) continue;
     c.T(a, a) = 0.5, c.T(a, b) = 0.5;    // mean
     c.T(b, a) = -0.5, c.T(b, b) = 0.5;   // half difference
@@ -476,8 +479,10 @@ TEST_F(AppendixTransferFunctions, NoFrictionValueExplainsBoth4738And4742) {
   p.b_axle = 0.0039;
   const StateSpace s = linear::LinearizeVoltagePlant(p, MotorA(), Variant::kModified,
                                                      Eigen::VectorXd::Zero(11), {});
-  const auto g31 = linear::ToTransferFunction(Restrict(s, T, yaw, Unit(2, kVr), Row(s, kTheta)), 0, 0);
-  const auto g21 = linear::ToTransferFunction(Restrict(s, T, pitch, Unit(2, kVr), Row(s, kGamma)), 0, 0);
+  const auto g31 =
+      linear::ToTransferFunction(Restrict(s, T, yaw, Unit(2, kVr), Row(s, kTheta)), 0, 0);
+  const auto g21 =
+      linear::ToTransferFunction(Restrict(s, T, pitch, Unit(2, kVr), Row(s, kGamma)), 0, 0);
   EXPECT_NEAR(g31.den.coeffs[1], 474.2, FourDigits(474.2));
   EXPECT_NEAR(g31.den.coeffs[2], 3050, 1);  // printed: 2955
   EXPECT_GT(g21.den.coeffs[1], 474.2);      // printed: 473.8
@@ -529,7 +534,8 @@ TEST_F(AppendixTransferFunctions, SymmetryBetweenTheMotors) {
       EXPECT_NEAR(right.num.coeffs[k], sign * left.num.coeffs[k], 1e-10 * scale) << out << " " << k;
       worst = std::max(worst, std::abs(right.num.coeffs[k] - sign * left.num.coeffs[k]) / scale);
     }
-    std::printf("%s: V_r vs V_l numerators differ by %.1e of the largest coefficient\n", out, worst);
+    std::printf("%s: V_r vs V_l numerators differ by %.1e of the largest coefficient\n", out,
+                worst);
     EXPECT_EQ(right.den.coeffs, left.den.coeffs) << out;  // det(sI - A): one computation
   }
 }
@@ -541,7 +547,8 @@ TEST(AppendixLoopTransferFunctions, HcGmHvGtAndHd) {
   using namespace tab1;
   const StateSpace sys = linear::LinearizeTorquePlant(RobotA(), Variant::kModified, State(), {});
   const Coordinates T = MeanDifference(9);
-  const std::vector<int> forward{kGamma, kPhi1, kU, kGammaDot};  // gamma, mean wheel angle, u, gamma'
+  const std::vector<int> forward{kGamma, kPhi1, kU,
+                                 kGammaDot};  // gamma, mean wheel angle, u, gamma'
   const int wheel = linear::OutputIndex(sys, "wheel_angle");
   const Eigen::RowVectorXd c_wheel = Row(sys, wheel);
   const Eigen::RowVectorXd c_gamma = Row(sys, kGamma);
@@ -577,13 +584,15 @@ TEST(AppendixLoopTransferFunctions, HcGmHvGtAndHd) {
     // (A43) H_d as printed, [(2m+M)r^2 + 2J_w + 2Mrl + Ml^2 + J_w] s^2 - Mgl over
     // (Mrl + Ml^2 + J_w) s^2 - Mgl, is the forward-motion ratio theta_m/theta with J_psi
     // misprinted as J_w (twice). Corrected, it holds in forward motion:
-    close(n_motor(s) / n_wheel(s), (A_c * s * s - Mgl) / ((M * r * ell + M * ell * ell + J_psi) * s * s - Mgl),
+    close(n_motor(s) / n_wheel(s),
+          (A_c * s * s - Mgl) / ((M * r * ell + M * ell * ell + J_psi) * s * s - Mgl),
           "H_d corrected (forward motion)");
   }
   // The printed (A43) is not the model's: at high frequency it tends to 2.19, the model to 1.31.
   const Complex s_hi(0, 25);
   const Complex printed_hd =
-      (((2 * m + M) * r * r + 2 * J_w + 2 * M * r * ell + M * ell * ell + J_w) * s_hi * s_hi - Mgl) /
+      (((2 * m + M) * r * r + 2 * J_w + 2 * M * r * ell + M * ell * ell + J_w) * s_hi * s_hi -
+       Mgl) /
       ((M * r * ell + M * ell * ell + J_w) * s_hi * s_hi - Mgl);
   EXPECT_GT(std::abs(n_motor(s_hi) / n_wheel(s_hi) - printed_hd), 0.3 * std::abs(printed_hd));
   // In steering (tau2 = -tau1, the situation (A42)-(A43) describe) the linear pitch is not
@@ -598,7 +607,8 @@ TEST(AppendixLoopTransferFunctions, HcGmHvGtAndHd) {
 
   // G_t = s phi / T_phi with T_phi = (W/2r) tau2: correct as printed, 1/(J_yaw s).
   const std::vector<int> yaw{kTheta, kThetaDot};
-  const auto gt = linear::ToTransferFunction(Restrict(sys, T, yaw, Unit(2, 1), Row(sys, kTheta)), 0, 0);
+  const auto gt =
+      linear::ToTransferFunction(Restrict(sys, T, yaw, Unit(2, 1), Row(sys, kTheta)), 0, 0);
   for (Complex s : {Complex(0, 0.5), Complex(2.0, 1.0)}) {
     const Complex got = s * gt.num(s) / gt.den(s) / (W / (2 * r));
     EXPECT_LT(std::abs(got - 1.0 / (J_yaw * s)), 1e-12 * std::abs(1.0 / (J_yaw * s))) << s;
@@ -619,25 +629,25 @@ double LinearisationError(double a, double w1, double w2) {
   const Eigen::Matrix<double, N, 2> B = s.B;
   const VoltageInput v{a * w1, a * w2};
   const Eigen::Vector2d vv(v.V1, v.V2);
-  sim::OdeOptions opt;
-  opt.method = sim::Method::kDormandPrince54;
+  numerics::OdeOptions opt;
+  opt.method = numerics::Method::kDormandPrince54;
   opt.rtol = 1e-12;
   opt.atol = 1e-15;
   opt.step = 0;
   std::vector<double> times;
   for (int k = 0; k <= 300; ++k) times.push_back(1e-3 * k);
-  std::vector<sim::Vec<N>> nl, lin;
-  const sim::Vec<N> x0 = sim::Vec<N>::Zero();
-  const auto r1 = sim::SolveOde<N>(
-      [&](double, const sim::Vec<N>& x, sim::Vec<N>& xd) {
+  std::vector<numerics::Vec<N>> nl, lin;
+  const numerics::Vec<N> x0 = numerics::Vec<N>::Zero();
+  const auto r1 = numerics::SolveOde<N>(
+      [&](double, const numerics::Vec<N>& x, numerics::Vec<N>& xd) {
         xd = drive::CalcDrivenTimeDerivatives(p, m, Variant::kModified, x, v);
       },
-      0.0, 0.3, x0, opt, times, [&](double, const sim::Vec<N>& x) { nl.push_back(x); });
-  const auto r2 = sim::SolveOde<N>(
-      [&](double, const sim::Vec<N>& x, sim::Vec<N>& xd) { xd = A * x + B * vv; }, 0.0, 0.3, x0,
-      opt, times, [&](double, const sim::Vec<N>& x) { lin.push_back(x); });
-  EXPECT_EQ(r1.status, sim::OdeStatus::kCompleted);
-  EXPECT_EQ(r2.status, sim::OdeStatus::kCompleted);
+      0.0, 0.3, x0, opt, times, [&](double, const numerics::Vec<N>& x) { nl.push_back(x); });
+  const auto r2 = numerics::SolveOde<N>(
+      [&](double, const numerics::Vec<N>& x, numerics::Vec<N>& xd) { xd = A * x + B * vv; }, 0.0,
+      0.3, x0, opt, times, [&](double, const numerics::Vec<N>& x) { lin.push_back(x); });
+  EXPECT_EQ(r1.status, numerics::OdeStatus::kCompleted);
+  EXPECT_EQ(r2.status, numerics::OdeStatus::kCompleted);
   double worst = 0;
   for (std::size_t k = 0; k < nl.size(); ++k)
     worst = std::max(worst, (nl[k] - lin[k]).cwiseAbs().maxCoeff());
@@ -708,12 +718,14 @@ TEST(Equilibrium, SteadyForwardSpeed) {
   EXPECT_NEAR(v.x[kGamma], 0.0, 1e-15);
 
   // Frictionless (appendix-a): zero torque, zero current, voltage = EMF (wheel side, as preset).
-  const linear::TorqueOperatingPoint f = linear::FindEquilibrium(RobotA(), Variant::kModified, u0, 0);
+  const linear::TorqueOperatingPoint f =
+      linear::FindEquilibrium(RobotA(), Variant::kModified, u0, 0);
   EXPECT_EQ(f.u.tau1, 0.0);
   EXPECT_EQ(f.u.tau2, 0.0);
   Params pa = RobotA();
   pa.b_axle = 0.01;
-  const linear::VoltageOperatingPoint va = linear::FindEquilibrium(pa, MotorA(), Variant::kModified, u0, 0);
+  const linear::VoltageOperatingPoint va =
+      linear::FindEquilibrium(pa, MotorA(), Variant::kModified, u0, 0);
   const double i = 0.01 * u0 / tab1::r / (tab1::n1 * tab1::K_t);
   EXPECT_NEAR(va.x[drive::kI1], i, 1e-14);
   EXPECT_NEAR(va.v.V1, tab1::R * i + tab1::K_e * u0 / tab1::r, 1e-12);

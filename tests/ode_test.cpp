@@ -25,7 +25,7 @@ void* operator new(std::size_t n) {
 [[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-namespace twip::sim {
+namespace twip::numerics {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -596,5 +596,59 @@ TEST(SolveOde, RejectsInconsistentArguments) {
   EXPECT_THROW(SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Dp54(1e-9), no_g), std::invalid_argument);
 }
 
+// The RK4 rules that SolveOde and the closed loop's lanes share (ode/rk4.hpp).
+TEST(Rk4Rules, StepsEndOnTheSegmentsGridAndTheLastLandsOnItsEnd) {
+  // Segment [1, 1.35] with h = 0.1: ends at 1 + (k+1) 0.1, computed so, then 1.35 itself.
+  const Rk4StepEnd first = NextRk4StepEnd(1.0, 0, 0.1, 1.35);
+  EXPECT_EQ(first.t, 1.0 + 1.0 * 0.1);
+  EXPECT_FALSE(first.land);
+  const Rk4StepEnd third = NextRk4StepEnd(1.0, 2, 0.1, 1.35);
+  EXPECT_EQ(third.t, 1.0 + 3.0 * 0.1);
+  EXPECT_FALSE(third.land);
+  const Rk4StepEnd last = NextRk4StepEnd(1.0, 3, 0.1, 1.35);
+  EXPECT_EQ(last.t, 1.35);
+  EXPECT_TRUE(last.land);
+  // A grid point within 1e-9 h before the end is stretched onto it (no sliver step after it);
+  // one further before is not.
+  const Rk4StepEnd stretched = NextRk4StepEnd(0.0, 0, 1.0, 1.0 + 0.5e-9);
+  EXPECT_EQ(stretched.t, 1.0 + 0.5e-9);
+  EXPECT_TRUE(stretched.land);
+  const Rk4StepEnd kept = NextRk4StepEnd(0.0, 0, 1.0, 1.0 + 2e-9);
+  EXPECT_EQ(kept.t, 1.0);
+  EXPECT_FALSE(kept.land);
+}
+
+TEST(Rk4Rules, CountingStepsTogetherIsCountingEachStep) {
+  OdeStats each, together;
+  for (const double h : {0.1, 0.3, 0.2}) {
+    CountRk4Stages(each, true);
+    CountAcceptedStep(each, h);
+  }
+  CountRk4Steps(together, 3, 0.1, 0.3);
+  CountRk4Steps(together, 0, 0.01, 5.0);  // no steps: nothing counted
+  EXPECT_EQ(together.rhs_evaluations, 12);
+  EXPECT_EQ(together.rhs_evaluations, each.rhs_evaluations);
+  EXPECT_EQ(together.steps_accepted, 3);
+  EXPECT_EQ(together.steps_accepted, each.steps_accepted);
+  EXPECT_EQ(together.smallest_step, each.smallest_step);
+  EXPECT_EQ(together.largest_step, each.largest_step);
+  // A last step without its end slope makes 3 evaluations; the slope, if needed later, a 4th.
+  OdeStats last;
+  CountRk4Stages(last, false);
+  EXPECT_EQ(last.rhs_evaluations, 3);
+  CountRk4Slope(last);
+  EXPECT_EQ(last.rhs_evaluations, 4);
+}
+
+TEST(Rk4Rules, ANonFiniteStepEndsAtItsStart) {
+  OdeResult<2> r;
+  const Vec<2> x_start(0.5, -1.0);
+  EndAtNonFiniteStep(r, 0.25, x_start);
+  EXPECT_EQ(r.status, OdeStatus::kNonFinite);
+  EXPECT_EQ(r.t_final, 0.25);
+  EXPECT_EQ(r.x_final, x_start);
+  EXPECT_EQ(r.message, "non-finite state or f in the step at t=0.25");
+}
+
 }  // namespace
-}  // namespace twip::sim
+}  // namespace twip::numerics

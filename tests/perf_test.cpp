@@ -60,7 +60,12 @@ extern "C" void* malloc(std::size_t n) {
 namespace twip {
 namespace {
 
-using V9 = sim::Vec<kStateSize>;
+using numerics::SinCos;
+using numerics::SinCos2;
+using numerics::SinCosT;
+using numerics::kSinCosFastLimit;
+using numerics::kSinCosQuarterLimit;
+using V9 = numerics::Vec<kStateSize>;
 
 struct RobotRhs {
   ModelConstants k;
@@ -87,14 +92,14 @@ TEST(NoAllocation, Rk4StepsOfTheRobot) {
   const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
   V9 x = Table6InitialState();
   const long before = g_allocations.load();
-  for (int i = 0; i < 10'000; ++i) sim::Rk4Step<kStateSize>(f, 1e-3 * i, x, 1e-3, x);
+  for (int i = 0; i < 10'000; ++i) numerics::Rk4Step<kStateSize>(f, 1e-3 * i, x, 1e-3, x);
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(x.allFinite());
 }
 
 TEST(NoAllocation, DormandPrinceStepsOfTheRobot) {
   const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
-  sim::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
+  numerics::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
   dp.Reset(f, 0.0, V9(Table6InitialState()));
   V9 out;
   const long before = g_allocations.load();
@@ -110,18 +115,18 @@ TEST(NoAllocation, DormandPrinceStepsOfTheRobot) {
 // The whole solver allocates only for its result (a fixed amount), not per step.
 TEST(NoAllocation, SolveOdeAllocationsDoNotGrowWithTheNumberOfSteps) {
   const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
-  sim::OdeOptions opt;
-  opt.method = sim::Method::kRk4;
+  numerics::OdeOptions opt;
+  opt.method = numerics::Method::kRk4;
   opt.step = 1e-3;
   auto count = [&](double t1) {
     const long before = g_allocations.load();
-    const sim::OdeResult<kStateSize> r =
-        sim::SolveOde<kStateSize>(f, 0.0, t1, V9(Table6InitialState()), opt);
-    EXPECT_EQ(r.status, sim::OdeStatus::kCompleted);
+    const numerics::OdeResult<kStateSize> r =
+        numerics::SolveOde<kStateSize>(f, 0.0, t1, V9(Table6InitialState()), opt);
+    EXPECT_EQ(r.status, numerics::OdeStatus::kCompleted);
     return g_allocations.load() - before;
   };
   EXPECT_EQ(count(1.0), count(20.0));
-  opt.method = sim::Method::kDormandPrince54;
+  opt.method = numerics::Method::kDormandPrince54;
   opt.rtol = 1e-10;
   EXPECT_EQ(count(1.0), count(20.0));
 }
@@ -129,22 +134,22 @@ TEST(NoAllocation, SolveOdeAllocationsDoNotGrowWithTheNumberOfSteps) {
 // ---- subnormals ----
 #ifdef __SSE__
 TEST(Subnormals, FlushedInsideSolveOdeAndRestoredAfter) {
-  const bool before = sim::ScopedFlushDenormals::Active();
+  const bool before = numerics::ScopedFlushDenormals::Active();
   bool active_inside = false;
   volatile double tiny = DBL_MIN;  // smallest normal; tiny / 4 is subnormal
   double product_inside = -1;
-  auto f = [&](double, const sim::Vec<1>& x, sim::Vec<1>& dx) {
-    active_inside = sim::ScopedFlushDenormals::Active();
+  auto f = [&](double, const numerics::Vec<1>& x, numerics::Vec<1>& dx) {
+    active_inside = numerics::ScopedFlushDenormals::Active();
     product_inside = tiny / 4;
     dx = -x;
   };
-  sim::OdeOptions opt;
-  opt.method = sim::Method::kRk4;
+  numerics::OdeOptions opt;
+  opt.method = numerics::Method::kRk4;
   opt.step = 0.1;
-  sim::SolveOde<1>(f, 0.0, 1.0, sim::Vec<1>(1.0), opt);
+  numerics::SolveOde<1>(f, 0.0, 1.0, numerics::Vec<1>(1.0), opt);
   EXPECT_TRUE(active_inside);
   EXPECT_EQ(product_inside, 0.0);  // flushed, not the subnormal DBL_MIN / 4
-  EXPECT_EQ(sim::ScopedFlushDenormals::Active(), before);
+  EXPECT_EQ(numerics::ScopedFlushDenormals::Active(), before);
   EXPECT_GT(tiny / 4, 0.0) << "the caller's mode (no flushing by default) is restored";
 }
 
@@ -152,19 +157,20 @@ TEST(Subnormals, FlushedInsideSolveOdeAndRestoredAfter) {
 // state stops decaying at ~DBL_MIN/h (1e-306 here: zero for every purpose) instead of crawling
 // through the slow subnormal range down to 0.
 TEST(Subnormals, DecayingStateNeverBecomesSubnormal) {
-  auto f = [](double, const sim::Vec<2>& x, sim::Vec<2>& dx) { dx = -x; };
-  sim::OdeOptions opt;
-  opt.method = sim::Method::kRk4;
+  auto f = [](double, const numerics::Vec<2>& x, numerics::Vec<2>& dx) { dx = -x; };
+  numerics::OdeOptions opt;
+  opt.method = numerics::Method::kRk4;
   opt.step = 0.01;
   std::vector<double> grid;
   for (int i = 0; i <= 760; ++i) grid.push_back(i);
   long subnormal = 0;
-  auto observer = [&](double, const sim::Vec<2>& x) {
+  auto observer = [&](double, const numerics::Vec<2>& x) {
     for (const double v : x) subnormal += std::fpclassify(v) == FP_SUBNORMAL;
   };
   // e^-760 = 1e-330 would be below the smallest subnormal.
-  const auto r = sim::SolveOde<2>(f, 0.0, 760.0, sim::Vec<2>(1.0, -1.0), opt, grid, observer);
-  EXPECT_EQ(r.status, sim::OdeStatus::kCompleted);
+  const auto r =
+      numerics::SolveOde<2>(f, 0.0, 760.0, numerics::Vec<2>(1.0, -1.0), opt, grid, observer);
+  EXPECT_EQ(r.status, numerics::OdeStatus::kCompleted);
   EXPECT_EQ(subnormal, 0);
   for (const double v : r.x_final) {
     EXPECT_NE(std::fpclassify(v), FP_SUBNORMAL);
@@ -206,8 +212,8 @@ TEST(SinCos, SmallArgumentsSkipTheReductionBitForBit) {
   for (int i = 0; i < 1'000'000; ++i) xs.push_back(d(rng));
   for (const double x : xs) {
     double s_full, c_full, s_small, c_small;
-    detail::SinCosKernel<double, std::uint64_t>(x, s_full, c_full);
-    detail::SinCosSmall(x, s_small, c_small);
+    numerics::detail::SinCosKernel<double, std::uint64_t>(x, s_full, c_full);
+    numerics::detail::SinCosSmall(x, s_small, c_small);
     ASSERT_EQ(bits(s_small), bits(s_full)) << x;
     ASSERT_EQ(bits(c_small), bits(c_full)) << x;
     // The public paths: one angle, and two in one pass (small with small, small with large).

@@ -32,7 +32,7 @@ TEST(Simulate, ModifiedModelConservesEnergyOver100s) {
   const Scenario sc = Table6({"model.variant=modified", "simulation.integrator=dopri5"});
   ASSERT_DOUBLE_EQ(sc.duration, 100.0);
   const SimulationResult r = Simulate(sc);
-  ASSERT_EQ(r.status, sim::OdeStatus::kCompleted) << r.message;
+  ASSERT_EQ(r.status, numerics::OdeStatus::kCompleted) << r.message;
   EXPECT_NEAR(r.samples.back().t, 100.0, 1e-12);
   EXPECT_LT(r.max_energy_drift, 1e-8);
   RecordProperty("max_energy_drift", std::to_string(r.max_energy_drift));
@@ -113,7 +113,7 @@ TEST(Simulate, PitchLimitEventEndsTheRun) {
                               "initial.gamma_dot=0", "events.pitch_limit=0.5",
                               "simulation.duration=10"});
   const SimulationResult r = Simulate(sc);
-  ASSERT_EQ(r.status, sim::OdeStatus::kTerminalEvent);
+  ASSERT_EQ(r.status, numerics::OdeStatus::kTerminalEvent);
   ASSERT_EQ(r.events.size(), 1u);
   EXPECT_EQ(r.events[0].name, "pitch_limit");
   EXPECT_NEAR(r.samples.back().x.gamma(), 0.5, 1e-9);
@@ -134,7 +134,7 @@ TEST(Simulate, FloorContactEventWhenTheChassisIsLongerThanTheWheelRadius) {
                               "initial.theta_dot=0", "initial.gamma_dot=0",
                               "simulation.duration=10"});
   const SimulationResult r = Simulate(sc);
-  ASSERT_EQ(r.status, sim::OdeStatus::kTerminalEvent);
+  ASSERT_EQ(r.status, numerics::OdeStatus::kTerminalEvent);
   EXPECT_EQ(r.events.at(0).name, "floor_contact");
   // r_w + L cos(gamma) = 0  ->  gamma = acos(-0.3 / 0.5).
   EXPECT_NEAR(r.samples.back().x.gamma(), std::acos(-0.6), 1e-9);
@@ -153,7 +153,8 @@ TEST(Simulate, WarnsWhenNoSlipNeedsMoreFriction) {
 // Output grid values are sampled from the dense output: a finer grid does not move the values
 // at the shared times.
 TEST(Simulate, OutputGridDoesNotChangeTheSolution) {
-  const SimulationResult a = Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.5"}));
+  const SimulationResult a =
+      Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.5"}));
   const SimulationResult b = Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.1",
                                               "simulation.max_step=0.5"}));
   ASSERT_EQ(a.samples.size(), 11u);
@@ -180,10 +181,10 @@ void ExpectSameAsDirectIntegration(Scenario sc) {
   sc.pitch_limit.reset();
   sc.floor_contact = false;
   const SimulationResult r = Simulate(sc);
-  ASSERT_EQ(r.status, sim::OdeStatus::kCompleted) << r.message;
+  ASSERT_EQ(r.status, numerics::OdeStatus::kCompleted) << r.message;
   ASSERT_TRUE(r.motor.has_value());
 
-  using V = sim::Vec<N>;
+  using V = numerics::Vec<N>;
   const Params& p = sc.params;
   const drive::MotorParams& m = *sc.motor;
   ASSERT_EQ(drive::DrivenStateSize(m), N);
@@ -191,8 +192,8 @@ void ExpectSameAsDirectIntegration(Scenario sc) {
     const InputValues v = sc.input.At(t);
     dx = drive::CalcDrivenTimeDerivatives<double, N>(p, m, sc.variant, x, {v.ch1, v.ch2});
   };
-  sim::OdeOptions opt;
-  opt.method = sim::Method::kDormandPrince54;
+  numerics::OdeOptions opt;
+  opt.method = numerics::Method::kDormandPrince54;
   opt.step = sc.step;
   opt.rtol = sc.rtol;
   opt.atol = sc.atol;
@@ -204,10 +205,10 @@ void ExpectSameAsDirectIntegration(Scenario sc) {
   V x0 = V::Zero();  // currents start at 0 A
   x0.template head<kStateSize>() = sc.initial;
   std::vector<V> xs;
-  const sim::OdeResult<N> ode = sim::SolveOde<N>(
+  const numerics::OdeResult<N> ode = numerics::SolveOde<N>(
       rhs, 0.0, sc.duration, x0, opt, grid, [&](double, const V& x) { xs.push_back(x); },
-      std::span<const sim::OdeEvent<N>>{}, sc.input.Breakpoints(0.0, sc.duration));
-  ASSERT_EQ(ode.status, sim::OdeStatus::kCompleted);
+      std::span<const numerics::OdeEvent<N>>{}, sc.input.Breakpoints(0.0, sc.duration));
+  ASSERT_EQ(ode.status, numerics::OdeStatus::kCompleted);
   ASSERT_EQ(r.samples.size(), xs.size());
   EXPECT_EQ(r.stats.steps_accepted, ode.stats.steps_accepted);
   EXPECT_EQ(r.stats.rhs_evaluations, ode.stats.rhs_evaluations);
@@ -234,15 +235,15 @@ TEST(SimulateVoltage, MatchesADirectIntegrationBitForBit) {
   }
   {
     SCOPED_TRACE("nxtway-gs, 9 states");
-    ExpectSameAsDirectIntegration<kStateSize>(
-        LoadScenario(kExamples / "nxtway_gs.toml", std::vector<std::string>{"simulation.duration=0.4"}));
+    ExpectSameAsDirectIntegration<kStateSize>(LoadScenario(
+        kExamples / "nxtway_gs.toml", std::vector<std::string>{"simulation.duration=0.4"}));
   }
 }
 
 TEST(SimulateVoltage, ExampleRunsAndFallsToThePitchLimit) {
   const Scenario sc = VoltageStep();
   const SimulationResult r = Simulate(sc);
-  ASSERT_EQ(r.status, sim::OdeStatus::kTerminalEvent) << r.message;
+  ASSERT_EQ(r.status, numerics::OdeStatus::kTerminalEvent) << r.message;
   EXPECT_EQ(r.events.at(0).name, "pitch_limit");
   EXPECT_NEAR(std::abs(r.samples.back().x.gamma()), 1.0, 1e-9);
   ASSERT_TRUE(r.motor.has_value());
@@ -482,8 +483,8 @@ TEST(SimulateVoltage, SmallInductanceConvergesToTheAlgebraicCurrent) {
   };
   const SimulationResult r0 = run("0");
   const SimulationResult r1 = run("1e-6");
-  ASSERT_EQ(r0.status, sim::OdeStatus::kCompleted) << r0.message;
-  ASSERT_EQ(r1.status, sim::OdeStatus::kCompleted) << r1.message;
+  ASSERT_EQ(r0.status, numerics::OdeStatus::kCompleted) << r0.message;
+  ASSERT_EQ(r1.status, numerics::OdeStatus::kCompleted) << r1.message;
   ASSERT_EQ(r0.samples.size(), 51u);
   ASSERT_EQ(r1.samples.size(), 51u);
   double max_state = 0, max_current = 0;

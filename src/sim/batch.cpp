@@ -11,16 +11,16 @@
 #include <string>
 #include <type_traits>
 
-#include "twip/numerics/ode.hpp"
+#include "twip/numerics/ode/rk4.hpp"
 
 namespace twip::sim {
 namespace {
 
 // How a kernel treats the plant's loads: as LaneLoadsT::any says (tested in every evaluation),
 // or known not to have any, or to have some. The quiet steps and the slope at a segment's start
-// are compiled for the last two and chosen once per call: the test in every evaluation made the
-// quiet steps 12 % dearer (callgrind, a sweep without loads), as the loads' code then sat in
-// every evaluation. The single step (tests, benchmarks) tests in every evaluation.
+// are compiled for the last two and chosen once per call: a test in every evaluation would put
+// the loads' code in every evaluation of the quiet steps. The single step (tests, benchmarks)
+// tests in every evaluation.
 enum class LoadMode { kAsFlagged, kNone, kSome };
 
 // The loads' generalized forces at plant state z (zero without loads), as LoopPlant::Generalized.
@@ -40,15 +40,18 @@ inline void Rhs(const TorquePlantLanesT<L>& p, const TorquePlantVec<L>& z, Torqu
   CalcTorquePlantTimeDerivatives(p.k, p.variant, p.tau, LoadForces<kMode>(p.loads, z), z, dz);
 }
 template <LoadMode kMode, class L, int N>
-inline void Rhs(const DrivenPlantLanesT<L, N>& p, const DrivenPlantVec<L, N>& z, DrivenPlantVec<L, N>& dz) {
-  CalcDrivenPlantTimeDerivatives<L, L, N>(p.k, p.m, p.variant, p.v, LoadForces<kMode>(p.loads, z), z, dz);
+inline void Rhs(const DrivenPlantLanesT<L, N>& p, const DrivenPlantVec<L, N>& z,
+                DrivenPlantVec<L, N>& dz) {
+  CalcDrivenPlantTimeDerivatives<L, L, N>(p.k, p.m, p.variant, p.v, LoadForces<kMode>(p.loads, z),
+                                          z, dz);
 }
 
 template <LoadMode kMode, class P>
 inline void Step(const P& p, const typename P::Vec& x, const typename P::Vec& k1, double h,
-                 typename P::Vec& x_out, typename P::Vec& f_out, typename P::Vec::Scalar& non_finite) {
+                 typename P::Vec& x_out, typename P::Vec& f_out,
+                 typename P::Vec::Scalar& non_finite) {
   auto f = [&p](double, const typename P::Vec& z, typename P::Vec& dz) { Rhs<kMode>(p, z, dz); };
-  detail::Rk4StepWithSlope(f, 0.0, x, k1, h, h, x_out, f_out);
+  numerics::Rk4StepWithSlope(f, 0.0, x, k1, h, h, x_out, f_out);
   non_finite = NonFinite(x_out) + NonFinite(f_out);
 }
 
@@ -57,17 +60,20 @@ template <LoadMode kMode, class P>
 inline void StepFromSlope(const P& p, const typename P::Vec& x, const typename P::Vec& k1, double h,
                           typename P::Vec& x_out, typename P::Vec::Scalar& non_finite) {
   auto f = [&p](double, const typename P::Vec& z, typename P::Vec& dz) { Rhs<kMode>(p, z, dz); };
-  detail::Rk4StepFromSlope(f, 0.0, x, k1, h, h, x_out);
+  numerics::Rk4StepFromSlope(f, 0.0, x, k1, h, h, x_out);
   non_finite = NonFinite(x_out);
 }
 
 template <class V>
-inline void Interpolate(const detail::HermiteInterpolant<V>& step, double t, V& out) { step(t, out); }
+inline void Interpolate(const numerics::HermiteInterpolant<V>& step, double t, V& out) {
+  step(t, out);
+}
 
 // Copies lanes [from_lane, from_lane + n) of `from` into lanes [to_lane, to_lane + n) of `to`.
 template <class A, class B>
 inline void CopyLanes(const A& from, int from_lane, B& to, int to_lane, int n) {
-  std::memcpy(reinterpret_cast<double*>(&to.v) + to_lane, reinterpret_cast<const double*>(&from.v) + from_lane,
+  std::memcpy(reinterpret_cast<double*>(&to.v) + to_lane,
+              reinterpret_cast<const double*>(&from.v) + from_lane,
               sizeof(double) * static_cast<std::size_t>(n));
 }
 // Lanes [lane0, lane0 + W) of every member of a constants struct (ModelConstantsT,
@@ -94,7 +100,8 @@ inline void NarrowPlant(const TorquePlantLanesT<A>& from, int lane0, TorquePlant
   to.variant = from.variant;
 }
 template <class A, class B, int N>
-inline void NarrowPlant(const DrivenPlantLanesT<A, N>& from, int lane0, DrivenPlantLanesT<B, N>& to) {
+inline void NarrowPlant(const DrivenPlantLanesT<A, N>& from, int lane0,
+                        DrivenPlantLanesT<B, N>& to) {
   NarrowMembers(from.k, lane0, to.k);
   NarrowMembers(from.m, lane0, to.m);
   NarrowLoads(from.loads, lane0, to.loads);
@@ -105,8 +112,7 @@ inline void NarrowPlant(const DrivenPlantLanesT<A, N>& from, int lane0, DrivenPl
 
 // The kLaneCount lanes of plant P8 as G groups of L (L::kWidth * G == kLaneCount), for
 // instruction sets whose registers hold fewer than 8 doubles: there one 8-lane value spans
-// several registers and the RK4 step's ~60 live values spilled far more (8 lanes at once took
-// 1110 ns a step on the x86-64 baseline and 557 ns on AVX2; in groups of 2 and 4, 604 and 421 ns).
+// several registers and the RK4 step's live values spill far more than in register-wide groups.
 // Each group is stepped by the same lane-wise operations, so the results are the same bits.
 template <class P8, class L, int G>
 struct Groups {
@@ -117,8 +123,8 @@ struct Groups {
   using V8 = typename P8::Vec;
   using VL = typename P::Vec;
   // The narrow plants are built without their members' initializers (NarrowPlant sets every
-  // member a kernel reads; the loads only where there are some): zeroing the loads on every call
-  // cost 8 % of the AVX2 kernel's instructions in a sweep without loads.
+  // member a kernel reads; the loads only where there are some): a sweep without loads would
+  // otherwise zero the loads on every call.
   static_assert(std::is_trivially_destructible_v<P>);
   union Plants {
     std::array<P, G> p;
@@ -153,7 +159,8 @@ struct Groups {
 template <LoadMode kMode, class P, int G>
 inline void Steps(const std::array<const P*, G>& p, const LaneStepPlan& plan,
                   const std::array<std::array<typename P::Vec, 2>*, G>& xb,
-                  const std::array<std::array<typename P::Vec, 2>*, G>& fb, int& cur, LaneSteps& out) {
+                  const std::array<std::array<typename P::Vec, 2>*, G>& fb, int& cur,
+                  LaneSteps& out) {
   using L = typename P::Vec::Scalar;
   using U = typename L::U;
   constexpr int W = L::kWidth;
@@ -165,15 +172,15 @@ inline void Steps(const std::array<const P*, G>& p, const LaneStepPlan& plan,
       watch[g][i] = plan.watch[g * W + i] ? ~std::uint64_t{0} : 0;
       b.set(i, plan.pitch_bound[g * W + i]);
     }
-    bound[g] = std::bit_cast<U>(b.v) & twip::detail::kAbsMask;
+    bound[g] = std::bit_cast<U>(b.v) & numerics::detail::kAbsMask;
   }
   std::array<L, G> bad;
   out = LaneSteps{};
   double t = plan.t;
   for (long k = plan.k;; ++k) {
-    double t_new = plan.t0 + static_cast<double>(k + 1) * plan.h;
-    const bool land = t_new >= plan.t1 - 1e-9 * plan.h;
-    if (land) t_new = plan.t1;
+    const numerics::Rk4StepEnd end = numerics::NextRk4StepEnd(plan.t0, k, plan.h, plan.t1);
+    const double t_new = end.t;
+    const bool land = end.land;
     std::uint64_t trouble = 0;
     for (int g = 0; g < G; ++g) {
       std::array<typename P::Vec, 2>& x = *xb[g];
@@ -182,9 +189,10 @@ inline void Steps(const std::array<const P*, G>& p, const LaneStepPlan& plan,
       else Step<kMode>(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
       // Non-negative doubles order as their bits: |pitch| - bound wraps around to a set top bit
       // where |pitch| < bound, and NaN is above every bound (as !(|pitch| < bound)).
-      const U pitch = std::bit_cast<U>(x[1 - cur][kGamma].v) & twip::detail::kAbsMask;
-      const U lanes = (std::bit_cast<U>(bad[g].v) & twip::detail::kAbsMask) | (~(pitch - bound[g]) & kTop);
-      trouble |= twip::detail::OrLanes(lanes & watch[g]);
+      const U pitch = std::bit_cast<U>(x[1 - cur][kGamma].v) & numerics::detail::kAbsMask;
+      const U lanes =
+          (std::bit_cast<U>(bad[g].v) & numerics::detail::kAbsMask) | (~(pitch - bound[g]) & kTop);
+      trouble |= numerics::detail::OrLanes(lanes & watch[g]);
     }
     cur = 1 - cur;
     if (land || t_new >= plan.watch_t || trouble != 0) {
@@ -227,7 +235,8 @@ inline void StepIn(const P8& p, const typename P8::Vec& x, const typename P8::Ve
     Groups<P8, L, G> gr(p, x, k1, 0);
     for (int g = 0; g < G; ++g) {
       L bad;
-      Step<LoadMode::kAsFlagged>(gr.plant[g], gr.xb[g][0], gr.fb[g][0], h, gr.xb[g][1], gr.fb[g][1], bad);
+      Step<LoadMode::kAsFlagged>(gr.plant[g], gr.xb[g][0], gr.fb[g][0], h, gr.xb[g][1], gr.fb[g][1],
+                                 bad);
       for (int i = 0; i < L::kWidth; ++i) non_finite.set(g * L::kWidth + i, bad[i]);
     }
     gr.Store(1, x_out, f_out);
@@ -243,44 +252,48 @@ struct Kernels {
   using V = typename P8::Vec;
   void (*rhs)(const P8&, const V&, V&);
   void (*step)(const P8&, const V&, const V&, double, V&, V&, LaneScalar&);
-  void (*interpolate)(const detail::HermiteInterpolant<V>&, double, V&);
-  using StepsFn = void (*)(const P8&, const LaneStepPlan&, std::array<V, 2>&, std::array<V, 2>&, int&, LaneSteps&);
+  void (*interpolate)(const numerics::HermiteInterpolant<V>&, double, V&);
+  using StepsFn = void (*)(const P8&, const LaneStepPlan&, std::array<V, 2>&, std::array<V, 2>&,
+                           int&, LaneSteps&);
   StepsFn steps;             // for plants without loads
-  StepsFn steps_with_loads;  // with: each its own function (in one, up to 3 % slower)
+  StepsFn steps_with_loads;  // with: each its own function, compiled for its case
 };
-#define TWIP_LANE_KERNELS(NAME, L, G, ...)                                                              \
-  template <class P8>                                                                                  \
-  __VA_ARGS__ void Rhs##NAME(const P8& p, const typename P8::Vec& z, typename P8::Vec& dz) {           \
-    if (p.loads.any) Rhs<LoadMode::kSome>(p, z, dz);                                                   \
-    else Rhs<LoadMode::kNone>(p, z, dz);                                                               \
-  }                                                                                                    \
-  template <class P8>                                                                                  \
-  __VA_ARGS__ void Step##NAME(const P8& p, const typename P8::Vec& x, const typename P8::Vec& k1,      \
-                              double h, typename P8::Vec& x_out, typename P8::Vec& f_out,             \
-                              LaneScalar& bad) {                                                       \
-    StepIn<P8, L, G>(p, x, k1, h, x_out, f_out, bad);                                                  \
-  }                                                                                                    \
-  template <class P8>                                                                                  \
-  __VA_ARGS__ void Interpolate##NAME(const detail::HermiteInterpolant<typename P8::Vec>& st, double t, \
-                                     typename P8::Vec& out) {                                          \
-    Interpolate(st, t, out);                                                                           \
-  }                                                                                                    \
-  template <class P8, LoadMode kMode>                                                                  \
-  __VA_ARGS__ void Steps##NAME(const P8& p, const LaneStepPlan& plan,                                 \
-                               std::array<typename P8::Vec, 2>& xb, std::array<typename P8::Vec, 2>& fb, \
-                               int& cur, LaneSteps& out) {                                             \
-    StepsIn<kMode, P8, L, G>(p, plan, xb, fb, cur, out);                                               \
-  }                                                                                                    \
-  template <class P8>                                                                                  \
-  constexpr Kernels<P8> k##NAME{Rhs##NAME<P8>, Step##NAME<P8>, Interpolate##NAME<P8>,                  \
-                                Steps##NAME<P8, LoadMode::kNone>, Steps##NAME<P8, LoadMode::kSome>};
+#define TWIP_LANE_KERNELS(NAME, L, G, ...)                                                        \
+  template <class P8>                                                                             \
+  __VA_ARGS__ void Rhs##NAME(const P8& p, const typename P8::Vec& z, typename P8::Vec& dz) {      \
+    if (p.loads.any)                                                                              \
+      Rhs<LoadMode::kSome>(p, z, dz);                                                             \
+    else                                                                                          \
+      Rhs<LoadMode::kNone>(p, z, dz);                                                             \
+  }                                                                                               \
+  template <class P8>                                                                             \
+  __VA_ARGS__ void Step##NAME(const P8& p, const typename P8::Vec& x, const typename P8::Vec& k1, \
+                              double h, typename P8::Vec& x_out, typename P8::Vec& f_out,         \
+                              LaneScalar& bad) {                                                  \
+    StepIn<P8, L, G>(p, x, k1, h, x_out, f_out, bad);                                             \
+  }                                                                                               \
+  template <class P8>                                                                             \
+  __VA_ARGS__ void Interpolate##NAME(const numerics::HermiteInterpolant<typename P8::Vec>& st,    \
+                                     double t, typename P8::Vec& out) {                           \
+    Interpolate(st, t, out);                                                                      \
+  }                                                                                               \
+  template <class P8, LoadMode kMode>                                                             \
+  __VA_ARGS__ void Steps##NAME(const P8& p, const LaneStepPlan& plan,                             \
+                               std::array<typename P8::Vec, 2>& xb,                               \
+                               std::array<typename P8::Vec, 2>& fb, int& cur, LaneSteps& out) {   \
+    StepsIn<kMode, P8, L, G>(p, plan, xb, fb, cur, out);                                          \
+  }                                                                                               \
+  template <class P8>                                                                             \
+  constexpr Kernels<P8> k##NAME{Rhs##NAME<P8>, Step##NAME<P8>, Interpolate##NAME<P8>,             \
+                                Steps##NAME<P8, LoadMode::kNone>,                                 \
+                                Steps##NAME<P8, LoadMode::kSome>};
 
 // The steps in groups as wide as the target's registers: 2 doubles (x86-64 baseline, SSE2),
 // 4 (AVX2), 8 (AVX-512).
-TWIP_LANE_KERNELS(Generic, Lanes<2>, 4, [[gnu::flatten]])
+TWIP_LANE_KERNELS(Generic, numerics::Lanes<2>, 4, [[gnu::flatten]])
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TWIP_LANES_X86 1
-TWIP_LANE_KERNELS(Avx2, Lanes<4>, 2, [[gnu::target("avx2"), gnu::flatten]])
+TWIP_LANE_KERNELS(Avx2, numerics::Lanes<4>, 2, [[gnu::target("avx2"), gnu::flatten]])
 TWIP_LANE_KERNELS(Avx512, LaneScalar, 1, [[gnu::target("avx512f"), gnu::flatten]])
 #endif
 #undef TWIP_LANE_KERNELS
@@ -314,29 +327,32 @@ const Kernels<P8>& ActiveKernels() {
 
 }  // namespace
 
-#define TWIP_PLANT_LANES_API(P8)                                                                        \
-  void CalcPlantLanes(const P8& plant, const P8::Vec& z, P8::Vec& dz) { ActiveKernels<P8>().rhs(plant, z, dz); } \
-  void Rk4StepPlantLanes(const P8& plant, const P8::Vec& x, const P8::Vec& k1, double h, P8::Vec& x_out,        \
-                         P8::Vec& f_out, LaneScalar& non_finite) {                                               \
-    ActiveKernels<P8>().step(plant, x, k1, h, x_out, f_out, non_finite);                                          \
-  }                                                                                                               \
-  LaneSteps Rk4StepsPlantLanes(const P8& plant, const LaneStepPlan& plan, std::array<P8::Vec, 2>& xb,             \
-                               std::array<P8::Vec, 2>& fb, int& cur) {                                            \
-    LaneSteps out;                                                                                                \
-    const Kernels<P8>& k = ActiveKernels<P8>();                                                                   \
-    (plant.loads.any ? k.steps_with_loads : k.steps)(plant, plan, xb, fb, cur, out);                              \
-    return out;                                                                                                   \
+#define TWIP_PLANT_LANES_API(P8)                                                                   \
+  void CalcPlantLanes(const P8& plant, const P8::Vec& z, P8::Vec& dz) {                            \
+    ActiveKernels<P8>().rhs(plant, z, dz);                                                         \
+  }                                                                                                \
+  void Rk4StepPlantLanes(const P8& plant, const P8::Vec& x, const P8::Vec& k1, double h,           \
+                         P8::Vec& x_out, P8::Vec& f_out, LaneScalar& non_finite) {                 \
+    ActiveKernels<P8>().step(plant, x, k1, h, x_out, f_out, non_finite);                           \
+  }                                                                                                \
+  LaneSteps Rk4StepsPlantLanes(const P8& plant, const LaneStepPlan& plan,                          \
+                               std::array<P8::Vec, 2>& xb, std::array<P8::Vec, 2>& fb, int& cur) { \
+    LaneSteps out;                                                                                 \
+    const Kernels<P8>& k = ActiveKernels<P8>();                                                    \
+    (plant.loads.any ? k.steps_with_loads : k.steps)(plant, plan, xb, fb, cur, out);               \
+    return out;                                                                                    \
   }
 TWIP_PLANT_LANES_API(TorquePlantLanes)
 TWIP_PLANT_LANES_API(DrivenPlantLanes<kStateSize>)
 TWIP_PLANT_LANES_API(DrivenPlantLanes<drive::kDrivenStateSize>)
 #undef TWIP_PLANT_LANES_API
 
-void InterpolateLanes(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) {
+void InterpolateLanes(const numerics::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out) {
   ActiveKernels<TorquePlantLanes>().interpolate(step, t, out);
 }
-void InterpolateLanes(const detail::HermiteInterpolant<LaneVecT<drive::kDrivenStateSize + 1>>& step, double t,
-                      LaneVecT<drive::kDrivenStateSize + 1>& out) {
+void InterpolateLanes(
+    const numerics::HermiteInterpolant<LaneVecT<drive::kDrivenStateSize + 1>>& step, double t,
+    LaneVecT<drive::kDrivenStateSize + 1>& out) {
   ActiveKernels<DrivenPlantLanes<drive::kDrivenStateSize>>().interpolate(step, t, out);
 }
 
@@ -370,7 +386,8 @@ LaneIsa ActiveLaneIsa() { return Active(); }
 
 void SetLaneIsa(LaneIsa isa) {
   if (!LaneIsaSupported(isa))
-    throw std::invalid_argument("SetLaneIsa: this CPU cannot run the " + std::string(LaneIsaName(isa)) + " kernels");
+    throw std::invalid_argument("SetLaneIsa: this CPU cannot run the " +
+                                std::string(LaneIsaName(isa)) + " kernels");
   Active() = isa;
 }
 

@@ -88,8 +88,8 @@ SimulationResult RunLoop(const Scenario& sc, const drive::MotorParams* motor) {
     const std::vector<double>& seg_grid = run.SegmentGrid(t_next);
     auto rhs = [&run](double tt, const V& x, V& dx) { run.plant().Rhs(tt, x, dx); };
     auto observer = [&run](double ts, const V& zs) { run.Record(ts, zs); };
-    run.EndSegment(sim::SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid, observer,
-                                    run.Events()));
+    run.EndSegment(numerics::SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid,
+                                         observer, run.Events()));
   }
   return run.Finish();
 }

@@ -14,6 +14,9 @@
 #include <type_traits>
 #include <vector>
 
+#include "twip/numerics/fpu.hpp"
+#include "twip/numerics/ode/events.hpp"
+#include "twip/numerics/ode/rk4.hpp"
 #include "twip/sim/batch.hpp"
 #include "twip/sim/closed_loop.hpp"
 #include "loop_run.hpp"
@@ -28,13 +31,14 @@ using sim_detail::LoopRun;
 // the events' own functions: the pitch limit, and a quarter turn if the chassis can touch the
 // floor (its clearance r_w + extent cos(gamma) is positive for |gamma| < pi/2).
 template <int M>
-double SafePitch(const Scenario& sc, std::span<const sim::OdeEvent<M>> events) {
+double SafePitch(const Scenario& sc, std::span<const numerics::OdeEvent<M>> events) {
   for (const auto& e : events)  // a new terminal event needs its bound here
     if (e.name != "pitch_limit" && e.name != "floor_contact")
       throw std::logic_error("SafePitch: no pitch bound for the event '" + e.name + "'");
   double safe = kInf;
   if (sc.pitch_limit) safe = std::min(safe, *sc.pitch_limit);
-  if (sc.floor_contact && sc.params.chassis_extent > sc.params.r_w) safe = std::min(safe, std::numbers::pi / 2);
+  if (sc.floor_contact && sc.params.chassis_extent > sc.params.r_w)
+    safe = std::min(safe, std::numbers::pi / 2);
   return safe * (1 - 1e-9) - 1e-9;
 }
 
@@ -55,7 +59,8 @@ void HoldLane(sim::DrivenPlantLanes<N>& lanes, int i, const sim_detail::LoopPlan
   lanes.SetInput(i, p.AppliedVoltages());
 }
 
-// LaneSegment's arrays, kept from segment to segment (zeroing ~10 kB per segment showed).
+// LaneSegment's arrays, kept from segment to segment (zeroing them for every segment would cost
+// more than the segment's bookkeeping).
 template <class P8>
 struct LaneWorkspace {
   using Run = LoopRun<P8::kN>;
@@ -63,16 +68,16 @@ struct LaneWorkspace {
   static_assert(M == P8::kSize);
   using LaneVec = typename P8::Vec;
   P8 plant;
-  std::array<LaneVec, 2> xb, fb;                       // the step's start and end, swapped by index
-  sim::detail::HermiteInterpolant<LaneVec> step;       // all lanes
-  LaneVec xs;                                          // interpolated at a grid point
-  std::array<sim::OdeResult<M>, sim::kLaneCount> res;  // each lane's segment
-  sim::detail::HermiteStep<M> lane;                    // one lane, for its events
-  int cur = 0;                                         // xb[cur], fb[cur]: the current point
-  bool loaded = false;                                 // the lanes hold the runs' robots
-  std::array<int, sim::kLaneCount> twin_of;            // an idle lane: the live lane it copies
-  std::array<long, sim::kLaneCount> revision{};        // the LoopPlant::revision of each lane's robot
-  std::array<bool, sim::kLaneCount> loads_set{};       // a lane whose loads are not all zero
+  std::array<LaneVec, 2> xb, fb;                 // the step's start and end, swapped by index
+  numerics::HermiteInterpolant<LaneVec> step;    // all lanes
+  LaneVec xs;                                    // interpolated at a grid point
+  std::array<numerics::OdeResult<M>, sim::kLaneCount> res;  // each lane's segment
+  numerics::HermiteStep<M> lane;                 // one lane, for its events
+  int cur = 0;                                   // xb[cur], fb[cur]: the current point
+  bool loaded = false;                           // the lanes hold the runs' robots
+  std::array<int, sim::kLaneCount> twin_of;      // an idle lane: the live lane it copies
+  std::array<long, sim::kLaneCount> revision{};  // the LoopPlant::revision of each lane's robot
+  std::array<bool, sim::kLaneCount> loads_set{};  // a lane whose loads are not all zero
   LaneWorkspace() { twin_of.fill(-1); }
 };
 
@@ -80,12 +85,14 @@ struct LaneWorkspace {
 // SolveOde's RK4 would for each on its own, and hands each its segment's outcome.
 //
 // Per step: the kernel of sim/batch.hpp for all lanes; a lane whose |pitch| leaves SafePitch
-// goes through SolveOde's own event and sampling code (detail::StepSampler) for that step, the
+// goes through SolveOde's own event and sampling code (numerics::StepSampler) for that step, the
 // others are sampled on the output grid by the same Hermite interpolant, evaluated for all lanes.
+// Where the steps end, how they are counted and what a non-finite one reports are the rules of
+// numerics/ode/rk4.hpp, which SolveOde's RK4 follows too.
 template <class P8>
-void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::span<const int> live,
-                 std::span<const double> safe_pitch, double t0, double t1, std::span<const double> grid,
-                 LaneWorkspace<P8>& w) {
+void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs,
+                 std::span<const int> live, std::span<const double> safe_pitch, double t0,
+                 double t1, std::span<const double> grid, LaneWorkspace<P8>& w) {
   using Run = LoopRun<P8::kN>;
   constexpr int M = Run::M;
   using V = typename Run::V;
@@ -102,7 +109,8 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
   // and the loads (a push, a slope) of its instant.
   if (!w.loaded) {
     for (int i = 0; i < sim::kLaneCount; ++i) {
-      const Run& r = *runs[static_cast<std::size_t>(i) < runs.size() ? static_cast<std::size_t>(i) : 0];
+      const std::size_t run = static_cast<std::size_t>(i) < runs.size() ? i : 0;
+      const Run& r = *runs[run];
       LoadLane(plant, i, r.plant());
       w.revision[i] = r.plant().revision;
       sim::SetLane(xb[cur], i, r.z());
@@ -134,11 +142,11 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
     }
     hold(i, lead.plant());
   }
-  std::array<sim::OdeResult<M>, sim::kLaneCount>& res = w.res;
+  std::array<numerics::OdeResult<M>, sim::kLaneCount>& res = w.res;
   std::array<bool, sim::kLaneCount> running{};
   for (int i : live) {
     const Run& r = *runs[i];
-    res[i].status = sim::OdeStatus::kCompleted;
+    res[i].status = numerics::OdeStatus::kCompleted;
     res[i].events.clear();
     res[i].message.clear();
     if (w.revision[i] != r.plant().revision) {
@@ -148,41 +156,45 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
     hold(i, r.plant());
     running[i] = true;
   }
-  const auto end = [&](int i, sim::OdeStatus status, std::string message) {
-    res[i].status = status;
-    res[i].message = std::move(message);
+  int n_running = static_cast<int>(live.size());
+  // Every running lane has taken the same steps: one set of counters, copied into a lane's
+  // result when it stops.
+  numerics::OdeStats seg;
+  // Lanes whose landing-step slope was evaluated: one more evaluation than the shared counters.
+  std::array<bool, sim::kLaneCount> slope_counted{};
+  const auto stats_of = [&](int i) {
+    numerics::OdeStats s = seg;
+    if (slope_counted[i]) numerics::CountRk4Slope(s);
+    return s;
+  };
+  const auto stop = [&](int i, const numerics::OdeStats& stats) {  // res[i] has been ended
+    res[i].stats = stats;
     running[i] = false;
+    --n_running;
   };
   std::size_t next = 0;
   for (; next < grid.size() && grid[next] <= t0; ++next)
     for (int i : live) runs[i]->Record(t0, runs[i]->z());
+  // The start, checked as SolveOde does: the state, then f at t0.
   sim::CalcPlantLanes(plant, xb[cur], fb[cur]);
   const sim::LaneScalar bad_x0 = sim::NonFinite(xb[cur]), bad_f0 = sim::NonFinite(fb[cur]);
-  // Every running lane has taken the same steps: one set of counters, copied into a lane's
-  // result when it stops.
-  sim::OdeStats seg;
-  seg.rhs_evaluations = 1;
   for (int i : live) {
-    if (bad_x0[i] != 0) end(i, sim::OdeStatus::kNonFinite, "non-finite initial state");
-    else if (bad_f0[i] != 0) end(i, sim::OdeStatus::kNonFinite, "non-finite f at t0");
-    if (!running[i]) res[i].t_final = t0, res[i].x_final = runs[i]->z(), res[i].stats = seg;
+    if (bad_x0[i] == 0) continue;
+    numerics::EndAtNonFiniteStart(res[i], t0, runs[i]->z(), numerics::NonFiniteStart::kState);
+    stop(i, seg);
+  }
+  numerics::CountRk4Slope(seg);
+  for (int i : live) {
+    if (!running[i] || bad_f0[i] == 0) continue;
+    numerics::EndAtNonFiniteStart(res[i], t0, runs[i]->z(), numerics::NonFiniteStart::kSlope);
+    stop(i, seg);
   }
 
-  sim::detail::HermiteInterpolant<LaneVec>& step = w.step;
+  numerics::HermiteInterpolant<LaneVec>& step = w.step;
   LaneVec& xs = w.xs;
-  sim::detail::HermiteStep<M>& lane = w.lane;
-  V x_lane;
+  numerics::HermiteStep<M>& lane = w.lane;
   double t = t0;
   long k = 0;
-  int n_running = 0;
-  for (int i : live) n_running += running[i];
-  // Lanes whose landing-step slope was evaluated: one more evaluation than the shared counters.
-  std::array<bool, sim::kLaneCount> slope_counted{};
-  const auto stats_of = [&](int i) {
-    sim::OdeStats s = seg;
-    s.rhs_evaluations += slope_counted[i];
-    return s;
-  };
   sim::LaneStepPlan plan;
   plan.t0 = t0, plan.h = h, plan.t1 = t1;
   while (t < t1 && n_running > 0) {
@@ -194,12 +206,7 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
       plan.pitch_bound.set(i, running[i] ? std::max(safe_pitch[i], 0.0) : 0.0);
     }
     const sim::LaneSteps quiet = sim::Rk4StepsPlantLanes(plant, plan, xb, fb, cur);
-    seg.rhs_evaluations += 4 * quiet.quiet_steps;
-    seg.steps_accepted += quiet.quiet_steps;
-    if (quiet.quiet_steps > 0) {
-      seg.smallest_step = std::min(seg.smallest_step, quiet.smallest);
-      seg.largest_step = std::max(seg.largest_step, quiet.largest);
-    }
+    numerics::CountRk4Steps(seg, quiet.quiet_steps, quiet.smallest, quiet.largest);
     k = quiet.k;
     t = quiet.t;
     const double t_new = quiet.t_new;
@@ -210,7 +217,13 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
     const sim::LaneScalar& bad = quiet.non_finite;
     std::size_t last = next;  // grid points in (t, t_new]
     while (last < grid.size() && grid[last] <= t_new) ++last;
-    seg.rhs_evaluations += land ? 3 : 4;
+    numerics::CountRk4Stages(seg, !land);
+    // A lane that ends in this step and did not fail in it: its counters, with the step.
+    const auto accepted_stats_of = [&](int i) {
+      numerics::OdeStats s = stats_of(i);
+      numerics::CountAcceptedStep(s, t_new - t);
+      return s;
+    };
     // The landing step's end slope (the old torques'), for the lanes whose dense output needs it
     // inside the step: evaluated once for all lanes, counted and checked for those lanes only.
     bool have_f1 = !land;
@@ -224,11 +237,8 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
       if (slope_counted[i]) return true;
       slope_counted[i] = true;
       if (bad_f1[i] == 0) return true;
-      res[i].t_final = t;
-      res[i].x_final = sim::GetLane(x0, i);
-      res[i].stats = stats_of(i);
-      end(i, sim::OdeStatus::kNonFinite, "non-finite state or f in the step" + sim::detail::AtTime(t));
-      --n_running;
+      numerics::EndAtNonFiniteStep(res[i], t, sim::GetLane(x0, i));
+      stop(i, stats_of(i));
       return false;
     };
     // Which lanes are near an event (they take SolveOde's sampler below), which are not.
@@ -236,12 +246,9 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
     bool any_near = false;
     for (int i : live) {
       if (!running[i]) continue;
-      if (bad[i] != 0) {  // as SolveOde: the last accepted point, the step not counted
-        res[i].t_final = t;
-        res[i].x_final = sim::GetLane(x0, i);
-        res[i].stats = seg;
-        end(i, sim::OdeStatus::kNonFinite, "non-finite state or f in the step" + sim::detail::AtTime(t));
-        --n_running;
+      if (bad[i] != 0) {
+        numerics::EndAtNonFiniteStep(res[i], t, sim::GetLane(x0, i));
+        stop(i, stats_of(i));
         continue;
       }
       near[i] = !(std::abs(x1[kGamma][i]) < safe_pitch[i]);
@@ -251,7 +258,6 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
     if (land && last > next)
       for (int i : live)
         if (running[i]) slope_for(i);
-    sim::detail::CountStep(seg, t_new - t);
     if (last > next) {
       step.t0 = t, step.t1 = t_new;
       step.x0 = x0, step.f0 = f0, step.x1 = x1, step.f1 = f1;
@@ -266,31 +272,29 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::sp
       if (!running[i] || !near[i]) continue;
       // Near an event: SolveOde's sampler on this lane alone.
       lane.t0 = t, lane.t1 = t_new;
-      lane.x0 = sim::GetLane(x0, i), lane.f0 = sim::GetLane(f0, i), lane.x1 = sim::GetLane(x1, i);
+      lane.x0 = sim::GetLane(x0, i), lane.f0 = sim::GetLane(f0, i);
+      lane.x1 = sim::GetLane(x1, i);
       auto observer = [&](double ts, const V& zs) { runs[i]->Record(ts, zs); };
-      sim::detail::StepSampler<M, decltype(observer)> sampler(grid.subspan(next, last - next), observer,
-                                                             runs[i]->Events(), t, lane.x0);
+      numerics::StepSampler<M, decltype(observer)> sampler(
+          grid.subspan(next, last - next), observer, runs[i]->Events(), t, lane.x0);
       if (land && sampler.NeedsInterior(t_new, lane.x1) && !slope_for(i)) continue;
       if (have_f1) lane.f1 = sim::GetLane(f1, i);  // else unused: no interior point in the step
-      double t_stop = t;
-      if (sampler.OnStep(t, t_new, lane.x1, lane, res[i], &t_stop, &x_lane)) {
-        res[i].t_final = t_stop;
-        res[i].x_final = x_lane;
-        res[i].stats = stats_of(i);
-        end(i, sim::OdeStatus::kTerminalEvent, "terminal event '" + res[i].events.back().name + "'" +
-                                                   sim::detail::AtTime(t_stop));
-        --n_running;
-      }
+      if (sampler.OnStep(t, t_new, lane.x1, lane, res[i])) stop(i, accepted_stats_of(i));
     }
+    numerics::CountAcceptedStep(seg, t_new - t);
     next = last;
     t = t_new;
     if (land) break;
     ++k;
   }
   // Two passes: EndSegment reading a result just written (two 8-byte stores read back as one
-  // 16-byte load) stalled on store forwarding, 3 % of a sweep's time.
-  for (int i : live)
-    if (running[i]) res[i].t_final = t, res[i].x_final = sim::GetLane(xb[cur], i), res[i].stats = stats_of(i);
+  // 16-byte load) would stall on store forwarding.
+  for (int i : live) {
+    if (!running[i]) continue;
+    res[i].t_final = t;
+    res[i].x_final = sim::GetLane(xb[cur], i);
+    res[i].stats = stats_of(i);
+  }
   for (int i : live) runs[i]->EndSegment(res[i]);
 }
 
@@ -313,7 +317,7 @@ template <class P8>
 std::vector<SimulationResult> RunInLanes(std::span<const Scenario* const> scenarios) {
   using Run = LoopRun<P8::kN>;
   constexpr bool kVoltage = !std::is_same_v<P8, sim::TorquePlantLanes>;
-  const sim::ScopedFlushDenormals flush_denormals;
+  const numerics::ScopedFlushDenormals flush_denormals;
   std::vector<std::unique_ptr<Run>> runs;
   std::vector<double> safe;
   for (const Scenario* sc : scenarios) {
@@ -353,23 +357,27 @@ bool SameTimeLine(const Scenario& a, const Scenario& b) {
   if (!a.closed_loop || !b.closed_loop || LanePlantOf(a) != LanePlantOf(b)) return false;
   const control::ClosedLoopSpec& ca = *a.closed_loop;
   const control::ClosedLoopSpec& cb = *b.closed_loop;
-  const auto imu_period = [](const control::ClosedLoopSpec& c) { return c.sensors.enabled ? 1 / c.sensors.imu.rate : kInf; };
+  const auto imu_period = [](const control::ClosedLoopSpec& c) {
+    return c.sensors.enabled ? 1 / c.sensors.imu.rate : kInf;
+  };
   const auto enc_period = [](const control::ClosedLoopSpec& c) {
     return c.sensors.enabled ? 1 / c.sensors.encoders.rate : kInf;
   };
   // A push's start and end and a payload's time are instants too (their forces and masses may
   // differ from lane to lane).
   const auto push_times = [](const control::ClosedLoopSpec& c) {
-    return c.disturbance.push ? std::array{c.disturbance.push->t, c.disturbance.push->duration} : std::array{kInf, kInf};
+    return c.disturbance.push ? std::array{c.disturbance.push->t, c.disturbance.push->duration}
+                              : std::array{kInf, kInf};
   };
   const auto payload_time = [](const control::ClosedLoopSpec& c) {
     return c.disturbance.payload ? c.disturbance.payload->t : kInf;
   };
-  return a.variant == b.variant && a.integrator == b.integrator && a.step == b.step && a.duration == b.duration &&
-         a.output_step == b.output_step && a.pitch_limit == b.pitch_limit && a.floor_contact == b.floor_contact &&
+  return a.variant == b.variant && a.integrator == b.integrator && a.step == b.step &&
+         a.duration == b.duration && a.output_step == b.output_step &&
+         a.pitch_limit == b.pitch_limit && a.floor_contact == b.floor_contact &&
          ca.controller.rate == cb.controller.rate && ca.controller.delay == cb.controller.delay &&
-         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb) && push_times(ca) == push_times(cb) &&
-         payload_time(ca) == payload_time(cb);
+         imu_period(ca) == imu_period(cb) && enc_period(ca) == enc_period(cb) &&
+         push_times(ca) == push_times(cb) && payload_time(ca) == payload_time(cb);
 }
 
 std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* const> scenarios) {
@@ -377,24 +385,31 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const Scenario* 
   if (scenarios.size() > static_cast<std::size_t>(sim::kLaneCount))
     throw std::invalid_argument("SimulateClosedLoopLanes: more scenarios than lanes");
   for (const Scenario* sc : scenarios) {
-    if (!CanRunInLanes(*sc)) throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' cannot run in lanes");
+    if (!CanRunInLanes(*sc))
+      throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name +
+                                  "' cannot run in lanes");
     if (!SameTimeLine(*sc, *scenarios[0]))
-      throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name + "' has another time line");
+      throw std::invalid_argument("SimulateClosedLoopLanes: '" + sc->name +
+                                  "' has another time line");
   }
   switch (*LanePlantOf(*scenarios[0])) {
     case LanePlant::kTorque: return RunInLanes<sim::TorquePlantLanes>(scenarios);
     case LanePlant::kVoltage: return RunInLanes<sim::DrivenPlantLanes<kStateSize>>(scenarios);
-    case LanePlant::kVoltageWithCurrents: return RunInLanes<sim::DrivenPlantLanes<drive::kDrivenStateSize>>(scenarios);
+    case LanePlant::kVoltageWithCurrents:
+      return RunInLanes<sim::DrivenPlantLanes<drive::kDrivenStateSize>>(scenarios);
   }
   return {};
 }
 
-std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<const Scenario* const> scenarios) {
+std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(
+    std::span<const Scenario* const> scenarios) {
   std::vector<std::optional<SimulationResult>> out(scenarios.size());
   std::vector<std::size_t> lanes;
-  for (std::size_t k = 0; k < scenarios.size() && lanes.size() < static_cast<std::size_t>(sim::kLaneCount); ++k) {
+  for (std::size_t k = 0;
+       k < scenarios.size() && lanes.size() < static_cast<std::size_t>(sim::kLaneCount); ++k) {
     const Scenario* sc = scenarios[k];
-    if (sc && CanRunInLanes(*sc) && (lanes.empty() || SameTimeLine(*sc, *scenarios[lanes[0]]))) lanes.push_back(k);
+    if (sc && CanRunInLanes(*sc) && (lanes.empty() || SameTimeLine(*sc, *scenarios[lanes[0]])))
+      lanes.push_back(k);
   }
   if (lanes.size() < 2) return out;
   std::vector<const Scenario*> batch;

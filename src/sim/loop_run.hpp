@@ -119,7 +119,7 @@ struct LoopPlant {
     return HasLoads() ? sim::CalcLoadForces(LoadValues(), x) : GeneralizedForces{};
   }
 
-  void Rhs(double, const sim::Vec<M>& z, sim::Vec<M>& dz) const {
+  void Rhs(double, const numerics::Vec<M>& z, numerics::Vec<M>& dz) const {
     const State q = z.template head<kStateSize>();
     const GeneralizedForces qe = Generalized(q);
     if constexpr (N == kStateSize) {
@@ -129,13 +129,13 @@ struct LoopPlant {
   }
 
   // True accelerations at z under the held command (what an accelerometer feels).
-  AccelerationsT<double> Accelerations(const sim::Vec<M>& z) const {
-    sim::Vec<M> dz;
+  AccelerationsT<double> Accelerations(const numerics::Vec<M>& z) const {
+    numerics::Vec<M> dz;
     Rhs(0, z, dz);
     return {dz[kU], dz[kThetaDot], dz[kGammaDot]};
   }
 
-  Sample At(double t, const sim::Vec<M>& z) const {
+  Sample At(double t, const numerics::Vec<M>& z) const {
     const State q = z.template head<kStateSize>();
     std::array<AppliedForce, 3> loads;
     const int n = Loads(q, loads);
@@ -163,7 +163,7 @@ class LoopRun {
  public:
   using Plant = LoopPlant<N>;
   static constexpr int M = Plant::M;
-  using V = sim::Vec<M>;
+  using V = numerics::Vec<M>;
 
   LoopRun(const Scenario& sc, const drive::MotorParams* motor)
       : sc_(sc),
@@ -190,7 +190,8 @@ class LoopRun {
     if (dist_.push) push_start_ = dist_.push->t, push_end_ = dist_.push->t + dist_.push->duration;
     if (dist_.payload) payload_time_ = dist_.payload->t;
 
-    opt_.method = sc.integrator == IntegratorKind::kRk4 ? sim::Method::kRk4 : sim::Method::kDormandPrince54;
+    opt_.method = sc.integrator == IntegratorKind::kRk4 ? numerics::Method::kRk4
+                                                         : numerics::Method::kDormandPrince54;
     opt_.step = sc.step;
     opt_.rtol = sc.rtol;
     opt_.atol = sc.atol;
@@ -211,8 +212,8 @@ class LoopRun {
   LoopRun& operator=(const LoopRun&) = delete;
 
   const Plant& plant() const { return plant_; }
-  const sim::OdeOptions& options() const { return opt_; }
-  std::span<const sim::OdeEvent<M>> Events() const { return events_; }
+  const numerics::OdeOptions& options() const { return opt_; }
+  std::span<const numerics::OdeEvent<M>> Events() const { return events_; }
   double t() const { return t_; }
   const V& z() const { return z_; }
   bool Done() const { return done_; }
@@ -240,7 +241,7 @@ class LoopRun {
 
   /// Takes the segment's outcome: a completed one goes on with the instant at its end, a failed
   /// one or a terminal event ends the run.
-  void EndSegment(const sim::OdeResult<M>& ode) {
+  void EndSegment(const numerics::OdeResult<M>& ode) {
     stats_.steps_accepted += ode.stats.steps_accepted;
     stats_.steps_rejected += ode.stats.steps_rejected;
     stats_.rhs_evaluations += ode.stats.rhs_evaluations;
@@ -249,7 +250,7 @@ class LoopRun {
     if (held_saturated_) summary_.saturation_time += ode.t_final - t_;
     z_ = ode.x_final;
     t_ = ode.t_final;
-    if (ode.status != sim::OdeStatus::kCompleted) {
+    if (ode.status != numerics::OdeStatus::kCompleted) {
       status_ = ode.status;
       message_ = ode.message;
       for (const auto& e : ode.events) res_.events.push_back(sim_detail::DescribeEvent(sc_, e.name, e.t));
@@ -363,8 +364,8 @@ class LoopRun {
   std::deque<Pending> pending_;  // delayed commands
   double push_start_ = kInf, push_end_ = kInf, payload_time_ = kInf;
   double next_instant_ = kInf;  // NextInstant(), set by each Instant
-  sim::OdeOptions opt_;
-  std::vector<sim::OdeEvent<M>> events_;
+  numerics::OdeOptions opt_;
+  std::vector<numerics::OdeEvent<M>> events_;
   SimulationResult res_;
   ClosedLoopSummary summary_;
   LoopSample loop_;  // the controller's view, held between instants
@@ -373,8 +374,8 @@ class LoopRun {
   std::size_t gi_ = 0;
   V z_ = V::Zero();
   double t_ = 0;
-  sim::OdeStats stats_;
-  sim::OdeStatus status_ = sim::OdeStatus::kCompleted;
+  numerics::OdeStats stats_;
+  numerics::OdeStatus status_ = numerics::OdeStatus::kCompleted;
   std::string message_;
   bool done_ = false;  // Done(): stopped, or t() at the end (set where t() changes)
 };

@@ -21,9 +21,9 @@ std::string FormatTime(double t);
 /// The scenario's terminal events (pitch limit, chassis on the floor) on the first 9 components
 /// of an M-component state; `p` must outlive the events.
 template <int M>
-std::vector<sim::OdeEvent<M>> TerminalEvents(const Scenario& sc, const Params& p) {
-  using V = sim::Vec<M>;
-  std::vector<sim::OdeEvent<M>> events;
+std::vector<numerics::OdeEvent<M>> TerminalEvents(const Scenario& sc, const Params& p) {
+  using V = numerics::Vec<M>;
+  std::vector<numerics::OdeEvent<M>> events;
   if (sc.pitch_limit) {
     const double lim = *sc.pitch_limit;
     events.push_back({"pitch_limit",

@@ -128,11 +128,11 @@ struct TorquePlant {
     const InputValues v = sc.input.At(t);
     return {v.ch1, v.ch2};
   }
-  sim::Vec<N> Initial() const { return sc.initial; }
-  void Rhs(double t, const sim::Vec<N>& x, sim::Vec<N>& dx) const {
+  numerics::Vec<N> Initial() const { return sc.initial; }
+  void Rhs(double t, const numerics::Vec<N>& x, numerics::Vec<N>& dx) const {
     dx = CalcTimeDerivatives(k, sc.variant, State(x), Torques(t));
   }
-  Sample At(double t, const sim::Vec<N>& x) const {
+  Sample At(double t, const numerics::Vec<N>& x) const {
     return MakeSample(sc.params, sc.variant, t, State(x), Torques(t));
   }
 };
@@ -148,15 +148,15 @@ struct VoltagePlant {
     const InputValues v = sc.input.At(t);
     return {v.ch1, v.ch2};
   }
-  sim::Vec<N> Initial() const {
-    sim::Vec<N> x = sim::Vec<N>::Zero();
+  numerics::Vec<N> Initial() const {
+    numerics::Vec<N> x = numerics::Vec<N>::Zero();
     x.template head<kStateSize>() = sc.initial;
     return x;
   }
-  void Rhs(double t, const sim::Vec<N>& x, sim::Vec<N>& dx) const {
+  void Rhs(double t, const numerics::Vec<N>& x, numerics::Vec<N>& dx) const {
     dx = drive::CalcDrivenTimeDerivatives<double, N>(sc.params, m, sc.variant, x, Voltages(t));
   }
-  Sample At(double t, const sim::Vec<N>& x) const {
+  Sample At(double t, const numerics::Vec<N>& x) const {
     return MakeDrivenSample<N>(sc.params, m, sc.variant, t, x, Voltages(t));
   }
 };
@@ -164,36 +164,36 @@ struct VoltagePlant {
 template <class Plant>
 SimulationResult Run(const Scenario& sc, const Plant& plant) {
   constexpr int N = Plant::N;
-  using V = sim::Vec<N>;
+  using V = numerics::Vec<N>;
   const auto wall_start = std::chrono::steady_clock::now();
   const Params& p = sc.params;
 
   auto rhs = [&plant](double t, const V& x, V& dx) { plant.Rhs(t, x, dx); };
 
-  sim::OdeOptions opt;
-  opt.method = sc.integrator == IntegratorKind::kRk4 ? sim::Method::kRk4
-                                                      : sim::Method::kDormandPrince54;
+  numerics::OdeOptions opt;
+  opt.method = sc.integrator == IntegratorKind::kRk4 ? numerics::Method::kRk4
+                                                      : numerics::Method::kDormandPrince54;
   opt.step = sc.step;
   opt.rtol = sc.rtol;
   opt.atol = sc.atol;
   opt.max_step = sc.max_step;
 
-  const std::vector<sim::OdeEvent<N>> events = sim_detail::TerminalEvents<N>(sc, p);
+  const std::vector<numerics::OdeEvent<N>> events = sim_detail::TerminalEvents<N>(sc, p);
 
   SimulationResult res;
   const std::vector<double> grid = sim_detail::OutputGrid(sc.duration, sc.output_step);
   res.samples.reserve(grid.size());
   auto observer = [&](double t, const V& x) { res.samples.push_back(plant.At(t, x)); };
   const std::vector<double> breaks = sc.input.Breakpoints(0.0, sc.duration);
-  const sim::OdeResult<N> ode =
-      sim::SolveOde<N>(rhs, 0.0, sc.duration, plant.Initial(), opt, grid, observer,
-                       std::span<const sim::OdeEvent<N>>(events), breaks);
+  const numerics::OdeResult<N> ode =
+      numerics::SolveOde<N>(rhs, 0.0, sc.duration, plant.Initial(), opt, grid, observer,
+                            std::span<const numerics::OdeEvent<N>>(events), breaks);
   res.status = ode.status;
   res.message = ode.message;
   res.stats = ode.stats;
   for (const auto& e : ode.events) res.events.push_back(sim_detail::DescribeEvent(sc, e.name, e.t));
   // The event time itself is the run's last sample, so its final state is recorded.
-  if (ode.status == sim::OdeStatus::kTerminalEvent &&
+  if (ode.status == numerics::OdeStatus::kTerminalEvent &&
       (res.samples.empty() || res.samples.back().t < ode.t_final)) {
     res.samples.push_back(plant.At(ode.t_final, ode.x_final));
   }

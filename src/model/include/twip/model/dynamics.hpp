@@ -155,7 +155,8 @@ using AppliedForce = AppliedForceT<double>;
 /// in frame 1 (s, c of gamma), so Q_u = Fx, Q_theta = d s Fy, Q_gamma = d (c Fx - s Fz).
 template <class S, class F>
 GeneralizedForcesT<S> CalcGeneralizedForces(const StateT<S>& x, const AppliedForceT<F>& f) {
-  const SinCosT<S> g = SinCos(x.gamma());
+  using numerics::SinCos;  // and, by ADL, the one of numerics::Lanes
+  const numerics::SinCosT<S> g = SinCos(x.gamma());
   const S& s = g.s;
   const S& c = g.c;
   return {S(f.Fx), f.d * s * f.Fy, f.d * (c * f.Fx - s * f.Fz)};
@@ -167,7 +168,7 @@ namespace detail {
 /// CalcTimeDerivatives computes them once). See CalcAccelerations.
 template <class S, class K>
 AccelerationsT<S> Accelerations(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
-                                const InputT<S>& in, const SinCosT<S>& sc_gamma,
+                                const InputT<S>& in, const numerics::SinCosT<S>& sc_gamma,
                                 const GeneralizedForcesT<S>& q_ext) {
   const S& s = sc_gamma.s;
   const S& c = sc_gamma.c;
@@ -206,14 +207,16 @@ AccelerationsT<S> Accelerations(const ModelConstantsT<K>& k, Variant variant, co
 ///       + 2 (I_xx + m_ch h^2 - I_zz) s c theta' gamma' + [MM only] m_ch h s theta' u
 ///       = (l/r_w) (tau2 - tau1)
 /// These are (14a)-(14c) with the paper's implicit I1w = m_w r_w^2/2 made a free parameter.
-/// A reflected rotor inertia J_r = J_rotor adds the kinetic energy 1/2 J_r sum_i (phi_i' - gamma')^2,
-/// i.e. 2 J_r/r_w^2 to the u' coefficient, 2 J_r to gamma'', -2 J_r/r_w to both couplings and
-/// 2 J_r l^2/r_w^2 to the heading inertia (constant terms, so no velocity terms).
+/// A reflected rotor inertia J_r = J_rotor adds the kinetic energy
+/// 1/2 J_r sum_i (phi_i' - gamma')^2, i.e. 2 J_r/r_w^2 to the u' coefficient, 2 J_r to gamma'',
+/// -2 J_r/r_w to both couplings and 2 J_r l^2/r_w^2 to the heading inertia (constant terms, so no
+/// velocity terms).
 /// External generalized forces q_ext (CalcGeneralizedForces) add to the three right-hand sides.
 template <class S, class K>
-AccelerationsT<S> CalcAccelerations(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
-                                    const InputT<S>& in,
+AccelerationsT<S> CalcAccelerations(const ModelConstantsT<K>& k, Variant variant,
+                                    const StateT<S>& x, const InputT<S>& in,
                                     const GeneralizedForcesT<S>& q_ext = GeneralizedForcesT<S>{}) {
+  using numerics::SinCos;
   return detail::Accelerations(k, variant, x, in, SinCos(x.gamma()), q_ext);
 }
 template <class S>
@@ -231,6 +234,7 @@ AccelerationsT<S> CalcAccelerations(const Params& p, Variant variant, const Stat
 template <class S, class K, class Out>
 void WriteTimeDerivatives(const ModelConstantsT<K>& k, Variant variant, const StateT<S>& x,
                           const InputT<S>& in, const GeneralizedForcesT<S>& q_ext, Out&& xd) {
+  using numerics::SinCos2;
   const auto [sc_gamma, sc_theta] = SinCos2(x.gamma(), x.theta());  // both in one pass
   const AccelerationsT<S> a = detail::Accelerations(k, variant, x, in, sc_gamma, q_ext);
   const WheelRatesT<S> w = CalcWheelRates(k, x);
@@ -271,7 +275,8 @@ struct EnergyT {
 
 template <class S>
 EnergyT<S> CalcEnergy(const Params& p, const StateT<S>& x) {
-  const SinCosT<S> g = SinCos(x.gamma());
+  using numerics::SinCos;  // and, by ADL, the one of numerics::Lanes
+  const numerics::SinCosT<S> g = SinCos(x.gamma());
   const S& s = g.s;
   const S& c = g.c;
   const S& u = x.u();
@@ -279,14 +284,13 @@ EnergyT<S> CalcEnergy(const Params& p, const StateT<S>& x) {
   const S& gd = x.gamma_dot();
   const WheelRatesT<S> w = CalcWheelRates(p, x);
   const double mh = p.m_ch * p.h;
-  const S kinetic = 0.5 * (p.m_ch + 2 * p.m_w) * u * u +
-                    0.5 * p.I1w * (w.phi1_dot * w.phi1_dot + w.phi2_dot * w.phi2_dot) +
-                    (p.I2w + p.m_w * p.l * p.l) * td * td +
-                    0.5 * (p.I_xx + mh * p.h) * s * s * td * td +
-                    0.5 * (p.I_yy + mh * p.h) * gd * gd + 0.5 * p.I_zz * c * c * td * td +
-                    mh * c * gd * u +
-                    0.5 * p.J_rotor *
-                        ((w.phi1_dot - gd) * (w.phi1_dot - gd) + (w.phi2_dot - gd) * (w.phi2_dot - gd));
+  const S kinetic =
+      0.5 * (p.m_ch + 2 * p.m_w) * u * u +
+      0.5 * p.I1w * (w.phi1_dot * w.phi1_dot + w.phi2_dot * w.phi2_dot) +
+      (p.I2w + p.m_w * p.l * p.l) * td * td + 0.5 * (p.I_xx + mh * p.h) * s * s * td * td +
+      0.5 * (p.I_yy + mh * p.h) * gd * gd + 0.5 * p.I_zz * c * c * td * td + mh * c * gd * u +
+      0.5 * p.J_rotor *
+          ((w.phi1_dot - gd) * (w.phi1_dot - gd) + (w.phi2_dot - gd) * (w.phi2_dot - gd));
   const S potential = mh * p.g * (c + 1.0);
   return {kinetic, potential};
 }

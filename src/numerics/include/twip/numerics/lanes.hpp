@@ -21,7 +21,7 @@
 
 #include "twip/numerics/trig.hpp"
 
-namespace twip {
+namespace twip::numerics {
 
 namespace detail {
 // The vector types of each width (GCC takes no template-dependent vector_size).
@@ -45,11 +45,11 @@ struct LaneTypes<8> {
 
 // The OR of all lanes: the halves ORed down to one lane. The lane tests below are integer
 // operations on the bits ORed this way, not comparisons: turning a vector comparison back into a
-// vector needs AVX-512DQ, and without it GCC makes one scalar comparison per lane (tried: the RK4
-// step of 8 lanes took 80 % longer; the per-lane loops it replaced cost ~10 %).
+// vector needs AVX-512DQ, and without it GCC makes one scalar comparison per lane.
 inline std::uint64_t OrLanes(LaneTypes<2>::U m) { return m[0] | m[1]; }
 inline std::uint64_t OrLanes(LaneTypes<4>::U m) {
-  return OrLanes(LaneTypes<2>::U(__builtin_shufflevector(m, m, 0, 1) | __builtin_shufflevector(m, m, 2, 3)));
+  return OrLanes(LaneTypes<2>::U(__builtin_shufflevector(m, m, 0, 1) |
+                                 __builtin_shufflevector(m, m, 2, 3)));
 }
 inline std::uint64_t OrLanes(LaneTypes<8>::U m) {
   return OrLanes(LaneTypes<4>::U(__builtin_shufflevector(m, m, 0, 1, 2, 3) |
@@ -128,16 +128,16 @@ inline SinCosT<Lanes<W>> SinCos(const Lanes<W>& x) {
   return r;
 }
 
-}  // namespace twip
+}  // namespace twip::numerics
 
 namespace Eigen {
 
 template <int W>
-struct NumTraits<twip::Lanes<W>> : NumTraits<double> {
-  typedef twip::Lanes<W> Real;
-  typedef twip::Lanes<W> NonInteger;
-  typedef twip::Lanes<W> Nested;
-  typedef twip::Lanes<W> Literal;
+struct NumTraits<twip::numerics::Lanes<W>> : NumTraits<double> {
+  typedef twip::numerics::Lanes<W> Real;
+  typedef twip::numerics::Lanes<W> NonInteger;
+  typedef twip::numerics::Lanes<W> Nested;
+  typedef twip::numerics::Lanes<W> Literal;
   enum {
     IsComplex = 0,
     IsInteger = 0,
@@ -151,12 +151,12 @@ struct NumTraits<twip::Lanes<W>> : NumTraits<double> {
 
 // double * state-of-lanes and the like (the integrators' h * k).
 template <int W, typename Op>
-struct ScalarBinaryOpTraits<twip::Lanes<W>, double, Op> {
-  typedef twip::Lanes<W> ReturnType;
+struct ScalarBinaryOpTraits<twip::numerics::Lanes<W>, double, Op> {
+  typedef twip::numerics::Lanes<W> ReturnType;
 };
 template <int W, typename Op>
-struct ScalarBinaryOpTraits<double, twip::Lanes<W>, Op> {
-  typedef twip::Lanes<W> ReturnType;
+struct ScalarBinaryOpTraits<double, twip::numerics::Lanes<W>, Op> {
+  typedef twip::numerics::Lanes<W> ReturnType;
 };
 
 }  // namespace Eigen

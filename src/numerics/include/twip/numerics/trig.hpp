@@ -1,14 +1,14 @@
 // sin and cos of one angle together, for the equations of motion.
 //
 // The right-hand side of the robot needs sin/cos of the pitch and of the heading; with glibc
-// that is two sincos calls of ~24 ns latency each, most of an evaluation. SinCos(double) is an
-// inline sincos without branches on the fast path: Cody-Waite reduction by pi/2 with a three-part
+// that is two sincos calls, whose latency is most of an evaluation. SinCos(double) is an inline
+// sincos without branches on the fast path: Cody-Waite reduction by pi/2 with a three-part
 // constant into a head r and a tail y, then the fdlibm/FreeBSD minimax kernels k_sin.c, k_cos.c
 // on [-pi/4, pi/4] (error below 1 ulp). Below kSinCosQuarterLimit the reduction is the identity
-// and is skipped (same bits). The reduction is exact enough for |x| <=
-// kSinCosFastLimit (n = round(2x/pi) < 2^20: every n*P_i below is exact, without FMA); beyond
-// that, and for inf/NaN, it calls std::sin/std::cos. Against glibc over 10^7 random arguments in
-// |x| <= 1e5: never more than 1 ulp apart, and 97 % identical (tests/perf_test.cpp checks 1 ulp).
+// and is skipped (same bits). The reduction is exact enough for |x| <= kSinCosFastLimit
+// (n = round(2x/pi) < 2^20: every n*P_i below is exact, without FMA); beyond that, and for
+// inf/NaN, it calls std::sin/std::cos. It stays within 1 ulp of glibc (tests/perf_test.cpp checks
+// that on random arguments).
 //
 // SinCos(S) for any other scalar (Eigen AutoDiff) is plain sin(x), cos(x) found by ADL.
 #pragma once
@@ -18,7 +18,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace twip {
+namespace twip::numerics {
 
 template <class S>
 struct SinCosT {
@@ -63,8 +63,8 @@ inline void SinCosQuarter(D r, D y, D& sin_r, D& cos_r) {
   cos_r = one_minus_hz + (((1.0 - one_minus_hz) - hz) + (z * rc - r * y));
 }
 
-/// The kernel of SinCos for |x| <= kSinCosFastLimit, on one double (D = double, U = uint64_t) or on
-/// several at once (D, U = GCC/Clang vectors: one pass of SSE2 for two). No branches.
+/// The kernel of SinCos for |x| <= kSinCosFastLimit, on one double (D = double, U = uint64_t) or
+/// on several at once (D, U = GCC/Clang vectors: one pass of SSE2 for two). No branches.
 template <class D, class U>
 inline void SinCosKernel(D x, D& sin_x, D& cos_x) {
   // n = round(x * 2/pi) by the 1.5*2^52 trick (round to nearest, no SSE4.1 needed); its low bits
@@ -104,10 +104,10 @@ inline void SinCosKernel(D x, D& sin_x, D& cos_x) {
 
 /// SinCosKernel for |x| <= kSinCosQuarterLimit, without the reduction: there n = 0, so the
 /// reduction gives r = x and y = +0 exactly (x - 0*P1 - 0*P2 - 0*P3, and a zero tail), and the
-/// quadrant is the first. The same bits as SinCosKernel in 57 instructions instead of 105 (GCC 12
-/// -O3, one double), and the reduction's seven dependent operations are off the critical path
-/// of a balancing robot's evaluation (its pitch and heading are small). tests/perf_test.cpp
-/// checks the equality bit for bit.
+/// quadrant is the first. The same bits as SinCosKernel without the reduction's instructions,
+/// whose seven dependent operations are then off the critical path of a balancing robot's
+/// evaluation (its pitch and heading are small). tests/perf_test.cpp checks the equality bit for
+/// bit.
 template <class D>
 inline void SinCosSmall(D x, D& sin_x, D& cos_x) {
   SinCosQuarter(x, D{}, sin_x, cos_x);
@@ -130,7 +130,7 @@ inline SinCosT<double> SinCos(double x) {
 
 /// sin and cos of two angles (SinCos2). An aggregate, not a std::pair: its members are built
 /// in place from SinCos's results (pair's constructor copied them, through the stack for the
-/// 64-byte lanes: 4 % of a lane step).
+/// 64-byte lanes).
 template <class S>
 struct SinCosPairT {
   SinCosT<S> first;   ///< of the first angle
@@ -144,7 +144,7 @@ inline SinCosPairT<S> SinCos2(const S& a, const S& b) {
 }
 
 /// The same for doubles, in one 2-wide pass where the compiler has vector extensions (GCC,
-/// Clang): bit for bit the values of SinCos(a), SinCos(b), at about half the instructions.
+/// Clang): bit for bit the values of SinCos(a), SinCos(b), both angles in the same instructions.
 inline SinCosPairT<double> SinCos2(double a, double b) {
 #if defined(__GNUC__)
   typedef double D2 __attribute__((vector_size(16)));
@@ -152,7 +152,8 @@ inline SinCosPairT<double> SinCos2(double a, double b) {
   D2 s, c;
   // The larger |angle| as bits (non-negative doubles order as their bits; NaN above all).
   constexpr std::uint64_t kAbs = 0x7fffffffffffffffULL;
-  const std::uint64_t m = std::max(std::bit_cast<std::uint64_t>(a) & kAbs, std::bit_cast<std::uint64_t>(b) & kAbs);
+  const std::uint64_t m =
+      std::max(std::bit_cast<std::uint64_t>(a) & kAbs, std::bit_cast<std::uint64_t>(b) & kAbs);
   if (m <= std::bit_cast<std::uint64_t>(kSinCosQuarterLimit)) {
     detail::SinCosSmall(D2{a, b}, s, c);
     return {{s[0], c[0]}, {s[1], c[1]}};
@@ -165,4 +166,4 @@ inline SinCosPairT<double> SinCos2(double a, double b) {
   return {SinCos(a), SinCos(b)};
 }
 
-}  // namespace twip
+}  // namespace twip::numerics

@@ -5,7 +5,7 @@
 // with the armature currents as states (DrivenPlantLanes<9>, DrivenPlantLanes<11>), each lane
 // under its own loads (a push, a slope: sim/plant_loads.hpp) or none. The kernels
 // are the scalar ones (CalcTorquePlantTimeDerivatives, CalcDrivenPlantTimeDerivatives,
-// detail::Rk4StepWithSlope) instantiated for Lanes and compiled three times: for AVX-512 (the 8
+// numerics::Rk4StepWithSlope) instantiated for Lanes and compiled three times: for AVX-512 (the 8
 // lanes in one register), for AVX2 (stepped as 2 groups of 4 lanes) and for the x86-64 baseline
 // (4 groups of 2); the best one the CPU has is chosen at run time (no -march=native needed, and
 // the binary still runs on a CPU without AVX). The closed loop's lane driver is
@@ -19,8 +19,8 @@
 #include <string_view>
 
 #include "twip/numerics/lanes.hpp"
+#include "twip/numerics/ode/dense_output.hpp"
 #include "twip/sim/driven_plant.hpp"
-#include "twip/numerics/ode.hpp"
 #include "twip/sim/plant_loads.hpp"
 #include "twip/sim/torque_plant.hpp"
 
@@ -28,7 +28,7 @@ namespace twip::sim {
 
 /// Robots per batch: one AVX-512 register of doubles.
 inline constexpr int kLaneCount = 8;
-using LaneScalar = Lanes<kLaneCount>;
+using LaneScalar = numerics::Lanes<kLaneCount>;
 /// A plant state of kLaneCount robots (M components).
 template <int M>
 using LaneVecT = Eigen::Matrix<LaneScalar, M, 1>;
@@ -38,7 +38,8 @@ using LaneVec = TorquePlantVec<LaneScalar>;
 /// PlantLoadsT, AppliedForceT) from the same struct of one robot.
 template <template <class> class T, class L>
 inline void SetLaneMembers(T<L>& lanes, int i, const T<double>& one) {
-  for (std::size_t j = 0; j < T<double>::kMembers.size(); ++j) (lanes.*T<L>::kMembers[j]).set(i, one.*T<double>::kMembers[j]);
+  for (std::size_t j = 0; j < T<double>::kMembers.size(); ++j)
+    (lanes.*T<L>::kMembers[j]).set(i, one.*T<double>::kMembers[j]);
 }
 
 /// The loads of L::kWidth robots (sim::PlantLoadsT, zero where a lane has none), and whether any
@@ -119,7 +120,8 @@ struct DrivenPlantLanesT {
 template <int N>
 using DrivenPlantLanes = DrivenPlantLanesT<LaneScalar, N>;
 
-/// Lane i of v, and the reverse (inline: the lane driver calls them for every lane of every segment).
+/// Lane i of v, and the reverse (inline: the lane driver calls them for every lane of every
+/// segment).
 template <int M>
 inline Eigen::Matrix<double, M, 1> GetLane(const LaneVecT<M>& v, int i) {
   Eigen::Matrix<double, M, 1> x;
@@ -145,23 +147,26 @@ void CalcPlantLanes(const TorquePlantLanes& plant, const LaneVec& z, LaneVec& dz
 void CalcPlantLanes(const DrivenPlantLanes<kStateSize>& plant, const LaneVecT<kStateSize + 1>& z,
                     LaneVecT<kStateSize + 1>& dz);
 void CalcPlantLanes(const DrivenPlantLanes<drive::kDrivenStateSize>& plant,
-                    const LaneVecT<drive::kDrivenStateSize + 1>& z, LaneVecT<drive::kDrivenStateSize + 1>& dz);
+                    const LaneVecT<drive::kDrivenStateSize + 1>& z,
+                    LaneVecT<drive::kDrivenStateSize + 1>& dz);
 
 /// One RK4 step of size h [s] from x with first stage k1 = f(x), and f at the new point:
-/// detail::Rk4StepWithSlope for every lane (the plants do not depend on t). Lane i of
+/// numerics::Rk4StepWithSlope for every lane (the plants do not depend on t). Lane i of
 /// `non_finite` is 0 if x_out and f_out are finite in lane i, NaN otherwise.
 void Rk4StepPlantLanes(const TorquePlantLanes& plant, const LaneVec& x, const LaneVec& k1, double h,
                        LaneVec& x_out, LaneVec& f_out, LaneScalar& non_finite);
 void Rk4StepPlantLanes(const DrivenPlantLanes<kStateSize>& plant, const LaneVecT<kStateSize + 1>& x,
-                       const LaneVecT<kStateSize + 1>& k1, double h, LaneVecT<kStateSize + 1>& x_out,
-                       LaneVecT<kStateSize + 1>& f_out, LaneScalar& non_finite);
+                       const LaneVecT<kStateSize + 1>& k1, double h,
+                       LaneVecT<kStateSize + 1>& x_out, LaneVecT<kStateSize + 1>& f_out,
+                       LaneScalar& non_finite);
 void Rk4StepPlantLanes(const DrivenPlantLanes<drive::kDrivenStateSize>& plant,
-                       const LaneVecT<drive::kDrivenStateSize + 1>& x, const LaneVecT<drive::kDrivenStateSize + 1>& k1,
-                       double h, LaneVecT<drive::kDrivenStateSize + 1>& x_out,
+                       const LaneVecT<drive::kDrivenStateSize + 1>& x,
+                       const LaneVecT<drive::kDrivenStateSize + 1>& k1, double h,
+                       LaneVecT<drive::kDrivenStateSize + 1>& x_out,
                        LaneVecT<drive::kDrivenStateSize + 1>& f_out, LaneScalar& non_finite);
 
-/// A run of steps of a lane segment (the closed loop's lane driver): step k goes from t_k to
-/// t_{k+1}, t_k = t0 + k h, except that a step ending within 1e-9 h of t1 ends at t1.
+/// A run of steps of a lane segment (the closed loop's lane driver): step k ends where
+/// numerics::NextRk4StepEnd(t0, k, h, t1) says, as in SolveOde's RK4.
 struct LaneStepPlan {
   double t0 = 0, h = 0, t1 = 0;  ///< the segment [s]
   long k = 0;                     ///< the first step to take
@@ -195,15 +200,17 @@ LaneSteps Rk4StepsPlantLanes(const TorquePlantLanes& plant, const LaneStepPlan& 
 LaneSteps Rk4StepsPlantLanes(const DrivenPlantLanes<kStateSize>& plant, const LaneStepPlan& plan,
                              std::array<LaneVecT<kStateSize + 1>, 2>& xb,
                              std::array<LaneVecT<kStateSize + 1>, 2>& fb, int& cur);
-LaneSteps Rk4StepsPlantLanes(const DrivenPlantLanes<drive::kDrivenStateSize>& plant, const LaneStepPlan& plan,
+LaneSteps Rk4StepsPlantLanes(const DrivenPlantLanes<drive::kDrivenStateSize>& plant,
+                             const LaneStepPlan& plan,
                              std::array<LaneVecT<drive::kDrivenStateSize + 1>, 2>& xb,
                              std::array<LaneVecT<drive::kDrivenStateSize + 1>, 2>& fb, int& cur);
 
-/// The step's cubic Hermite interpolant (detail::HermiteInterpolant) at t in [step.t0, step.t1],
+/// The step's cubic Hermite interpolant (numerics::HermiteInterpolant) at t in [step.t0, step.t1],
 /// every lane.
-void InterpolateLanes(const detail::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out);
-void InterpolateLanes(const detail::HermiteInterpolant<LaneVecT<drive::kDrivenStateSize + 1>>& step, double t,
-                      LaneVecT<drive::kDrivenStateSize + 1>& out);
+void InterpolateLanes(const numerics::HermiteInterpolant<LaneVec>& step, double t, LaneVec& out);
+void InterpolateLanes(
+    const numerics::HermiteInterpolant<LaneVecT<drive::kDrivenStateSize + 1>>& step, double t,
+    LaneVecT<drive::kDrivenStateSize + 1>& out);
 
 /// Instruction sets the lane kernels are compiled for.
 enum class LaneIsa { kGeneric, kAvx2, kAvx512 };

@@ -33,10 +33,12 @@ using PlantLoads = PlantLoadsT<double>;
 /// wheels at the axle (downhill along-floor gravity, seen from heading theta).
 template <class S, class K>
 std::array<AppliedForceT<S>, 2> CalcSlopeLoads(const PlantLoadsT<K>& l, const StateT<S>& x) {
-  const SinCosT<S> dir = SinCos(S(l.slope_direction - x.theta()));
-  return {AppliedForceT<S>{-l.m_ch * l.slope_accel * dir.c, -l.m_ch * l.slope_accel * dir.s, S(0), S(l.h)},
-          AppliedForceT<S>{-l.m_wheels * l.slope_accel * dir.c, -l.m_wheels * l.slope_accel * dir.s, S(0),
-                           S(0)}};
+  using numerics::SinCos;  // and, by ADL, the one of numerics::Lanes
+  const numerics::SinCosT<S> dir = SinCos(S(l.slope_direction - x.theta()));
+  return {AppliedForceT<S>{-l.m_ch * l.slope_accel * dir.c, -l.m_ch * l.slope_accel * dir.s, S(0),
+                           S(l.h)},
+          AppliedForceT<S>{-l.m_wheels * l.slope_accel * dir.c, -l.m_wheels * l.slope_accel * dir.s,
+                           S(0), S(0)}};
 }
 
 /// Generalized forces of all loads at state x: the push's, then the slope's on the chassis and on

@@ -131,11 +131,11 @@ struct ClosedLoopSummary {
 
 struct SimulationResult {
   std::vector<Sample> samples;  ///< on the output grid, up to the end or the terminal event
-  sim::OdeStatus status = sim::OdeStatus::kCompleted;
+  numerics::OdeStatus status = numerics::OdeStatus::kCompleted;
   std::string message;                   ///< the solver's message when it failed
   std::vector<SimulationEvent> events;   ///< the terminal event, if the run ended on one
   std::vector<std::string> warnings;     ///< no-slip friction, wheel lift-off
-  sim::OdeStats stats;
+  numerics::OdeStats stats;
   /// Mechanical energy change: max over the samples of |E(t) - E(0)| / |E(0)| (if E(0) = 0:
   /// divided by the largest |E(t)| of the run instead), E = kinetic +
   /// potential (CalcEnergy; the motors' magnetic energy is not in it). A conservation error only
@@ -147,7 +147,8 @@ struct SimulationResult {
   std::optional<MotorSummary> motor;  ///< voltage-driven runs only
   std::optional<ClosedLoopSummary> closed_loop;  ///< closed-loop runs only
   bool ok() const {
-    return status == sim::OdeStatus::kCompleted || status == sim::OdeStatus::kTerminalEvent;
+    return status == numerics::OdeStatus::kCompleted ||
+           status == numerics::OdeStatus::kTerminalEvent;
   }
 };
 
