@@ -144,7 +144,7 @@ TEST(Scenario, Table6ExampleMatchesThePaper) {
   EXPECT_TRUE(s.run.initial == Table6InitialState());  // where the benchmarks and peers start
   EXPECT_EQ(s.run.solver.duration, 100.0);
   EXPECT_EQ(s.run.solver.output_step, 0.01);
-  EXPECT_EQ(s.run.solver.method, sim::Method::kDormandPrince54);
+  EXPECT_EQ(s.run.solver.method, numerics::Method::kDormandPrince54);
   EXPECT_EQ(s.run.solver.rtol, 1e-10);
   EXPECT_EQ(s.run.solver.atol, 1e-12);
   EXPECT_EQ(s.run.solver.Step(), 1e-3);
@@ -166,7 +166,7 @@ TEST(Scenario, DefaultTextIsTheTable6Example) {
 
 TEST(Scenario, StepExample) {
   const scenario::Scenario s = scenario::Load(kExamples / "step_torque.toml");
-  EXPECT_EQ(s.run.solver.method, sim::Method::kRk4);
+  EXPECT_EQ(s.run.solver.method, numerics::Method::kRk4);
   EXPECT_EQ(s.run.initial.gamma(), M_PI);
   EXPECT_EQ(s.run.input.signal.kind, sim::InputSignal::Kind::kStep);
   EXPECT_EQ(s.run.input.quantity, InputQuantity::kTorque);
@@ -207,7 +207,7 @@ TEST(Scenario, Defaults) {
   EXPECT_EQ(s.description, "");
   EXPECT_EQ(s.run.plant.variant, Variant::kModified);
   EXPECT_EQ(s.run.initial, State());
-  EXPECT_EQ(s.run.solver.method, sim::Method::kDormandPrince54);
+  EXPECT_EQ(s.run.solver.method, numerics::Method::kDormandPrince54);
   EXPECT_EQ(s.run.solver.Step(), 1e-3);
   EXPECT_EQ(s.run.solver.rtol, 1e-10);
   EXPECT_EQ(s.run.solver.atol, 1e-12);

@@ -17,13 +17,13 @@ void AppendNumber(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
-std::string_view StatusName(sim::OdeStatus s) {
+std::string_view StatusName(numerics::OdeStatus s) {
   switch (s) {
-    case sim::OdeStatus::kCompleted: return "completed";
-    case sim::OdeStatus::kTerminalEvent: return "terminal_event";
-    case sim::OdeStatus::kStepTooSmall: return "step_too_small";
-    case sim::OdeStatus::kTooManySteps: return "too_many_steps";
-    case sim::OdeStatus::kNonFinite: return "non_finite";
+    case numerics::OdeStatus::kCompleted: return "completed";
+    case numerics::OdeStatus::kTerminalEvent: return "terminal_event";
+    case numerics::OdeStatus::kStepTooSmall: return "step_too_small";
+    case numerics::OdeStatus::kTooManySteps: return "too_many_steps";
+    case numerics::OdeStatus::kNonFinite: return "non_finite";
   }
   return "unknown";
 }
@@ -153,7 +153,7 @@ nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationRe
                    {"variant", VariantName(run.plant.variant)},
                    {"duration", run.solver.duration},
                    {"output_step", run.solver.output_step},
-                   {"integrator", run.solver.method == sim::Method::kRk4 ? "rk4" : "dopri5"},
+                   {"integrator", run.solver.method == numerics::Method::kRk4 ? "rk4" : "dopri5"},
                    {"step", run.solver.Step()},
                    {"rtol", run.solver.rtol},
                    {"atol", run.solver.atol},

@@ -119,7 +119,7 @@ struct LoopPlant {
     return HasLoads() ? CalcLoadForces(LoadValues(), x) : GeneralizedForces{};
   }
 
-  void Rhs(double, const Vec<M>& z, Vec<M>& dz) const {
+  void Rhs(double, const numerics::Vec<M>& z, numerics::Vec<M>& dz) const {
     const State q = z.template head<kStateSize>();
     const GeneralizedForces qe = Generalized(q);
     if constexpr (N == kStateSize) {
@@ -129,13 +129,13 @@ struct LoopPlant {
   }
 
   // True accelerations at z under the held command (what an accelerometer feels).
-  AccelerationsT<double> Accelerations(const Vec<M>& z) const {
-    Vec<M> dz;
+  AccelerationsT<double> Accelerations(const numerics::Vec<M>& z) const {
+    numerics::Vec<M> dz;
     Rhs(0, z, dz);
     return {dz[kU], dz[kThetaDot], dz[kGammaDot]};
   }
 
-  Sample At(double t, const Vec<M>& z) const {
+  Sample At(double t, const numerics::Vec<M>& z) const {
     const State q = z.template head<kStateSize>();
     std::array<AppliedForce, 3> loads;
     const int n = Loads(q, loads);
@@ -163,7 +163,7 @@ class LoopRun {
  public:
   using Plant = LoopPlant<N>;
   static constexpr int M = Plant::M;
-  using V = Vec<M>;
+  using V = numerics::Vec<M>;
 
   /// `controller` (and `estimator`, when given) must outlive the run.
   LoopRun(const RunSpec& spec, const drive::MotorParams* motor, control::Controller& controller,
@@ -208,8 +208,8 @@ class LoopRun {
   LoopRun& operator=(const LoopRun&) = delete;
 
   const Plant& plant() const { return plant_; }
-  const OdeOptions& options() const { return opt_; }
-  std::span<const OdeEvent<M>> Events() const { return events_; }
+  const numerics::OdeOptions& options() const { return opt_; }
+  std::span<const numerics::OdeEvent<M>> Events() const { return events_; }
   double t() const { return t_; }
   const V& z() const { return z_; }
   bool Done() const { return done_; }
@@ -237,7 +237,7 @@ class LoopRun {
 
   /// Takes the segment's outcome: a completed one goes on with the instant at its end, a failed
   /// one or a terminal event ends the run.
-  void EndSegment(const OdeResult<M>& ode) {
+  void EndSegment(const numerics::OdeResult<M>& ode) {
     stats_.steps_accepted += ode.stats.steps_accepted;
     stats_.steps_rejected += ode.stats.steps_rejected;
     stats_.rhs_evaluations += ode.stats.rhs_evaluations;
@@ -246,7 +246,7 @@ class LoopRun {
     if (held_saturated_) summary_.saturation_time += ode.t_final - t_;
     z_ = ode.x_final;
     t_ = ode.t_final;
-    if (ode.status != OdeStatus::kCompleted) {
+    if (ode.status != numerics::OdeStatus::kCompleted) {
       status_ = ode.status;
       message_ = ode.message;
       for (const auto& e : ode.events) res_.events.push_back(DescribeEvent(spec_.events, e.name, e.t));
@@ -363,8 +363,8 @@ class LoopRun {
   std::deque<Pending> pending_;  // delayed commands
   double push_start_ = kInf, push_end_ = kInf, payload_time_ = kInf;
   double next_instant_ = kInf;  // NextInstant(), set by each Instant
-  OdeOptions opt_;
-  std::vector<OdeEvent<M>> events_;
+  numerics::OdeOptions opt_;
+  std::vector<numerics::OdeEvent<M>> events_;
   SimulationResult res_;
   ClosedLoopSummary summary_;
   LoopSample loop_;  // the controller's view, held between instants
@@ -373,8 +373,8 @@ class LoopRun {
   std::size_t gi_ = 0;
   V z_ = V::Zero();
   double t_ = 0;
-  OdeStats stats_;
-  OdeStatus status_ = OdeStatus::kCompleted;
+  numerics::OdeStats stats_;
+  numerics::OdeStatus status_ = numerics::OdeStatus::kCompleted;
   std::string message_;
   bool done_ = false;  // Done(): stopped, or t() at the end (set where t() changes)
 };

@@ -20,14 +20,14 @@ std::vector<double> OutputGrid(double duration, double step);
 std::string FormatTime(double t);
 
 /// The integrator settings of a solver spec.
-OdeOptions ToOdeOptions(const SolverSpec& s);
+numerics::OdeOptions ToOdeOptions(const SolverSpec& s);
 
 /// The run's terminal events (pitch limit, chassis on the floor) on the first 9 components
 /// of an M-component state; `p` must outlive the events.
 template <int M>
-std::vector<OdeEvent<M>> TerminalEvents(const EventSpec& ev, const Params& p) {
-  using V = Vec<M>;
-  std::vector<OdeEvent<M>> events;
+std::vector<numerics::OdeEvent<M>> TerminalEvents(const EventSpec& ev, const Params& p) {
+  using V = numerics::Vec<M>;
+  std::vector<numerics::OdeEvent<M>> events;
   if (ev.pitch_limit) {
     const double lim = *ev.pitch_limit;
     events.push_back({"pitch_limit",

@@ -128,11 +128,11 @@ struct TorquePlant {
     const InputValues v = spec.input.signal.At(t);
     return {v.ch1, v.ch2};
   }
-  Vec<N> Initial() const { return spec.initial; }
-  void Rhs(double t, const Vec<N>& x, Vec<N>& dx) const {
+  numerics::Vec<N> Initial() const { return spec.initial; }
+  void Rhs(double t, const numerics::Vec<N>& x, numerics::Vec<N>& dx) const {
     dx = CalcTimeDerivatives(k, spec.plant.variant, State(x), Torques(t));
   }
-  Sample At(double t, const Vec<N>& x) const {
+  Sample At(double t, const numerics::Vec<N>& x) const {
     return MakeSample(spec.plant.robot, spec.plant.variant, t, State(x), Torques(t));
   }
 };
@@ -148,16 +148,16 @@ struct VoltagePlant {
     const InputValues v = spec.input.signal.At(t);
     return {v.ch1, v.ch2};
   }
-  Vec<N> Initial() const {
-    Vec<N> x = Vec<N>::Zero();
+  numerics::Vec<N> Initial() const {
+    numerics::Vec<N> x = numerics::Vec<N>::Zero();
     x.template head<kStateSize>() = spec.initial;
     return x;
   }
-  void Rhs(double t, const Vec<N>& x, Vec<N>& dx) const {
+  void Rhs(double t, const numerics::Vec<N>& x, numerics::Vec<N>& dx) const {
     dx = drive::CalcDrivenTimeDerivatives<double, N>(spec.plant.robot, m, spec.plant.variant, x,
                                                      Voltages(t));
   }
-  Sample At(double t, const Vec<N>& x) const {
+  Sample At(double t, const numerics::Vec<N>& x) const {
     return MakeDrivenSample<N>(spec.plant.robot, m, spec.plant.variant, t, x, Voltages(t));
   }
 };
@@ -165,28 +165,28 @@ struct VoltagePlant {
 template <class Plant>
 SimulationResult Run(const RunSpec& spec, const Plant& plant) {
   constexpr int N = Plant::N;
-  using V = Vec<N>;
+  using V = numerics::Vec<N>;
   const auto wall_start = std::chrono::steady_clock::now();
   const SolverSpec& sol = spec.solver;
 
   auto rhs = [&plant](double t, const V& x, V& dx) { plant.Rhs(t, x, dx); };
-  const OdeOptions opt = detail::ToOdeOptions(sol);
-  const std::vector<OdeEvent<N>> events = detail::TerminalEvents<N>(spec.events, spec.plant.robot);
+  const numerics::OdeOptions opt = detail::ToOdeOptions(sol);
+  const std::vector<numerics::OdeEvent<N>> events = detail::TerminalEvents<N>(spec.events, spec.plant.robot);
 
   SimulationResult res;
   const std::vector<double> grid = detail::OutputGrid(sol.duration, sol.output_step);
   res.samples.reserve(grid.size());
   auto observer = [&](double t, const V& x) { res.samples.push_back(plant.At(t, x)); };
   const std::vector<double> breaks = spec.input.signal.Breakpoints(0.0, sol.duration);
-  const OdeResult<N> ode = SolveOde<N>(rhs, 0.0, sol.duration, plant.Initial(), opt, grid,
-                                       observer, std::span<const OdeEvent<N>>(events), breaks);
+  const numerics::OdeResult<N> ode = numerics::SolveOde<N>(rhs, 0.0, sol.duration, plant.Initial(), opt, grid,
+                                       observer, std::span<const numerics::OdeEvent<N>>(events), breaks);
   res.status = ode.status;
   res.message = ode.message;
   res.stats = ode.stats;
   for (const auto& e : ode.events)
     res.events.push_back(detail::DescribeEvent(spec.events, e.name, e.t));
   // The event time itself is the run's last sample, so its final state is recorded.
-  if (ode.status == OdeStatus::kTerminalEvent &&
+  if (ode.status == numerics::OdeStatus::kTerminalEvent &&
       (res.samples.empty() || res.samples.back().t < ode.t_final)) {
     res.samples.push_back(plant.At(ode.t_final, ode.x_final));
   }
@@ -214,8 +214,8 @@ MotorSummary SummariseMotors(const RunSpec& spec, const SimulationResult& r) {
 
 namespace detail {
 
-OdeOptions ToOdeOptions(const SolverSpec& s) {
-  OdeOptions opt;
+numerics::OdeOptions ToOdeOptions(const SolverSpec& s) {
+  numerics::OdeOptions opt;
   opt.method = s.method;
   opt.step = s.Step();
   opt.rtol = s.rtol;
@@ -355,7 +355,7 @@ SimulationResult Simulate(const RunSpec& spec) {
 IntegrationError EstimateIntegrationError(const RunSpec& spec, const SimulationResult& run) {
   RunSpec ref = spec;
   IntegrationError e;
-  if (ref.solver.method == Method::kRk4) {
+  if (ref.solver.method == numerics::Method::kRk4) {
     ref.solver.step = ref.solver.Step() / 4;
     e.reference = "rk4 at step/4";
   } else {

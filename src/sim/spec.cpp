@@ -31,7 +31,7 @@ void CheckSolver(const SolverSpec& s, std::vector<FieldError>& e) {
   }
   const double step = s.Step();
   if (!std::isfinite(step)) return;
-  if (s.method == Method::kRk4) {
+  if (s.method == numerics::Method::kRk4) {
     if (!(step > 0)) {
       e.push_back({"simulation.step", "must be > 0 for rk4 (got " + FormatShortest(step) + ")"});
     } else if (step > s.output_step) {

@@ -48,7 +48,7 @@ struct PlantSpec {
 struct SolverSpec {
   double duration = 10;       ///< simulated time [s], > 0
   double output_step = 0.01;  ///< time between recorded samples [s], in (0, duration]
-  Method method = Method::kDormandPrince54;  ///< "rk4" (fixed step) or "dopri5" (adaptive)
+  numerics::Method method = numerics::Method::kDormandPrince54;  ///< "rk4" (fixed step) or "dopri5" (adaptive)
   /// RK4: the fixed step, in (0, output_step] [s]. DOPRI5: the initial step, 0 = automatic [s].
   /// Unset: min(1e-3, output_step).
   std::optional<double> step;
