@@ -1,6 +1,8 @@
 find_package(benchmark REQUIRED)
 add_executable(twip_bench bench_plant.cpp)
 target_link_libraries(twip_bench PRIVATE twip_lib benchmark::benchmark)
+# cli/keep_freed_memory.hpp: the benchmarks keep freed memory as the sweep commands do.
+target_include_directories(twip_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_compile_definitions(twip_bench PRIVATE TWIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Instruction counts (bench/count_instructions.sh runs it under callgrind).

@@ -6,6 +6,7 @@
 #include <cfloat>
 #include <filesystem>
 
+#include "cli/keep_freed_memory.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/transfer_function.hpp"
@@ -15,7 +16,6 @@
 #include "twip/sim/closed_loop.hpp"
 #include "twip/numerics/ode.hpp"
 #include "twip/sim/simulate.hpp"
-#include "twip/sweep/sweep.hpp"
 
 namespace twip {
 namespace {
@@ -230,11 +230,11 @@ BENCHMARK(BM_Table6Run)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // One closed-loop run with sensors: examples/balance_lqr.toml (10 s, LQR at 200 Hz with IMU and
 // encoders at 500 Hz, Kalman estimator, RK4 at 0.5 ms) and the same on the true state.
-// Freed memory is kept, as the sweep commands do (sweep::KeepFreedMemory): otherwise glibc
-// unmaps the recorded samples after each iteration and faults them in again, and the 8 runs in
-// lanes measured 31-46 ms instead of 8.5 ms after the benchmarks before them.
+// Freed memory is kept, as the sweep commands do (cli::KeepFreedMemory): otherwise glibc
+// unmaps the recorded samples after each iteration and faults them in again, and the runs would
+// be timed with page faults that depend on the benchmarks before them.
 void BM_ClosedLoopRun(benchmark::State& st) {
-  sweep::KeepFreedMemory();
+  cli::KeepFreedMemory();
   const bool sensors = st.range(0) != 0;
   std::vector<std::string> sets;
   if (!sensors) sets = {"estimator.type=true_state", "sensors.enabled=false"};
@@ -250,7 +250,7 @@ BENCHMARK(BM_ClosedLoopRun)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 // The same run for 8 robots (chassis mass 3.6-4.3 kg) at once in SIMD lanes
 // (SimulateClosedLoopLanes); items/s = runs per second, to compare with 1 / BM_ClosedLoopRun.
 void BM_ClosedLoopRunLanes(benchmark::State& st) {
-  sweep::KeepFreedMemory();
+  cli::KeepFreedMemory();
   const bool sensors = st.range(0) != 0;
   std::vector<scenario::Scenario> scs;
   for (int i = 0; i < sim::kLaneCount; ++i) {

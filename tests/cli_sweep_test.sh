@@ -24,12 +24,16 @@ high = 2
 EOF
 "$twip" sweep "$tmp/bad.toml" -o "$tmp/bad_out" 2>"$tmp/err.txt"
 check "bad sweep file: exit 2" test $? -eq 2
-check "bad sweep file: file, line and key named" grep -q "bad.toml:6: sweep.parameter\[1\].key: robot.m_chh: unknown key 'm_chh' in \[robot\]" "$tmp/err.txt"
+check "bad sweep file: file, line and key named" grep -q \
+  "bad.toml:6: sweep.parameter\[1\].key: robot.m_chh: unknown key 'm_chh' in \[robot\]" \
+  "$tmp/err.txt"
 check "bad sweep file: nothing written" test ! -e "$tmp/bad_out"
 sed -i 's/robot.m_chh/robot.m_ch/; s/^high = 2/high = 2\nstd = 3/' "$tmp/bad.toml"
 "$twip" sweep "$tmp/bad.toml" -o "$tmp/bad_out" 2>"$tmp/err.txt"
 check "key not of the distribution: exit 2" test $? -eq 2
-check "key not of the distribution: named" grep -q "bad.toml:10: sweep.parameter\[1\].std: 'std' does not apply to distribution \"uniform\"" "$tmp/err.txt"
+check "key not of the distribution: named" grep -q \
+  "bad.toml:10: sweep.parameter\[1\].std: 'std' does not apply to distribution \"uniform\"" \
+  "$tmp/err.txt"
 check "nothing written (2)" test ! -e "$tmp/bad_out"
 "$twip" sweep "$tmp/missing.toml" -o "$tmp/bad_out" 2>"$tmp/err.txt"
 check "missing sweep file: exit 2" test $? -eq 2
@@ -37,7 +41,7 @@ check "missing sweep file: exit 2" test $? -eq 2
 check "--runs beyond the grid: exit 2" test $? -eq 2
 check "--runs beyond the grid: nothing written" test ! -e "$tmp/bad_out"
 
-# ---- Invalid sampled values are error runs --------------------------------------------------------
+# ---- Invalid sampled values are error runs -------------------------------------------------------
 cat >"$tmp/neg.toml" <<EOF
 [sweep]
 scenario = "$src/examples/balance_lqr.toml"
@@ -49,10 +53,11 @@ values = [3.99, -1.0]
 EOF
 "$twip" sweep "$tmp/neg.toml" -o "$tmp/neg" -q
 check "negative mass: the sweep succeeds" test $? -eq 0
-check "negative mass: that run is an error with its message" grep -q '^1,-1,error,.*robot.m_ch' "$tmp/neg/runs.csv"
+check "negative mass: that run is an error with its message" \
+  grep -q '^1,-1,error,.*robot.m_ch' "$tmp/neg/runs.csv"
 check "negative mass: the other run is fine" grep -q '^0,3.99,ok,' "$tmp/neg/runs.csv"
 
-# ---- Thread-count and subset invariance -----------------------------------------------------------
+# ---- Thread-count and subset invariance ----------------------------------------------------------
 "$twip" sweep "$sweep" --runs 200 --threads 1 -o "$tmp/t1" -q
 check "200 runs, 1 thread: exit 0" test $? -eq 0
 "$twip" sweep "$sweep" --runs 200 --threads 2 -o "$tmp/t2" -q
@@ -65,8 +70,10 @@ check "scenario copied" cmp "$src/examples/balance_lqr.toml" "$tmp/t1/scenario.t
 # SIMD lanes (8 runs per batch) against every run on its own: the same bytes.
 "$twip" sweep "$sweep" --runs 200 --no-lanes -o "$tmp/nolanes" -q
 check "--no-lanes: exit 0" test $? -eq 0
-check "runs.csv identical with and without SIMD lanes" cmp "$tmp/t1/runs.csv" "$tmp/nolanes/runs.csv"
-check "summary: all 200 runs in lanes, none with --no-lanes" $py - "$tmp/t1/summary.json" "$tmp/nolanes/summary.json" <<'EOF'
+check "runs.csv identical with and without SIMD lanes" \
+  cmp "$tmp/t1/runs.csv" "$tmp/nolanes/runs.csv"
+check "summary: all 200 runs in lanes, none with --no-lanes" \
+  $py - "$tmp/t1/summary.json" "$tmp/nolanes/summary.json" <<'EOF'
 import json, sys
 a, b = (json.load(open(f))["lanes"] for f in sys.argv[1:3])
 assert a["runs"] == 200 and a["width"] == 8 and a["isa"] in ("generic", "avx2", "avx512"), a
@@ -76,10 +83,12 @@ EOF
 # one the CPU lacks falls back to the best it has).
 for isa in generic avx2; do
   TWIP_LANE_ISA=$isa "$twip" sweep "$sweep" --runs 40 -o "$tmp/isa_$isa" -q
-  check "TWIP_LANE_ISA=$isa: the first 40 rows as ever" cmp "$tmp/isa_$isa/runs.csv" <(head -n 41 "$tmp/t1/runs.csv")
+  check "TWIP_LANE_ISA=$isa: the first 40 rows as ever" \
+    cmp "$tmp/isa_$isa/runs.csv" <(head -n 41 "$tmp/t1/runs.csv")
 done
 "$twip" sweep "$sweep" --runs 50 --threads 2 -o "$tmp/t50" -q
-check "--runs 50 is the first 50 rows of --runs 200" cmp "$tmp/t50/runs.csv" <(head -n 51 "$tmp/t1/runs.csv")
+check "--runs 50 is the first 50 rows of --runs 200" \
+  cmp "$tmp/t50/runs.csv" <(head -n 51 "$tmp/t1/runs.csv")
 check "summary: counts, quantiles, not interrupted" $py - "$tmp/t1/summary.json" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
@@ -102,7 +111,8 @@ assert rows[13]["disturbance.payload_mass"] == "0.5" and rows[12]["initial.gamma
 EOF
 # Its payload is there from t = 0, so its runs go in lanes too, with the same bytes.
 "$twip" sweep "$src/examples/sweep_grid.toml" --no-lanes -o "$tmp/grid_nolanes" -q
-check "grid example: runs.csv identical without lanes" cmp "$tmp/grid/runs.csv" "$tmp/grid_nolanes/runs.csv"
+check "grid example: runs.csv identical without lanes" \
+  cmp "$tmp/grid/runs.csv" "$tmp/grid_nolanes/runs.csv"
 check "grid example: every run in lanes" $py - "$tmp/grid/summary.json" <<'EOF'
 import json, sys
 assert json.load(open(sys.argv[1]))["lanes"]["runs"] == 117
@@ -114,8 +124,10 @@ check_lanes_example() {
   local name=$1
   "$twip" sweep "$src/examples/sweep_$name.toml" --runs 96 --threads 2 -o "$tmp/$name" -q
   check "$name example: exit 0" test $? -eq 0
-  "$twip" sweep "$src/examples/sweep_$name.toml" --runs 96 --no-lanes -o "$tmp/${name}_nolanes" -q
-  check "$name example: runs.csv identical without lanes" cmp "$tmp/$name/runs.csv" "$tmp/${name}_nolanes/runs.csv"
+  "$twip" sweep "$src/examples/sweep_$name.toml" --runs 96 --no-lanes \
+    -o "$tmp/${name}_nolanes" -q
+  check "$name example: runs.csv identical without lanes" \
+    cmp "$tmp/$name/runs.csv" "$tmp/${name}_nolanes/runs.csv"
   check "$name example: every run in lanes, some fall" $py - "$tmp/$name/summary.json" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
@@ -126,7 +138,7 @@ EOF
 check_lanes_example push    # pushes and slopes
 check_lanes_example motors  # voltage-driven runs (DC motors with their currents as states)
 
-# ---- SIGINT: a clean stop ---------------------------------------------------------------------------
+# ---- SIGINT: a clean stop ------------------------------------------------------------------------
 "$twip" sweep "$sweep" --runs 100000 --threads 2 -o "$tmp/int" -q &
 pid=$!
 for _ in $(seq 100); do  # until some rows are there (at most 10 s)
@@ -136,8 +148,10 @@ done
 kill -INT "$pid"
 wait "$pid"
 check "SIGINT: exit 130" test $? -eq 130
-check "SIGINT: runs.csv renamed from the partial file" test -f "$tmp/int/runs.csv" -a ! -e "$tmp/int/runs.csv.partial"
-check "SIGINT: complete rows in index order, equal to the uninterrupted run" $py - "$tmp/int" "$tmp/t1/runs.csv" <<'EOF'
+check "SIGINT: runs.csv renamed from the partial file" \
+  test -f "$tmp/int/runs.csv" -a ! -e "$tmp/int/runs.csv.partial"
+check "SIGINT: complete rows in index order, equal to the uninterrupted run" \
+  $py - "$tmp/int" "$tmp/t1/runs.csv" <<'EOF'
 import csv, json, sys
 d = sys.argv[1]
 text = open(d + "/runs.csv").read()
@@ -154,7 +168,7 @@ n = min(len(ref), len(body) + 1)
 assert text.splitlines()[:n] == ref[:n]
 EOF
 
-# ---- MPI: the same bytes ---------------------------------------------------------------------------------
+# ---- MPI: the same bytes -------------------------------------------------------------------------
 if [ -n "$mpi_sweep" ] && command -v mpirun >/dev/null; then
   root=()
   [ "$(id -u)" -eq 0 ] && root=(--allow-run-as-root)
@@ -172,8 +186,9 @@ else
   echo "twip_mpi_sweep not built: MPI checks skipped"
 fi
 
-# ---- Region of attraction ----------------------------------------------------------------------------
-"$twip" roa "$src/examples/balance_lqr.toml" --set simulation.duration=2 --set simulation.output_step=0.01 \
+# ---- Region of attraction ------------------------------------------------------------------------
+"$twip" roa "$src/examples/balance_lqr.toml" \
+  --set simulation.duration=2 --set simulation.output_step=0.01 \
   --n 7 --gamma-max 0.8 --rate-max 3 --threads 2 -o "$tmp/roa" -q
 check "roa: exit 0" test $? -eq 0
 check "roa: map and summary" $py - "$tmp/roa" <<'EOF'
@@ -189,17 +204,21 @@ EOF
 check "roa: report.html with the map and the edges" $py - "$tmp/roa" <<'EOF'
 import json, re, sys
 html = open(sys.argv[1] + "/report.html", encoding="utf-8").read()
-data = json.loads(re.search(r'<script type="application/json" id="twip-data">(.*?)</script>', html, re.S).group(1))
+page_data = r'<script type="application/json" id="twip-data">(.*?)</script>'
+data = json.loads(re.search(page_data, html, re.S).group(1))
 rep = data["reproduction"]
 fig = rep["experiments"][0]["blocks"][0]["figures"][0]
 assert fig["id"] == "roa-map", fig["id"]
 s = json.load(open(sys.argv[1] + "/roa.json"))
 edge = s["largest_recoverable_pitch_at_zero_rate"]["positive"]["recovered"]
-rows = [t for t in rep["experiments"][0]["blocks"][0]["tables"] if t["title"].startswith("Largest")][0]["rows"]
+tables = rep["experiments"][0]["blocks"][0]["tables"]
+rows = [t for t in tables if t["title"].startswith("Largest")][0]["rows"]
 assert abs(float(rows[0][1]) - edge) < 1e-3, (rows, edge)
 EOF
-"$twip" roa "$src/examples/balance_lqr.toml" --set simulation.duration=2 --set simulation.output_step=0.01 \
-  --n 5 --gamma-max 0.8 --rate-max 3 --uncertainty robot.m_ch=0.4 --uncertainty robot.h=0.03 --samples 4 -o "$tmp/roa_u" -q
+"$twip" roa "$src/examples/balance_lqr.toml" \
+  --set simulation.duration=2 --set simulation.output_step=0.01 \
+  --n 5 --gamma-max 0.8 --rate-max 3 --uncertainty robot.m_ch=0.4 --uncertainty robot.h=0.03 \
+  --samples 4 -o "$tmp/roa_u" -q
 check "roa with uncertainty: exit 0" test $? -eq 0
 check "roa with uncertainty: fractions" $py - "$tmp/roa_u" <<'EOF'
 import csv, json, sys
@@ -209,7 +228,8 @@ assert all(0 <= float(r["fraction"]) <= 1 for r in rows)
 s = json.load(open(sys.argv[1] + "/roa.json"))
 assert s["uncertainty"]["samples"] == 4 and len(s["uncertainty"]["parameters"]) == 2
 EOF
-"$twip" roa "$src/examples/balance_lqr.toml" --uncertainty robot.nope=0.1 -o "$tmp/roa_bad" 2>"$tmp/err.txt"
+"$twip" roa "$src/examples/balance_lqr.toml" --uncertainty robot.nope=0.1 -o "$tmp/roa_bad" \
+  2>"$tmp/err.txt"
 check "roa bad uncertainty key: exit 2, nothing written" test $? -eq 2 -a ! -e "$tmp/roa_bad"
 if $py -c "import matplotlib" 2>/dev/null; then
   $py "$src/tools/plot_roa.py" "$tmp/roa_u" >/dev/null

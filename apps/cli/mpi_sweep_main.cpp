@@ -3,7 +3,8 @@
 // reorder buffer and writes the same DIR/runs.csv, byte for byte, as `twip sweep` (each run's
 // sample depends only on (seed, i)). One run at a time per rank: start one rank per core.
 //
-//   mpirun -np N [--hostfile H] build/twip_mpi_sweep SWEEP_FILE [-o DIR] [--runs N] [--no-lanes] [-q]
+//   mpirun -np N [--hostfile H] build/twip_mpi_sweep SWEEP_FILE [-o DIR] [--runs N]
+//          [--no-lanes] [-q]
 #include <mpi.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include <iostream>
 #include <string>
 
+#include "keep_freed_memory.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sweep/sweep.hpp"
 
@@ -72,7 +74,8 @@ int main(int argc, char** argv) {
   bool no_lanes = false;
   app.add_option("sweep_file", file, "sweep file (TOML)")->required();
   app.add_option("-o,--output", out, "output folder (default: results/SWEEP_STEM)");
-  app.add_option("--runs", runs, "run only N runs (as twip sweep --runs)")->check(CLI::PositiveNumber);
+  app.add_option("--runs", runs, "run only N runs (as twip sweep --runs)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("-q,--quiet", quiet, "print nothing on success");
   app.add_flag("--no-lanes", no_lanes, "simulate every run on its own (as twip sweep --no-lanes)");
   try {
@@ -98,7 +101,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path dir =
-      out.empty() ? std::filesystem::path("results") / std::filesystem::path(file).stem() : std::filesystem::path(out);
+      out.empty() ? std::filesystem::path("results") / std::filesystem::path(file).stem()
+                  : std::filesystem::path(out);
 
   std::unique_ptr<twip::sweep::SweepWriter> writer;
   if (rank == 0) {
@@ -113,7 +117,7 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  twip::sweep::KeepFreedMemory();
+  twip::cli::KeepFreedMemory();
   MPI_Barrier(MPI_COMM_WORLD);
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t n = plan->runs();
@@ -126,11 +130,13 @@ int main(int argc, char** argv) {
       last = now;
       const double el = std::chrono::duration<double>(now - t0).count();
       const double rate = el > 0 ? static_cast<double>(writer->written()) / el : 0;
-      std::fprintf(stderr, "\r%lld/%lld runs  %.1f runs/s  %.0f s left   ", static_cast<long long>(writer->written()),
-                   static_cast<long long>(n), rate, rate > 0 ? static_cast<double>(n - writer->written()) / rate : 0.0);
+      std::fprintf(stderr, "\r%lld/%lld runs  %.1f runs/s  %.0f s left   ",
+                   static_cast<long long>(writer->written()), static_cast<long long>(n), rate,
+                   rate > 0 ? static_cast<double>(n - writer->written()) / rate : 0.0);
       std::fflush(stderr);
     };
-    // Rank r runs the groups g = r, r + size, ... (SweepPlan::RunGroup: up to 8 runs in SIMD lanes).
+    // Rank r runs the groups g = r, r + size, ... (SweepPlan::RunGroup: up to 8 runs in
+    // SIMD lanes).
     const std::int64_t groups = plan->groups();
     const std::int64_t group_size = twip::sweep::SweepPlan::kGroupSize;
     std::int64_t own = 0;
@@ -161,10 +167,13 @@ int main(int argc, char** argv) {
       const nlohmann::json s = writer->Finish(info);
       if (!quiet) {
         const auto& r = s["runs"];
-        std::printf("%s: %lld runs (ok %lld, fell %lld, error %lld) in %.3f s, %.1f runs/s on %d ranks\n  written to %s/\n",
-                    file.c_str(), r["finished"].get<long long>(), r["ok"].get<long long>(), r["fell"].get<long long>(),
-                    r["error"].get<long long>(), info.wall_time,
-                    s["runs_per_second"].is_null() ? 0.0 : s["runs_per_second"].get<double>(), size, dir.string().c_str());
+        std::printf(
+            "%s: %lld runs (ok %lld, fell %lld, error %lld) in %.3f s, %.1f runs/s on %d ranks\n"
+            "  written to %s/\n",
+            file.c_str(), r["finished"].get<long long>(), r["ok"].get<long long>(),
+            r["fell"].get<long long>(), r["error"].get<long long>(), info.wall_time,
+            s["runs_per_second"].is_null() ? 0.0 : s["runs_per_second"].get<double>(), size,
+            dir.string().c_str());
       }
     } catch (const std::exception& e) {
       std::cerr << "twip_mpi_sweep: error: " << e.what() << "\n";
@@ -176,7 +185,8 @@ int main(int argc, char** argv) {
   for (std::int64_t g = rank; g < plan->groups(); g += size) {
     for (const twip::sweep::RunRecord& r : plan->RunGroup(g)) {
       const std::string bytes = twip::sweep::Serialize(r);
-      MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagRecord, MPI_COMM_WORLD);
+      MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagRecord,
+               MPI_COMM_WORLD);
     }
   }
   MPI_Finalize();

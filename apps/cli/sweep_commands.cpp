@@ -11,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/keep_freed_memory.hpp"
 #include "twip/io/output.hpp"
 #include "twip/report/roa_page.hpp"
 #include "twip/scenario/scenario.hpp"
@@ -81,14 +82,15 @@ void Progress(std::int64_t done, std::int64_t total, double elapsed) {
 }
 
 int RunSweepCommand(const SweepCommands& c) {
-  sweep::KeepFreedMemory();
+  KeepFreedMemory();
   sweep::SweepSpec spec = sweep::LoadSweep(c.sweep_file);
   sweep::SweepPlan plan(std::move(spec));
   if (c.runs != 0) plan.SetRuns(c.runs);
   plan.SetLanes(!c.no_lanes);
   const std::filesystem::path dir =
-      c.sweep_out.empty() ? std::filesystem::path("results") / std::filesystem::path(c.sweep_file).stem()
-                          : std::filesystem::path(c.sweep_out);
+      c.sweep_out.empty()
+          ? std::filesystem::path("results") / std::filesystem::path(c.sweep_file).stem()
+          : std::filesystem::path(c.sweep_out);
   const bool tty = !c.quiet && isatty(STDERR_FILENO);
   SigintGuard guard;
   sweep::SweepRunOptions opt;
@@ -100,11 +102,14 @@ int RunSweepCommand(const SweepCommands& c) {
   const bool interrupted = s["interrupted"].get<bool>();
   const auto& runs = s["runs"];
   if (!c.quiet) {
-    std::printf("%s: %lld of %lld runs (ok %lld, fell %lld, error %lld) in %.3f s, %.1f runs/s on %d threads%s\n",
-                c.sweep_file.c_str(), runs["finished"].get<long long>(), runs["planned"].get<long long>(),
-                runs["ok"].get<long long>(), runs["fell"].get<long long>(), runs["error"].get<long long>(),
-                s["wall_time"].get<double>(), s["runs_per_second"].is_null() ? 0.0 : s["runs_per_second"].get<double>(),
-                s["workers"].get<int>(), interrupted ? ", interrupted" : "");
+    std::printf(
+        "%s: %lld of %lld runs (ok %lld, fell %lld, error %lld) in %.3f s, "
+        "%.1f runs/s on %d threads%s\n",
+        c.sweep_file.c_str(), runs["finished"].get<long long>(), runs["planned"].get<long long>(),
+        runs["ok"].get<long long>(), runs["fell"].get<long long>(), runs["error"].get<long long>(),
+        s["wall_time"].get<double>(),
+        s["runs_per_second"].is_null() ? 0.0 : s["runs_per_second"].get<double>(),
+        s["workers"].get<int>(), interrupted ? ", interrupted" : "");
     if (runs["error"].get<long long>() > 0 && !s["first_errors"].empty()) {
       std::printf("  first error (run %lld): %s\n", s["first_errors"][0]["index"].get<long long>(),
                   s["first_errors"][0]["message"].get<std::string>().c_str());
@@ -115,7 +120,7 @@ int RunSweepCommand(const SweepCommands& c) {
 }
 
 int RunRoaCommand(const SweepCommands& c) {
-  sweep::KeepFreedMemory();
+  KeepFreedMemory();
   sweep::RoaOptions o = c.roa_opt;
   for (const std::string& u : c.roa_uncertainty) {
     const auto eq = u.find('=');
@@ -132,18 +137,22 @@ int RunRoaCommand(const SweepCommands& c) {
   text << f.rdbuf();
   const std::filesystem::path path(c.roa_scenario);
   // Validate (and name the output folder) before anything runs.
-  const scenario::Scenario base = scenario::Parse(text.str(), path.string(), c.roa_sets, path.parent_path());
-  const std::filesystem::path dir =
-      c.roa_out.empty() ? std::filesystem::path("results") / (base.name + "-roa") : std::filesystem::path(c.roa_out);
+  const scenario::Scenario base =
+      scenario::Parse(text.str(), path.string(), c.roa_sets, path.parent_path());
+  const std::filesystem::path dir = c.roa_out.empty()
+                                        ? std::filesystem::path("results") / (base.name + "-roa")
+                                        : std::filesystem::path(c.roa_out);
   SigintGuard guard;
   o.stop = &g_stop;
-  const sweep::RoaResult r = sweep::ComputeRoa(text.str(), path.string(), path.parent_path(), c.roa_sets, o);
+  const sweep::RoaResult r =
+      sweep::ComputeRoa(text.str(), path.string(), path.parent_path(), c.roa_sets, o);
   const bool unc = !o.uncertainty.empty();
   WriteFileAtomically(dir / "roa.csv", sweep::RoaCsv(r, unc));
   const nlohmann::json j = sweep::RoaJson(r, o, path.string());
   WriteFileAtomically(dir / "roa.json", j.dump(2) + "\n");
   char grid[96];
-  std::snprintf(grid, sizeof grid, " --gamma-max %g --rate-max %g --n %d", o.gamma_max, o.rate_max, o.n);
+  std::snprintf(grid, sizeof grid, " --gamma-max %g --rate-max %g --n %d", o.gamma_max, o.rate_max,
+                o.n);
   std::string command = "twip roa " + c.roa_scenario + grid;
   for (const std::string& s : c.roa_sets) command += " --set " + s;
   for (const std::string& u : c.roa_uncertainty) command += " --uncertainty " + u;
@@ -153,26 +162,34 @@ int RunRoaCommand(const SweepCommands& c) {
   if (!c.quiet) {
     const auto edge = [](const sweep::RoaEdge& e) {
       char buf[96];
-      if (std::isnan(e.failed)) std::snprintf(buf, sizeof buf, ">= %.4f rad (no failure up to --gamma-max)", e.recovered);
+      if (std::isnan(e.failed))
+        std::snprintf(buf, sizeof buf, ">= %.4f rad (no failure up to --gamma-max)", e.recovered);
       else std::snprintf(buf, sizeof buf, "%.4f rad (fails at %.4f)", e.recovered, e.failed);
       return std::string(buf);
     };
-    std::printf("%s: region of attraction on a %d x %d grid, |gamma| <= %g rad, |gamma_dot| <= %g rad/s\n",
-                base.name.c_str(), o.n, o.n, o.gamma_max, o.rate_max);
-    std::printf("  recovered cells: %lld of %lld\n", j["cells_recovered"].get<long long>(), j["cells"].get<long long>());
-    std::printf("  largest recoverable initial pitch at zero rate: +%s, -%s\n", edge(r.positive).c_str(),
-                edge(r.negative).c_str());
+    std::printf(
+        "%s: region of attraction on a %d x %d grid, |gamma| <= %g rad, |gamma_dot| <= %g rad/s\n",
+        base.name.c_str(), o.n, o.n, o.gamma_max, o.rate_max);
+    std::printf("  recovered cells: %lld of %lld\n", j["cells_recovered"].get<long long>(),
+                j["cells"].get<long long>());
+    std::printf("  largest recoverable initial pitch at zero rate: +%s, -%s\n",
+                edge(r.positive).c_str(), edge(r.negative).c_str());
     if (unc) {
       const auto& q = j["sample_largest_recoverable_pitch"];
-      std::printf("  with uncertainty (%d samples): mean recovery fraction %.3f (nominal %.3f); cells recovered by every sample %lld; "
-                  "largest pitch 5/50/95 %%: %.4f / %.4f / %.4f rad\n",
-                  o.samples, j["mean_recovery_fraction"].get<double>(), j["recovered_fraction"].get<double>(),
-                  j["cells_recovered_by_every_sample"].get<long long>(), q["q05"].get<double>(), q["q50"].get<double>(),
-                  q["q95"].get<double>());
+      std::printf(
+          "  with uncertainty (%d samples): mean recovery fraction %.3f (nominal %.3f); "
+          "cells recovered by every sample %lld; "
+          "largest pitch 5/50/95 %%: %.4f / %.4f / %.4f rad\n",
+          o.samples, j["mean_recovery_fraction"].get<double>(),
+          j["recovered_fraction"].get<double>(),
+          j["cells_recovered_by_every_sample"].get<long long>(), q["q05"].get<double>(),
+          q["q50"].get<double>(), q["q95"].get<double>());
     }
-    std::printf("  %lld runs in %.2f s%s; written to %s/ (report.html; PNG: /usr/bin/python3 tools/plot_roa.py %s)\n",
-                static_cast<long long>(r.runs), r.wall_time, r.interrupted ? ", interrupted" : "",
-                dir.string().c_str(), dir.string().c_str());
+    std::printf(
+        "  %lld runs in %.2f s%s; written to %s/ "
+        "(report.html; PNG: /usr/bin/python3 tools/plot_roa.py %s)\n",
+        static_cast<long long>(r.runs), r.wall_time, r.interrupted ? ", interrupted" : "",
+        dir.string().c_str(), dir.string().c_str());
   }
   return r.interrupted ? kExitInterrupted : 0;
 }
@@ -181,30 +198,53 @@ int RunRoaCommand(const SweepCommands& c) {
 
 std::shared_ptr<SweepCommands> AddSweepCommands(CLI::App& app) {
   auto c = std::make_shared<SweepCommands>();
-  c->sweep = app.add_subcommand("sweep", "run a grid or Monte Carlo sweep of closed-loop runs (docs/sweeps.md)");
+  c->sweep = app.add_subcommand(
+      "sweep", "run a grid or Monte Carlo sweep of closed-loop runs (docs/sweeps.md)");
   c->sweep->add_option("sweep_file", c->sweep_file, "sweep file (TOML)")->required();
   c->sweep->add_option("-o,--output", c->sweep_out, "output folder (default: results/SWEEP_STEM)");
-  c->sweep->add_option("--threads", c->threads, "worker threads (default 0: every core)")->check(CLI::NonNegativeNumber);
-  c->sweep->add_option("--runs", c->runs, "run only N runs: Monte Carlo samples 0..N-1, or the grid's first N points")
+  c->sweep->add_option("--threads", c->threads, "worker threads (default 0: every core)")
+      ->check(CLI::NonNegativeNumber);
+  c->sweep
+      ->add_option("--runs", c->runs,
+                   "run only N runs: Monte Carlo samples 0..N-1, or the grid's first N points")
       ->check(CLI::PositiveNumber);
   c->sweep->add_flag("-q,--quiet", c->quiet, "print nothing on success (and no progress line)");
   c->sweep->add_flag("--no-lanes", c->no_lanes,
-                     "simulate every run on its own instead of 8 at a time in SIMD lanes (same results; for comparison)");
+                     "simulate every run on its own instead of 8 at a time in SIMD lanes "
+                     "(same results; for comparison)");
 
   c->roa = app.add_subcommand("roa", "region of attraction over initial pitch and pitch rate");
   c->roa->add_option("scenario", c->roa_scenario, "closed-loop scenario file (TOML)")->required();
   c->roa->add_option("-o,--output", c->roa_out, "output folder (default: results/NAME-roa)");
-  c->roa->add_option("--set", c->roa_sets, "override a scenario field, KEY=VALUE")->type_name("KEY=VALUE")->allow_extra_args(false);
-  c->roa->add_option("--gamma-max", c->roa_opt.gamma_max, "grid half-width of the initial pitch [rad]")->capture_default_str();
-  c->roa->add_option("--rate-max", c->roa_opt.rate_max, "grid half-width of the initial pitch rate [rad/s]")->capture_default_str();
+  c->roa->add_option("--set", c->roa_sets, "override a scenario field, KEY=VALUE")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  c->roa
+      ->add_option("--gamma-max", c->roa_opt.gamma_max,
+                   "grid half-width of the initial pitch [rad]")
+      ->capture_default_str();
+  c->roa
+      ->add_option("--rate-max", c->roa_opt.rate_max,
+                   "grid half-width of the initial pitch rate [rad/s]")
+      ->capture_default_str();
   c->roa->add_option("--n", c->roa_opt.n, "grid points per axis")->capture_default_str();
-  c->roa->add_option("--uncertainty", c->roa_uncertainty, "uncertain parameter KEY=STD (normal about the scenario's value)")
+  c->roa
+      ->add_option("--uncertainty", c->roa_uncertainty,
+                   "uncertain parameter KEY=STD (normal about the scenario's value)")
       ->type_name("KEY=STD")
       ->allow_extra_args(false);
-  c->roa->add_option("--samples", c->roa_opt.samples, "Monte Carlo parameter samples per cell (with --uncertainty)")->capture_default_str();
-  c->roa->add_option("--seed", c->roa_opt.seed, "seed of the parameter samples")->capture_default_str();
-  c->roa->add_option("--final-pitch", c->roa_opt.final_pitch, "recovered: |pitch| at the end at most this [rad]")->capture_default_str();
-  c->roa->add_option("--threads", c->roa_opt.threads, "worker threads (default 0: every core)")->check(CLI::NonNegativeNumber);
+  c->roa
+      ->add_option("--samples", c->roa_opt.samples,
+                   "Monte Carlo parameter samples per cell (with --uncertainty)")
+      ->capture_default_str();
+  c->roa->add_option("--seed", c->roa_opt.seed, "seed of the parameter samples")
+      ->capture_default_str();
+  c->roa
+      ->add_option("--final-pitch", c->roa_opt.final_pitch,
+                   "recovered: |pitch| at the end at most this [rad]")
+      ->capture_default_str();
+  c->roa->add_option("--threads", c->roa_opt.threads, "worker threads (default 0: every core)")
+      ->check(CLI::NonNegativeNumber);
   c->roa->add_flag("-q,--quiet", c->quiet, "print nothing on success");
   return c;
 }

@@ -2,21 +2,26 @@
 
 #include <toml++/toml.h>
 
-#include <charconv>
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <span>
-#include <limits>
-#include <sstream>
 #include <stdexcept>
+#include <string>
 
+#include "parallel.hpp"
+#include "twip/common/text.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/batch.hpp"
 #include "twip/sim/closed_loop.hpp"
 #include "twip/sim/simulate.hpp"
+#include "twip/sweep/random.hpp"
 #include "twip/sweep/sampler.hpp"
-#include "twip/sweep/sweep.hpp"
+#include "twip/sweep/statistics.hpp"
+#include "twip/sweep/value.hpp"
 
 namespace twip::sweep {
 
@@ -33,8 +38,9 @@ double NominalValue(const scenario::Scenario& sc, const std::string& key) {
     if (const auto* f = n->as_floating_point()) return f->get();
     if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
   }
-  throw std::invalid_argument("--uncertainty " + key + ": the scenario has no numeric value for " + key +
-                              " (only numeric fields that the resolved scenario spells out can be uncertain)");
+  throw std::invalid_argument(
+      "--uncertainty " + key + ": the scenario has no numeric value for " + key +
+      " (only numeric fields that the resolved scenario spells out can be uncertain)");
 }
 
 // 1: recovered, 0: fell or did not settle, -1: could not be run.
@@ -99,7 +105,8 @@ class Runner {
 };
 
 // Edge of the recoverable segment from 0 along sign * pitch at zero rate.
-RoaEdge FindEdge(const Runner& run, const std::vector<std::string>& extra, double sign, const RoaOptions& o) {
+RoaEdge FindEdge(const Runner& run, const std::vector<std::string>& extra, double sign,
+                 const RoaOptions& o) {
   RoaEdge e;
   e.failed = std::numeric_limits<double>::quiet_NaN();
   if (run.Run(0.0, 0.0, extra) != 1) return e;  // recovered = 0
@@ -130,19 +137,25 @@ RoaEdge FindEdge(const Runner& run, const std::vector<std::string>& extra, doubl
 
 }  // namespace
 
-RoaResult ComputeRoa(std::string_view text, const std::string& source, const std::filesystem::path& base_dir,
-                     std::span<const std::string> overrides, const RoaOptions& o) {
-  if (!(o.gamma_max > 0) || !(o.rate_max >= 0) || o.n < 2 || !(o.tolerance > 0) || !(o.final_pitch > 0))
-    throw std::invalid_argument("need --gamma-max > 0, --rate-max >= 0, --n >= 2, tolerance > 0, --final-pitch > 0");
-  if (!o.uncertainty.empty() && o.samples < 1) throw std::invalid_argument("--samples must be >= 1");
+RoaResult ComputeRoa(std::string_view text, const std::string& source,
+                     const std::filesystem::path& base_dir, std::span<const std::string> overrides,
+                     const RoaOptions& o) {
+  if (!(o.gamma_max > 0) || !(o.rate_max >= 0) || o.n < 2 || !(o.tolerance > 0) ||
+      !(o.final_pitch > 0))
+    throw std::invalid_argument(
+        "need --gamma-max > 0, --rate-max >= 0, --n >= 2, tolerance > 0, --final-pitch > 0");
+  if (!o.uncertainty.empty() && o.samples < 1)
+    throw std::invalid_argument("--samples must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();
   const scenario::Scenario base = scenario::Parse(text, source, overrides, base_dir);
   if (!base.run.loop) {
-    throw scenario::ScenarioError(source, 0, "", "no [controller]: the region of attraction needs a closed-loop scenario");
+    throw scenario::ScenarioError(
+        source, 0, "", "no [controller]: the region of attraction needs a closed-loop scenario");
   }
   RoaResult res;
   for (const auto& [key, std] : o.uncertainty) {
-    if (!(std > 0) || !std::isfinite(std)) throw std::invalid_argument("--uncertainty " + key + ": STD must be > 0");
+    if (!(std > 0) || !std::isfinite(std))
+      throw std::invalid_argument("--uncertainty " + key + ": STD must be > 0");
     res.nominal.emplace_back(key, NominalValue(base, key));
   }
   const Runner runner(text, source, base_dir, overrides, o.final_pitch);
@@ -164,7 +177,8 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source, const std
 
   // The grid: every cell for the nominal parameters and each sample.
   const std::vector<double> gammas = Linspace(-o.gamma_max, o.gamma_max, o.n);
-  const std::vector<double> rates = o.rate_max > 0 ? Linspace(-o.rate_max, o.rate_max, o.n) : std::vector<double>{0.0};
+  const std::vector<double> rates =
+      o.rate_max > 0 ? Linspace(-o.rate_max, o.rate_max, o.n) : std::vector<double>{0.0};
   const std::int64_t cells = static_cast<std::int64_t>(gammas.size() * rates.size());
   const std::int64_t per_cell = 1 + samples;
   std::vector<signed char> outcome(static_cast<std::size_t>(cells * per_cell), -2);
@@ -177,7 +191,8 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source, const std
         for (std::int64_t k = grp * group; k < std::min(total, (grp + 1) * group); ++k) {
           const std::int64_t c = k / per_cell, m = k % per_cell;
           jobs.push_back({gammas[static_cast<std::size_t>(c) / rates.size()],
-                          rates[static_cast<std::size_t>(c) % rates.size()], &extras[static_cast<std::size_t>(m)]});
+                          rates[static_cast<std::size_t>(c) % rates.size()],
+                          &extras[static_cast<std::size_t>(m)]});
         }
         const std::vector<int> r = runner.RunGroup(jobs);
         for (std::size_t j = 0; j < r.size(); ++j)
@@ -206,8 +221,9 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source, const std
     ParallelFor(
         static_cast<std::int64_t>(edges.size()), o.threads,
         [&](std::int64_t k) {
-          if (k < 2) edges[static_cast<std::size_t>(k)] = FindEdge(runner, extras[0], k == 0 ? 1.0 : -1.0, o);
-          else edges[static_cast<std::size_t>(k)] = FindEdge(runner, extras[static_cast<std::size_t>(k - 1)], 1.0, o);
+          const auto i = static_cast<std::size_t>(k);
+          edges[i] = k < 2 ? FindEdge(runner, extras[0], k == 0 ? 1.0 : -1.0, o)
+                           : FindEdge(runner, extras[i - 1], 1.0, o);
         },
         o.stop);
     res.positive = edges[0];
@@ -221,18 +237,28 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source, const std
 }
 
 std::string RoaCsv(const RoaResult& r, bool with_uncertainty) {
-  std::ostringstream os;
-  os << "gamma[rad],gamma_dot[rad/s],recovered" << (with_uncertainty ? ",fraction,errors" : "") << "\n";
+  std::string out = "gamma[rad],gamma_dot[rad/s],recovered";
+  out += with_uncertainty ? ",fraction,errors\n" : "\n";
   for (const RoaCell& c : r.cells) {
-    os << Shortest(c.gamma) << ',' << Shortest(c.gamma_dot) << ',' << (c.recovered ? 1 : 0);
-    if (with_uncertainty) os << ',' << Shortest(c.fraction) << ',' << c.errors;
-    os << '\n';
+    common::AppendShortest(out, c.gamma);
+    out += ',';
+    common::AppendShortest(out, c.gamma_dot);
+    out += c.recovered ? ",1" : ",0";
+    if (with_uncertainty) {
+      out += ',';
+      common::AppendShortest(out, c.fraction);
+      out += ',';
+      out += std::to_string(c.errors);
+    }
+    out += '\n';
   }
-  return os.str();
+  return out;
 }
 
 nlohmann::json RoaJson(const RoaResult& r, const RoaOptions& o, const std::string& source) {
-  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   const auto edge = [&](const RoaEdge& e) {
     return nlohmann::json{{"recovered", e.recovered}, {"failed", num(e.failed)}};
   };
@@ -255,12 +281,17 @@ nlohmann::json RoaJson(const RoaResult& r, const RoaOptions& o, const std::strin
   j["cells_recovered"] = rec;
   j["recovered_fraction"] = static_cast<double>(rec) / n;
   j["largest_recoverable_pitch_at_zero_rate"] = {
-      {"positive", edge(r.positive)}, {"negative", edge(r.negative)}, {"tolerance", o.tolerance},
-      {"note", "edge of the recoverable segment containing 0; failed = null: recovers up to gamma_max"}};
+      {"positive", edge(r.positive)},
+      {"negative", edge(r.negative)},
+      {"tolerance", o.tolerance},
+      {"note",
+       "edge of the recoverable segment containing 0; failed = null: recovers up to gamma_max"}};
   if (!o.uncertainty.empty()) {
     nlohmann::json u = nlohmann::json::array();
     for (std::size_t k = 0; k < o.uncertainty.size(); ++k)
-      u.push_back({{"key", o.uncertainty[k].first}, {"nominal", r.nominal[k].second}, {"std", o.uncertainty[k].second}});
+      u.push_back({{"key", o.uncertainty[k].first},
+                   {"nominal", r.nominal[k].second},
+                   {"std", o.uncertainty[k].second}});
     j["uncertainty"] = {{"parameters", u}, {"samples", o.samples}, {"seed", o.seed}};
     j["mean_recovery_fraction"] = frac / n;
     j["cells_recovered_by_every_sample"] = robust;
@@ -270,7 +301,9 @@ nlohmann::json RoaJson(const RoaResult& r, const RoaOptions& o, const std::strin
     std::sort(e.begin(), e.end());
     j["sample_largest_recoverable_pitch"] = {
         {"min", e.empty() ? nlohmann::json(nullptr) : num(e.front())},
-        {"q05", num(Quantile(e, 0.05))}, {"q50", num(Quantile(e, 0.5))}, {"q95", num(Quantile(e, 0.95))},
+        {"q05", num(Quantile(e, 0.05))},
+        {"q50", num(Quantile(e, 0.5))},
+        {"q95", num(Quantile(e, 0.95))},
         {"max", e.empty() ? nlohmann::json(nullptr) : num(e.back())}};
   }
   j["runs"] = r.runs;

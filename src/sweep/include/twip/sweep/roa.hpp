@@ -61,14 +61,18 @@ struct RoaResult {
 };
 
 /// Computes the map. The base scenario is `text` (named `source`, relative paths against
-/// `base_dir`) with `overrides` applied; throws twip::ScenarioError when that is invalid or has no
-/// [controller], std::invalid_argument for bad options or uncertainty keys without a numeric
-/// value.
-RoaResult ComputeRoa(std::string_view text, const std::string& source, const std::filesystem::path& base_dir,
-                     std::span<const std::string> overrides, const RoaOptions& options);
+/// `base_dir`) with `overrides` applied; throws scenario::ScenarioError when that is invalid or
+/// has no [controller], std::invalid_argument for bad options or uncertainty keys without a
+/// numeric value.
+RoaResult ComputeRoa(std::string_view text, const std::string& source,
+                     const std::filesystem::path& base_dir, std::span<const std::string> overrides,
+                     const RoaOptions& options);
 
-/// "gamma[rad],gamma_dot[rad/s],recovered" (+ ",fraction,errors" with uncertainty), one row per cell.
+/// roa.csv: "gamma[rad],gamma_dot[rad/s],recovered" (+ ",fraction,errors" with uncertainty),
+/// one row per cell, numbers in shortest round-trip form.
 std::string RoaCsv(const RoaResult& r, bool with_uncertainty);
+/// roa.json: the grid, the zero-rate edges, the cell counts, with uncertainty its statistics,
+/// the runs and the wall time [s]. `source` names the scenario.
 nlohmann::json RoaJson(const RoaResult& r, const RoaOptions& o, const std::string& source);
 
 }  // namespace twip::sweep
