@@ -259,8 +259,8 @@ void BM_ClosedLoopRunLanes(benchmark::State& st) {
     if (!sensors) sets.insert(sets.end(), {"estimator.type=true_state", "sensors.enabled=false"});
     scs.push_back(scenario::Load(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets));
   }
-  std::vector<const scenario::Scenario*> ptrs;
-  for (const scenario::Scenario& sc : scs) ptrs.push_back(&sc);
+  std::vector<const sim::RunSpec*> ptrs;
+  for (const scenario::Scenario& sc : scs) ptrs.push_back(&sc.run);
   for (auto _ : st) {
     std::vector<sim::SimulationResult> r = sim::SimulateClosedLoopLanes(ptrs);
     benchmark::DoNotOptimize(r.data());
