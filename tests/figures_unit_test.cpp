@@ -211,7 +211,7 @@ TEST(Groups, TheRuleOfThePageAndTheFigures) {
 }
 
 TEST(Groups, EverySignalTwipWritesHasOne) {
-  for (const twip::Signal& s : twip::Signals(true, true))
+  for (const twip::sim::Signal& s : twip::sim::Signals(true, true))
     if (s.name != "t") {
       EXPECT_NE(GroupOf(s.name), "other") << s.name;
     }
