@@ -22,6 +22,9 @@
 #include "twip/numerics/ode.hpp"
 #include "twip/sweep/sweep.hpp"
 
+#include "support/files.hpp"
+#include "support/robots.hpp"
+
 namespace twip {
 namespace {
 
@@ -81,7 +84,7 @@ Case MakeCase(std::uint64_t seed) {
   std::uniform_real_distribution<double> u(-1, 1);
   Case c;
   for (int i = 0; i < kLaneCount; ++i) {
-    Params p = FindPreset("ghaffari2015")->params;
+    Params p = test::Table5();
     p.m_ch *= 1 + 0.3 * u(rng);
     p.h *= 1 + 0.3 * u(rng);
     p.r_w *= 1 + 0.2 * u(rng);
@@ -378,7 +381,7 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
 }
 
 std::filesystem::path Example(const std::string& name) {
-  return std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / name;
+  return test::ExamplesDir() / name;
 }
 // The run of an example scenario with overrides.
 sim::RunSpec Load(const std::string& example, const std::vector<std::string>& overrides = {}) {

@@ -1,7 +1,8 @@
 // The closed loop: every example balances with sensors and limits on; the sliding-mode
 // controller's coefficients against Appendix 2 and its surfaces' closed-form decay; LQR on the
 // nonlinear plant against the linear closed loop; a slope's closed-form lean; the power balance
-// of the actuators; bit-for-bit repeatability; and the errors of bad closed-loop tables.
+// of the actuators; bit-for-bit repeatability; and the errors of bad closed-loop tables. (The
+// examples' round trip through ToToml is in scenario_round_trip_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,14 +19,15 @@
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/closed_loop.hpp"
 
+#include "support/expect.hpp"
+#include "support/files.hpp"
+#include "support/robots.hpp"
+#include "support/scenario.hpp"
+
 namespace twip {
 namespace {
 
-const std::filesystem::path kExamples = std::filesystem::path(TWIP_SOURCE_DIR) / "examples";
-
-#define EXPECT_CONTAINS(text, part)                                          \
-  EXPECT_NE(std::string(text).find(part), std::string::npos)                 \
-      << "expected to find [" << (part) << "] in [" << (text) << "]"
+using namespace twip::test;
 
 const sim::TrackingMetric& Metric(const sim::SimulationResult& r, const std::string& name) {
   for (const sim::TrackingMetric& m : r.closed_loop->tracking)
@@ -38,7 +40,7 @@ const sim::TrackingMetric& Metric(const sim::SimulationResult& r, const std::str
 class Examples : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Examples, BalancesFromPointTwoRadWithSensorsAndLimits) {
-  const scenario::Scenario sc = scenario::Load(kExamples / GetParam());
+  const scenario::Scenario sc = scenario::Load(ExamplesDir() / GetParam());
   ASSERT_TRUE(sc.run.loop);
   EXPECT_TRUE(sc.run.loop->sensors.enabled);
   EXPECT_NE(sc.run.loop->estimator.kind, estimation::EstimatorKind::kTrueState);
@@ -75,9 +77,11 @@ class VoltageControllers : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(VoltageControllers, BalanceTheMotorDrivenRobot) {
   const std::string text =
-      std::string("[robot]\npreset = \"appendix-a\"\n[motor]\npreset = \"appendix-a\"\nV_max = 12.0\n") +
-      "[initial]\ngamma = 0.2\n[simulation]\nduration = 8.0\noutput_step = 0.01\nintegrator = \"rk4\"\n"
-      "step = 2.5e-4\n[events]\npitch_limit = \"pi/2\"\n[controller]\noutput = \"voltage\"\nrate = 500\n" +
+      std::string(
+          "[robot]\npreset = \"appendix-a\"\n[motor]\npreset = \"appendix-a\"\nV_max = 12.0\n") +
+      "[initial]\ngamma = 0.2\n[simulation]\nduration = 8.0\noutput_step = 0.01\n"
+      "integrator = \"rk4\"\nstep = 2.5e-4\n[events]\npitch_limit = \"pi/2\"\n"
+      "[controller]\noutput = \"voltage\"\nrate = 500\n" +
       GetParam();
   const scenario::Scenario sc = scenario::Parse(text, "<voltage>");
   const sim::SimulationResult r = scenario::Simulate(sc);
@@ -90,14 +94,16 @@ TEST_P(VoltageControllers, BalanceTheMotorDrivenRobot) {
 
 INSTANTIATE_TEST_SUITE_P(
     Controllers, VoltageControllers,
-    ::testing::Values("type = \"smc\"\nspeed_kp = 0.1\n",
-                      "type = \"place\"\npoles = [-12, -6, \"-2.5+1j\", \"-2.5-1j\", -4, -5]\n",
-                      "type = \"lqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
-                      "type = \"dlqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
-                      "type = \"pid\"\nbalance_kp = 8\nbalance_kd = 1\nvelocity_kp = 0.15\nvelocity_ki = 0.02\n"));
+    ::testing::Values(
+        "type = \"smc\"\nspeed_kp = 0.1\n",
+        "type = \"place\"\npoles = [-12, -6, \"-2.5+1j\", \"-2.5-1j\", -4, -5]\n",
+        "type = \"lqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
+        "type = \"dlqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
+        "type = \"pid\"\nbalance_kp = 8\nbalance_kd = 1\nvelocity_kp = 0.15\n"
+        "velocity_ki = 0.02\n"));
 
 TEST(PolePlacement, DesignHasTheRequestedPolesAndSymmetricWheels) {
-  const scenario::Scenario sc = scenario::Load(kExamples / "balance_place.toml");
+  const scenario::Scenario sc = scenario::Load(ExamplesDir() / "balance_place.toml");
   const control::ControllerSpec& cs = sc.run.loop->controller;
   const auto c = control::MakeController(cs, sc.run.plant.robot, std::nullopt);
   std::vector<std::complex<double>> want = cs.linear.poles, got = c->DesignPoles();
@@ -107,24 +113,27 @@ TEST(PolePlacement, DesignHasTheRequestedPolesAndSymmetricWheels) {
   std::sort(want.begin(), want.end(), order);
   std::sort(got.begin(), got.end(), order);
   ASSERT_EQ(want.size(), got.size());
-  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_LT(std::abs(want[i] - got[i]), 1e-8 * std::abs(want[i]));
+  for (std::size_t i = 0; i < want.size(); ++i)
+    EXPECT_LT(std::abs(want[i] - got[i]), 1e-8 * std::abs(want[i]));
   const Eigen::MatrixXd K = c->Gain();
   for (int j : {0, 2, 3, 5}) EXPECT_NEAR(K(0, j), K(1, j), 1e-12) << "longitudinal column " << j;
   for (int j : {1, 4}) EXPECT_NEAR(K(0, j), -K(1, j), 1e-12) << "heading column " << j;
 }
 
 TEST(ClosedLoop, SeededRunsAreBitForBitRepeatable) {
-  const scenario::Scenario sc = scenario::Load(kExamples / "balance_lqr.toml",
-                                   std::vector<std::string>{"simulation.duration=2"});
+  const scenario::Scenario sc = scenario::Load(ExamplesDir() / "balance_lqr.toml",
+                                               std::vector<std::string>{"simulation.duration=2"});
   const sim::SimulationResult a = scenario::Simulate(sc), b = scenario::Simulate(sc);
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
-    ASSERT_EQ(std::memcmp(a.samples[i].x.data(), b.samples[i].x.data(), sizeof(double) * kStateSize), 0);
+    ASSERT_EQ(
+        std::memcmp(a.samples[i].x.data(), b.samples[i].x.data(), sizeof(double) * kStateSize), 0);
     ASSERT_EQ(std::memcmp(a.samples[i].loop->estimate.data(), b.samples[i].loop->estimate.data(),
                           sizeof(double) * kStateSize), 0);
   }
-  const scenario::Scenario other = scenario::Load(kExamples / "balance_lqr.toml",
-                                      std::vector<std::string>{"simulation.duration=2", "sensors.seed=8"});
+  const scenario::Scenario other =
+      scenario::Load(ExamplesDir() / "balance_lqr.toml",
+                     std::vector<std::string>{"simulation.duration=2", "sensors.seed=8"});
   EXPECT_NE(scenario::Simulate(other).samples.back().x.gamma(), a.samples.back().x.gamma());
 }
 
@@ -152,12 +161,13 @@ std::vector<double> Values(const control::Appendix2Coefficients& k) {
 }
 
 TEST(SlidingMode, Appendix2FromTheModelMatchesTheCorrectedClosedForms) {
-  const Params& p = FindPreset("ghaffari2015")->params;
+  const Params& p = Table5();
   for (double gamma : {-1.2, -0.3, 0.0, 0.4, std::numbers::pi / 4, 1.3}) {
     const auto model = Values(control::CalcAppendix2Coefficients(p, Variant::kModified, gamma));
     const auto closed = Values(CorrectedAppendix2(p, gamma));
     for (std::size_t i = 0; i < model.size(); ++i)
-      EXPECT_NEAR(model[i], closed[i], 1e-12 * (1 + std::abs(closed[i]))) << "coefficient " << i << " at " << gamma;
+      EXPECT_NEAR(model[i], closed[i], 1e-12 * (1 + std::abs(closed[i])))
+          << "coefficient " << i << " at " << gamma;
   }
   EXPECT_EQ(control::CalcAppendix2Coefficients(p, Variant::kConventional, 0.5).Lambda_t, 0.0);
 }
@@ -167,10 +177,12 @@ TEST(SlidingMode, Appendix2FromTheModelMatchesTheCorrectedClosedForms) {
 TEST(SlidingMode, PrintedAppendix2DiffersInLambdaUAndXTheta) {
   const Params& p = FindPreset("ghaffari2015-eq14")->params;
   const double gamma = std::numbers::pi / 4;
-  const control::Appendix2Coefficients model = control::CalcAppendix2Coefficients(p, Variant::kModified, gamma);
+  const control::Appendix2Coefficients model =
+      control::CalcAppendix2Coefficients(p, Variant::kModified, gamma);
   const control::Appendix2Coefficients printed = control::PrintedAppendix2Coefficients(p, gamma);
   const auto m = Values(model), q = Values(printed);
-  for (std::size_t i : {1, 2, 3, 4, 5, 6, 7, 8, 9}) EXPECT_NEAR(m[i], q[i], 1e-12 * (1 + std::abs(m[i]))) << i;
+  for (std::size_t i : {1, 2, 3, 4, 5, 6, 7, 8, 9})
+    EXPECT_NEAR(m[i], q[i], 1e-12 * (1 + std::abs(m[i]))) << i;
   EXPECT_GT(std::abs(model.Lambda_u - printed.Lambda_u), 0.01);
   EXPECT_NEAR(model.X_t / printed.X_t, -p.l, 1e-12);
 }
@@ -178,7 +190,7 @@ TEST(SlidingMode, PrintedAppendix2DiffersInLambdaUAndXTheta) {
 TEST(SlidingMode, AffineFormReproducesTheAccelerations) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> U(-1, 1);
-  Params p = FindPreset("ghaffari2015")->params;
+  Params p = Table5();
   p.b_axle = 0.02;  // friction stays in the drift terms
   for (int k = 0; k < 100; ++k) {
     State x;
@@ -198,9 +210,10 @@ TEST(SlidingMode, AffineFormReproducesTheAccelerations) {
 // The longitudinal surface is switched off (c1 = k1 = k2 = 0): its term in tau_v is not cancelled
 // in gamma'' and would add its own slow modes to the pitch.
 TEST(SlidingMode, OnTheSurfacesPitchAndYawRateErrorsDecayAtC2AndC3) {
-  const scenario::Scenario sc = scenario::Load(
-      kExamples / "ghaffari2015_smc.toml",
-      std::vector<std::string>{"simulation.duration=4", "controller.c1=0", "controller.k1=0", "controller.k2=0"});
+  const scenario::Scenario sc =
+      scenario::Load(ExamplesDir() / "ghaffari2015_smc.toml",
+                     std::vector<std::string>{"simulation.duration=4", "controller.c1=0",
+                                              "controller.k1=0", "controller.k2=0"});
   const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_FALSE(r.closed_loop->fell);
   const auto at = [&](double t) -> const sim::Sample& {
@@ -208,7 +221,8 @@ TEST(SlidingMode, OnTheSurfacesPitchAndYawRateErrorsDecayAtC2AndC3) {
   };
   const double c2 = sc.run.loop->controller.smc.c2, c3 = sc.run.loop->controller.smc.c3;
   const double pitch_rate = std::log(std::abs(at(2.0).x.gamma() / at(1.5).x.gamma())) / 0.5;
-  const double yaw_rate = std::log(std::abs((at(3.5).x.theta_dot() - 1) / (at(3.0).x.theta_dot() - 1))) / 0.5;
+  const double yaw_rate =
+      std::log(std::abs((at(3.5).x.theta_dot() - 1) / (at(3.0).x.theta_dot() - 1))) / 0.5;
   EXPECT_NEAR(pitch_rate, -c2, 0.02 * c2);  // 2%: the 1 kHz hold and the surface residue
   EXPECT_NEAR(yaw_rate, -c3, 0.02 * c3);
 }
@@ -219,9 +233,10 @@ TEST(SlidingMode, OnTheSurfacesPitchAndYawRateErrorsDecayAtC2AndC3) {
 TEST(SlidingMode, Section34BothControllersTrackTheYawRate) {
   double rms[2], final_speed[2];
   for (int k = 0; k < 2; ++k) {
-    const scenario::Scenario sc = scenario::Load(
-        kExamples / "ghaffari2015_smc.toml",
-        std::vector<std::string>{std::string("controller.model=") + (k == 0 ? "modified" : "conventional")});
+    const scenario::Scenario sc =
+        scenario::Load(ExamplesDir() / "ghaffari2015_smc.toml",
+                       std::vector<std::string>{std::string("controller.model=") +
+                                                (k == 0 ? "modified" : "conventional")});
     const sim::SimulationResult r = scenario::Simulate(sc);
     ASSERT_FALSE(r.closed_loop->fell);
     const sim::TrackingMetric& yaw = Metric(r, "yaw_rate");
@@ -241,10 +256,11 @@ TEST(SlidingMode, Section34BothControllersTrackTheYawRate) {
 // z(t) = exp((A - B K) t) z0 of the design model to O(amplitude^2) + O(sample period).
 TEST(Lqr, NonlinearClosedLoopFollowsTheLinearPrediction) {
   const double gamma0 = 0.01;
-  const std::string text = std::string("[robot]\npreset = \"ghaffari2015\"\n[initial]\ngamma = ") +
-                           std::to_string(gamma0) +
-                           "\n[simulation]\nduration = 3.0\noutput_step = 0.01\nintegrator = \"rk4\"\nstep = 2.5e-4\n"
-                           "[controller]\ntype = \"lqr\"\nrate = 2000\nq = [1, 1, 10, 1, 0.1, 0.1]\nr = [1, 1]\n";
+  const std::string text =
+      std::string("[robot]\npreset = \"ghaffari2015\"\n[initial]\ngamma = ") +
+      std::to_string(gamma0) +
+      "\n[simulation]\nduration = 3.0\noutput_step = 0.01\nintegrator = \"rk4\"\nstep = 2.5e-4\n"
+      "[controller]\ntype = \"lqr\"\nrate = 2000\nq = [1, 1, 10, 1, 0.1, 0.1]\nr = [1, 1]\n";
   const scenario::Scenario sc = scenario::Parse(text, "<lqr>");
   const sim::SimulationResult r = scenario::Simulate(sc);
   const control::DesignModel d = control::UprightDesignModel(sc.run.plant.robot, std::nullopt);
@@ -266,8 +282,9 @@ TEST(Lqr, NonlinearClosedLoopFollowsTheLinearPrediction) {
 TEST(Disturbance, SlopeLeanMatchesTheStaticClosedForm) {
   const std::string text =
       "[robot]\npreset = \"ghaffari2015\"\n[simulation]\nduration = 25.0\noutput_step = 0.01\n"
-      "integrator = \"rk4\"\nstep = 1e-3\n[controller]\ntype = \"lqr\"\nrate = 500\nintegral = \"position\"\n"
-      "q = [1, 1, 10, 1, 0.1, 0.1, 1]\nr = [1, 1]\n[disturbance]\nslope = 0.08\n[reference]\nposition = 0.0\n";
+      "integrator = \"rk4\"\nstep = 1e-3\n[controller]\ntype = \"lqr\"\nrate = 500\n"
+      "integral = \"position\"\nq = [1, 1, 10, 1, 0.1, 0.1, 1]\nr = [1, 1]\n"
+      "[disturbance]\nslope = 0.08\n[reference]\nposition = 0.0\n";
   const scenario::Scenario sc = scenario::Parse(text, "<slope>");
   const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_FALSE(r.closed_loop->fell);
@@ -282,18 +299,20 @@ TEST(Disturbance, SlopeLeanMatchesTheStaticClosedForm) {
 
 // Without friction or loads the motors' work is the only work: E_drawn(t) = E(t) - E(0).
 TEST(ClosedLoop, ActuatorEnergyEqualsTheMechanicalEnergyChange) {
-  const scenario::Scenario sc = scenario::Load(kExamples / "balance_pid.toml", std::vector<std::string>{"simulation.duration=3"});
+  const scenario::Scenario sc = scenario::Load(ExamplesDir() / "balance_pid.toml",
+                                               std::vector<std::string>{"simulation.duration=3"});
   ASSERT_EQ(sc.run.plant.robot.b_axle, 0);
   const sim::SimulationResult r = scenario::Simulate(sc);
   const double e0 = r.samples.front().energy.total();
   for (const sim::Sample& s : r.samples)
-    EXPECT_NEAR(s.loop->energy_drawn, s.energy.total() - e0, 1e-7 * std::max(1.0, std::abs(e0))) << s.t;
+    EXPECT_NEAR(s.loop->energy_drawn, s.energy.total() - e0, 1e-7 * std::max(1.0, std::abs(e0)))
+        << s.t;
 }
 
 // A push at the centre of mass moves the robot forward; it recovers and returns (integral
 // action on position).
 TEST(Disturbance, PushIsRejected) {
-  const scenario::Scenario sc = scenario::Load(kExamples / "disturbances.toml");
+  const scenario::Scenario sc = scenario::Load(ExamplesDir() / "disturbances.toml");
   const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_FALSE(r.closed_loop->fell);
   double before = 0, peak = 0;
@@ -308,12 +327,13 @@ TEST(Disturbance, PushIsRejected) {
 // Pure pursuit around a closed square with the estimator's dead reckoning: every corner is
 // passed, and the robot stops near the end (which is also the start).
 TEST(Reference, WaypointPathIsFollowedAndEnds) {
-  const scenario::Scenario sc = scenario::Load(kExamples / "path_waypoints.toml");
+  const scenario::Scenario sc = scenario::Load(ExamplesDir() / "path_waypoints.toml");
   const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_FALSE(r.closed_loop->fell);
   for (const auto& [wx, wy] : sc.run.loop->reference.waypoints) {
     double nearest = 1e9;
-    for (const sim::Sample& s : r.samples) nearest = std::min(nearest, std::hypot(s.x.x() - wx, s.x.y() - wy));
+    for (const sim::Sample& s : r.samples)
+      nearest = std::min(nearest, std::hypot(s.x.x() - wx, s.x.y() - wy));
     EXPECT_LT(nearest, 0.3) << "waypoint (" << wx << ", " << wy << ")";
   }
   const sim::Sample& last = r.samples.back();
@@ -324,19 +344,9 @@ TEST(Reference, WaypointPathIsFollowedAndEnds) {
 
 // ---- errors of the closed-loop tables ----
 
+// Lines 1-5; the cases append tables from line 6 on.
 const std::string kLoopBase =
-    "[robot]\npreset = \"ghaffari2015\"\n[simulation]\nduration = 1.0\noutput_step = 0.01\n";  // lines 1-5
-
-// The error a run of `text` reports before it starts: reading it, or designing its controller.
-scenario::ScenarioError ErrorOf(const std::string& text) {
-  try {
-    scenario::CheckDesign(scenario::Parse(text, "bad.toml"));
-  } catch (const scenario::ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for:\n" << text;
-  return scenario::ScenarioError("", 0, "", "");
-}
+    "[robot]\npreset = \"ghaffari2015\"\n[simulation]\nduration = 1.0\noutput_step = 0.01\n";
 
 TEST(ClosedLoopErrors, NamesTheKeyAndLine) {
   struct Case {
@@ -349,34 +359,26 @@ TEST(ClosedLoopErrors, NamesTheKeyAndLine) {
       {"[controller]\ntype = \"lqr\"\nrate = 1\n", "controller.rate", "bandwidth", 8},
       {"[controller]\ntype = \"smc\"\nrate = 2\n", "controller.rate", "unstable pole", 8},
       {"[controller]\ntype = \"place\"\npoles = [-1, -2]\n", "controller.poles", "6 entries", 8},
-      {"[controller]\ntype = \"place\"\npoles = [-1, -2, \"-3+1j\", -4, -5, -6]\n", "controller.poles", "", 8},
+      {"[controller]\ntype = \"place\"\npoles = [-1, -2, \"-3+1j\", -4, -5, -6]\n",
+       "controller.poles", "", 8},
       {"[controller]\ntype = \"pid\"\nbalance_kp = -1\n", "controller.balance_kp", ">= 0", 8},
-      {"[controller]\ntype = \"smc\"\nq = [1]\n", "controller.q", "not used by controller type 'smc'", 8},
+      {"[controller]\ntype = \"smc\"\nq = [1]\n", "controller.q",
+       "not used by controller type 'smc'", 8},
       {"[controller]\ntype = \"lqr\"\nrate = -5\n", "controller.rate", "> 0", 8},
       {"[controller]\ntype = \"lqr\"\noutput = \"voltage\"\n", "controller.output", "[motor]", 8},
-      {"[controller]\ntype = \"lqr\"\n[estimator]\ntype = \"kalman\"\n", "estimator.type", "needs sensors", 9},
+      {"[controller]\ntype = \"lqr\"\n[estimator]\ntype = \"kalman\"\n", "estimator.type",
+       "needs sensors", 9},
       {"[controller]\ntype = \"lqr\"\n[sensors]\nimu_rate = 0\n", "sensors.imu_rate", "> 0", 9},
       {"[controller]\ntype = \"lqr\"\n[input]\ntau1 = 1\n", "input", "cannot be combined", 8},
       {"[sensors]\nseed = 3\n", "sensors", "needs a [controller]", 6},
       {"[controller]\ntype = \"mpc\"\n", "controller.type", "unknown controller type", 7},
   };
   for (const Case& c : cases) {
-    const scenario::ScenarioError e = ErrorOf(kLoopBase + c.tables);
+    const scenario::ScenarioError e = RunErrorOf(kLoopBase + c.tables, "bad.toml");
     EXPECT_EQ(e.key, c.key) << e.what();
     EXPECT_EQ(e.line, c.line) << e.what();
     EXPECT_CONTAINS(e.what(), c.message);
     EXPECT_CONTAINS(e.what(), "bad.toml");
-  }
-}
-
-TEST(ClosedLoopScenario, ExamplesRoundTripThroughToToml) {
-  for (const char* name : {"balance_lqr.toml", "balance_place.toml", "balance_smc.toml", "balance_pid_voltage.toml",
-                           "path_waypoints.toml", "disturbances.toml", "balance_dlqr.toml"}) {
-    const scenario::Scenario a = scenario::Load(kExamples / name);
-    const std::string text = scenario::ToToml(a);
-    const scenario::Scenario b = scenario::Parse(text, "<round trip>");
-    const auto body = [](const std::string& t) { return t.substr(t.find('\n')); };  // after the source line
-    EXPECT_EQ(body(scenario::ToToml(b)), body(text)) << name;
   }
 }
 

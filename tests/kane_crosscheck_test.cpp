@@ -14,8 +14,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <iostream>
-#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -24,12 +22,16 @@
 
 #include "twip/model/dynamics.hpp"
 
+#include "support/numbers.hpp"
+
 #ifndef TWIP_KANE_CSV
 #error "TWIP_KANE_CSV must name the reference CSV written by tests/kane/kane_reference.py"
 #endif
 
 namespace twip {
 namespace {
+
+using namespace twip::test;
 
 constexpr double kRelTol = 1e-9;
 constexpr std::size_t kMinRows = 200;
@@ -182,12 +184,6 @@ Scales CalcScales(const Case& k) {
   return sc;
 }
 
-/// Error of `actual` relative to max(|expected|, scale).
-double RelErr(double actual, double expected, double scale) {
-  const double denom = std::max({std::abs(expected), scale, std::numeric_limits<double>::min()});
-  return std::abs(actual - expected) / denom;
-}
-
 TEST(KaneCrosscheck, ReferenceTableIsComplete) {
   const Table& t = Reference();
   ASSERT_GE(t.rows.size(), kMinRows) << "reference CSV " << CsvPath()
@@ -234,9 +230,8 @@ TEST(KaneCrosscheck, ModelMatchesKaneDerivation) {
     }
     ++n;
   }
-  std::cout << "max relative error over " << n << " rows:";
-  for (const auto& [name, err] : worst) std::cout << ' ' << name << '=' << err;
-  std::cout << '\n';
+  RecordProperty("rows", static_cast<int>(n));
+  for (const auto& [name, err] : worst) RecordProperty("worst_relative_error_" + name, Sci(err));
 }
 
 // The paper's conventional model (CM) lacks m_ch h sin(gamma) theta' u in the heading equation
@@ -260,7 +255,7 @@ TEST(KaneCrosscheck, ConventionalVariantDropsOnlyTheHeadingTerm) {
     EXPECT_LE(err, 1e-13) << "theta''_CM " << cm.theta_ddot << ", theta''_MM " << mm.theta_ddot
                           << ", m_ch h sin(gamma) theta' u / J_theta " << term;
   }
-  std::cout << "CM - MM heading term: max relative error " << worst << '\n';
+  RecordProperty("worst_relative_error", Sci(worst));
 }
 
 }  // namespace

@@ -13,8 +13,12 @@
 #include "twip/linear/state_space.hpp"
 #include "twip/linear/transfer_function.hpp"
 
+#include "support/numbers.hpp"
+
 namespace twip::linear {
 namespace {
+
+using test::Sci;
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -65,7 +69,8 @@ StateSpace Transformed(const StateSpace& s, const MatrixXd& T) {
 
 void ExpectCoeffs(const Polynomial& p, const std::vector<double>& expected, double tol) {
   ASSERT_EQ(p.coeffs.size(), expected.size()) << FormatPolynomial(p, 17);
-  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(p.coeffs[k], expected[k], tol) << "k=" << k;
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    EXPECT_NEAR(p.coeffs[k], expected[k], tol) << "k=" << k;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -93,7 +98,8 @@ StateSpace MassSpringDamper() {
 
 // Underdamped step response from rest and its derivative (the impulse response).
 double MsdStep(double t) {
-  return (1 / kK) * (1 - std::exp(-kSigma * t) * (std::cos(kWd * t) + kSigma / kWd * std::sin(kWd * t)));
+  return (1 / kK) *
+         (1 - std::exp(-kSigma * t) * (std::cos(kWd * t) + kSigma / kWd * std::sin(kWd * t)));
 }
 double MsdImpulse(double t) { return std::exp(-kSigma * t) * std::sin(kWd * t) / (kM * kWd); }
 
@@ -201,7 +207,8 @@ TEST(MassSpringDamper, BodeAtNaturalFrequency) {
   EXPECT_NEAR(b.phase_deg[2], -90, 1e-10);
   // Phase of (1/m)/(k/m - w^2 + j w c/m) elsewhere: -atan2(c w, k - m w^2), continuous to -180.
   for (std::size_t i = 0; i < w.size(); ++i) {
-    EXPECT_NEAR(b.phase_deg[i], -std::atan2(kC * w[i], kK - kM * w[i] * w[i]) * 180 / kPi, 1e-10) << w[i];
+    EXPECT_NEAR(b.phase_deg[i], -std::atan2(kC * w[i], kK - kM * w[i] * w[i]) * 180 / kPi, 1e-10)
+        << w[i];
   }
   const Eigen::MatrixXcd g = FrequencyResponse(s, Complex(0, kWn));
   EXPECT_NEAR(std::abs(g(0, 0) - 1.0 / Complex(0, kC * kWn)), 0, 1e-12);
@@ -223,7 +230,7 @@ TEST(MassSpringDamper, StepImpulseAndInitialResponsesMatchClosedForms) {
     EXPECT_NEAR(step.y(i, 0), MsdStep(t), 1e-10) << t;
     EXPECT_NEAR(step.x(i, 1), MsdImpulse(t), 1e-10) << t;  // velocity = d/dt position
   }
-  std::printf("  step: max |y - closed form| = %.2e\n", worst);
+  RecordProperty("step_worst_error", Sci(worst));
 
   // The impulse response is the derivative of the step response: against the closed form
   // (1e-10 as above), and against central differences of the step samples, whose error is
@@ -244,7 +251,8 @@ TEST(MassSpringDamper, StepImpulseAndInitialResponsesMatchClosedForms) {
   for (std::size_t k = 0; k < ini.t.size(); ++k) {
     const double t = ini.t[k];
     EXPECT_NEAR(ini.y(static_cast<Eigen::Index>(k), 0),
-                std::exp(-kSigma * t) * (std::cos(kWd * t) + kSigma / kWd * std::sin(kWd * t)), 1e-10);
+                std::exp(-kSigma * t) * (std::cos(kWd * t) + kSigma / kWd * std::sin(kWd * t)),
+                1e-10);
   }
 }
 
@@ -258,8 +266,9 @@ TEST(MassSpringDamper, StepCharacteristicsMatchSecondOrderFormulas) {
   const StepInfo info = StepCharacteristics(step, 0);
   ASSERT_TRUE(info.settles);
   const double os = 100 * std::exp(-kZeta * kPi / std::sqrt(1 - kZeta * kZeta));
-  std::printf("  overshoot %.6f %% (closed form %.6f %%), final %.9f\n", info.overshoot_percent, os,
-              info.final_value);
+  RecordProperty("overshoot_percent", Sci(info.overshoot_percent));
+  RecordProperty("overshoot_percent_closed_form", Sci(os));
+  RecordProperty("final_value", Sci(info.final_value));
   EXPECT_NEAR(info.overshoot_percent, os, 1e-5 * os);
   EXPECT_NEAR(info.final_value, 1 / kK, 1e-6 / kK);
   EXPECT_NEAR(info.peak_time, kPi / kWd, dt);  // the peak sample is within one step of t_p
@@ -269,7 +278,8 @@ TEST(MassSpringDamper, StepCharacteristicsMatchSecondOrderFormulas) {
   // bisection. Linear interpolation between samples errs by ~ dt^2 |y''|/(8 |y'|) ~ 1e-7 s.
   auto crossing = [](double level) {
     double lo = 0, hi = kPi / kWd;  // monotonic up to the first peak
-    for (int i = 0; i < 200; ++i) (MsdStep(0.5 * (lo + hi)) < level / kK ? lo : hi) = 0.5 * (lo + hi);
+    for (int i = 0; i < 200; ++i)
+      (MsdStep(0.5 * (lo + hi)) < level / kK ? lo : hi) = 0.5 * (lo + hi);
     return lo;
   };
   EXPECT_NEAR(info.rise_time, crossing(0.9) - crossing(0.1), 1e-5);
@@ -413,7 +423,7 @@ TEST(RoundOff, ExactlyZeroCoefficientSurvivesSimilarity) {
   const StateSpace s = Transformed(Canonical({1, 0, 4}, {1, 8, 17, 10}), RandomTransform(3, 11));
   const Polynomial raw = PolyFromRoots(Zeros(s, 0, 0));
   ASSERT_EQ(raw.coeffs.size(), 3u);
-  std::printf("  raw s coefficient without clean-up: %.3e\n", raw.coeffs[1]);
+  RecordProperty("raw_s_coefficient", Sci(raw.coeffs[1]));  // without the clean-up
   const TransferFunction tf = ToTransferFunction(s, 0, 0);
   ASSERT_EQ(tf.num.coeffs.size(), 3u);
   EXPECT_EQ(tf.num.coeffs[1], 0.0);
@@ -467,8 +477,10 @@ TEST(RobotShaped, PaperTransferFunctionFormat) {
   EXPECT_EQ(tf.num.coeffs[1], 0.0);
   // Relative agreement of every nonzero coefficient (the zeros +-sqrt(10.13) and the poles are
   // well conditioned): 1e-9.
-  for (std::size_t k = 0; k < num.size(); ++k) EXPECT_NEAR(tf.num.coeffs[k], num[k], 1e-9 * std::abs(num[k]));
-  for (std::size_t k = 0; k < den.size(); ++k) EXPECT_NEAR(tf.den.coeffs[k], den[k], 1e-9 * std::abs(den[k]));
+  for (std::size_t k = 0; k < num.size(); ++k)
+    EXPECT_NEAR(tf.num.coeffs[k], num[k], 1e-9 * std::abs(num[k]));
+  for (std::size_t k = 0; k < den.size(); ++k)
+    EXPECT_NEAR(tf.den.coeffs[k], den[k], 1e-9 * std::abs(den[k]));
   EXPECT_EQ(DcGain(s)(0, 0), kInf);  // -3.003e5 / -3.423e4 > 0 as s -> 0+
   const ChannelZeros z = AnalyzeChannel(s, 0, 0);
   EXPECT_EQ(z.relative_degree, 3);
@@ -486,8 +498,9 @@ TEST(RobotShaped, PaperTransferFunctionFormat) {
 // the clean-up must keep it.
 TEST(RoundOff, WidelySpreadRootsKeepTheirSmallCoefficients) {
   const MatrixXd A = Eigen::Vector4d(-1e-4, -1e5, -2e5, -3e5).asDiagonal();
-  const StateSpace s = Transformed(Make(A, MatrixXd::Ones(4, 1), MatrixXd::Ones(1, 4), MatrixXd::Zero(1, 1)),
-                                   MatrixXd::Identity(4, 4) + 0.05 * (RandomTransform(4, 9) - MatrixXd::Identity(4, 4)));
+  const StateSpace s = Transformed(
+      Make(A, MatrixXd::Ones(4, 1), MatrixXd::Ones(1, 4), MatrixXd::Zero(1, 1)),
+      MatrixXd::Identity(4, 4) + 0.05 * (RandomTransform(4, 9) - MatrixXd::Identity(4, 4)));
   const Polynomial den = CharacteristicPolynomial(s);
   ASSERT_EQ(den.coeffs.size(), 5u);
   // The fast poles are computed to ~eps relative, the slow one to ~eps |A| = 7e-11 absolute,

@@ -15,9 +15,15 @@
 #include "twip/linear/state_space.hpp"
 #include "twip/linear/transfer_function.hpp"
 
+#include "support/expect.hpp"
+#include "support/numbers.hpp"
+#include "support/robots.hpp"
+
 namespace twip::control {
 using namespace ::twip::linear;  // the Riccati, ZOH and placement tools under test
 namespace {
+
+using namespace twip::test;
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -30,10 +36,6 @@ MatrixXd Randn(int rows, int cols, std::mt19937& gen) {
   for (int j = 0; j < cols; ++j)
     for (int i = 0; i < rows; ++i) M(i, j) = normal(gen);
   return M;
-}
-
-double RelErr(const MatrixXd& got, const MatrixXd& want) {
-  return (got - want).norm() / want.norm();
 }
 
 double SpectralRadius(const MatrixXd& A) {
@@ -57,17 +59,6 @@ double DareResidualOverX(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q
   const MatrixXd Res = A.transpose() * X * A -
                        AXBN * (R + B.transpose() * X * B).inverse() * AXBN.transpose() + Q - X;
   return Res.norm() / X.norm();
-}
-
-template <class F>
-void ExpectThrowWith(F&& f, const std::string& substring) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one containing '" << substring << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(substring), std::string::npos)
-        << "message: " << e.what() << "\nexpected substring: " << substring;
-  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -104,8 +95,10 @@ TEST(Lqr, DoubleIntegratorMatchesClosedForm) {
     const Complex prod = res.closed_loop_poles[0] * res.closed_loop_poles[1];
     EXPECT_NEAR(sum.real(), -K(1), 1e-12 * K(1));
     EXPECT_NEAR(prod.real(), K(0), 1e-12 * K(0));
-    EXPECT_LT(RelErr(SolveContinuousAre(A, B, Eigen::Vector2d(w.q1, w.q2).asDiagonal().toDenseMatrix(),
-                                        M1(w.r)), X), 1e-12);
+    EXPECT_LT(RelErr(SolveContinuousAre(
+                         A, B, Eigen::Vector2d(w.q1, w.q2).asDiagonal().toDenseMatrix(), M1(w.r)),
+                     X),
+              1e-12);
   }
 }
 
@@ -308,9 +301,10 @@ double PoleError(const MatrixXd& Acl, const std::vector<Complex>& want) {
   return worst / scale;
 }
 
-// SISO companion form A = [[0, 1], [-a0, -a1]], b = [0; 1]: A - b K = [[0, 1], [-a0 - k1, -a1 - k2]]
-// has char. polynomial s^2 + (a1 + k2) s + (a0 + k1), so K = [c0 - a0, c1 - a1] for the target
-// s^2 + c1 s + c0. K is unique for one input: 1e-12 relative.
+// SISO companion form A = [[0, 1], [-a0, -a1]], b = [0; 1]:
+// A - b K = [[0, 1], [-a0 - k1, -a1 - k2]] has char. polynomial s^2 + (a1 + k2) s + (a0 + k1),
+// so K = [c0 - a0, c1 - a1] for the target s^2 + c1 s + c0. K is unique for one input: 1e-12
+// relative.
 TEST(PlacePoles, SisoCompanionFormMatchesClosedForm) {
   const double a0 = -2, a1 = 0.5;  // unstable
   MatrixXd A(2, 2), B(2, 1);
@@ -440,23 +434,30 @@ TEST(Lqr, RejectsBadArguments) {
   MatrixXd Qa = I2;
   Qa(0, 1) = 0.1;
   ExpectThrowWith([&] { Lqr(A, B, Qa, M1(1)); }, "Lqr: Q is not symmetric");
-  ExpectThrowWith([&] { Lqr(A, B, I2, M1(0)); }, "Lqr: R is not positive definite (smallest eigenvalue 0)");
-  ExpectThrowWith([&] { Dlqr(A, B, I2, M1(-2)); }, "Dlqr: R is not positive definite (smallest eigenvalue -2)");
-  ExpectThrowWith([&] { Lqr(A, MatrixXd::Ones(3, 1), I2, M1(1)); }, "Lqr: B is 3x1, needs 2 rows (states)");
+  ExpectThrowWith([&] { Lqr(A, B, I2, M1(0)); },
+                  "Lqr: R is not positive definite (smallest eigenvalue 0)");
+  ExpectThrowWith([&] { Dlqr(A, B, I2, M1(-2)); },
+                  "Dlqr: R is not positive definite (smallest eigenvalue -2)");
+  ExpectThrowWith([&] { Lqr(A, MatrixXd::Ones(3, 1), I2, M1(1)); },
+                  "Lqr: B is 3x1, needs 2 rows (states)");
   ExpectThrowWith([&] { Lqr(A, B, MatrixXd::Identity(3, 3), M1(1)); }, "Lqr: Q is 3x3, needs 2x2");
   ExpectThrowWith([&] { Lqr(A, B, I2, I2); }, "Lqr: R is 2x2, needs 1x1");
-  ExpectThrowWith([&] { Lqr(MatrixXd::Ones(2, 3), B, I2, M1(1)); }, "Lqr: A is 2x3, must be square");
+  ExpectThrowWith([&] { Lqr(MatrixXd::Ones(2, 3), B, I2, M1(1)); },
+                  "Lqr: A is 2x3, must be square");
   MatrixXd An = A;
   An(1, 1) = std::nan("");
-  ExpectThrowWith([&] { SolveContinuousAre(An, B, I2, M1(1)); }, "SolveContinuousAre: A has non-finite entries");
+  ExpectThrowWith([&] { SolveContinuousAre(An, B, I2, M1(1)); },
+                  "SolveContinuousAre: A has non-finite entries");
   // [[Q, N], [N', R]] = [[1, 2], [2, 1]] has eigenvalue -1 although Q and R are fine.
   ExpectThrowWith([&] { Lqr(M1(1), M1(1), M1(1), M1(1), M1(2)); },
-                  "Lqr: the joint weight [[Q, N], [N', R]] is not positive semidefinite (smallest eigenvalue -1)");
+                  "Lqr: the joint weight [[Q, N], [N', R]] is not positive semidefinite "
+                  "(smallest eigenvalue -1)");
   ExpectThrowWith([&] { Lqr(A, B, I2, M1(1), MatrixXd::Ones(1, 2)); }, "Lqr: N is 1x2, needs 2x1");
   // x1' = x1 is unstable and not reached by u: not stabilisable. (x2 alone would be fine.)
   const MatrixXd Bu = Eigen::Vector2d(0, 1);
   ExpectThrowWith([&] { Lqr(A, Bu, I2, M1(1)); },
-                  "Lqr: (A, B) is not stabilisable: the uncontrollable mode at s = 1 is not asymptotically stable");
+                  "Lqr: (A, B) is not stabilisable: the uncontrollable mode at s = 1 is not "
+                  "asymptotically stable");
   ExpectThrowWith([&] { Dlqr(Eigen::Vector2d(1.5, 0.5).asDiagonal(), Bu, I2, M1(1)); },
                   "Dlqr: (A, B) is not stabilisable: the uncontrollable mode at z = 1.5");
   // Stabilisable, with a stable uncontrollable mode: A = diag(-1, 1), B = [0; 1], Q = I, R = 1.
@@ -469,7 +470,8 @@ TEST(Lqr, RejectsBadArguments) {
   // An integrator that Q does not see: X = 0 leaves the pole at 0, there is no stabilising X.
   ExpectThrowWith([&] { Lqr(M1(0), M1(1), M1(0), M1(1)); }, "Lqr: no stabilising solution");
   ExpectThrowWith([&] { Dlqr(M1(1), M1(1), M1(0), M1(1)); }, "Dlqr: no stabilising solution");
-  ExpectThrowWith([&] { DiscretizeZoh(A, B, 0); }, "DiscretizeZoh: dt must be finite and > 0, got 0");
+  ExpectThrowWith([&] { DiscretizeZoh(A, B, 0); },
+                  "DiscretizeZoh: dt must be finite and > 0, got 0");
   ExpectThrowWith([&] { DiscretizeZoh(A, B, -0.1); }, "DiscretizeZoh: dt must be finite and > 0");
 }
 
@@ -483,10 +485,8 @@ TEST(Lqr, RejectsBadArguments) {
 // state outside S) and controllable; upright it has an unstable pitch pole. LQR with Q = I,
 // R = I stabilises it; residual at round-off (1e-13).
 TEST(Lqr, RobotUprightBalance) {
-  const Preset* preset = FindPreset("ghaffari2015");
-  ASSERT_NE(preset, nullptr);
   const linear::StateSpace full =
-      linear::LinearizeTorquePlant(preset->params, Variant::kModified, State{}, Input{});
+      linear::LinearizeTorquePlant(Table5(), Variant::kModified, State{}, Input{});
   ExpectThrowWith([&] { Lqr(full.A, full.B, MatrixXd::Identity(9, 9), MatrixXd::Identity(2, 2)); },
                   "Lqr: (A, B) is not stabilisable: the uncontrollable mode at s = 0 is not");
 

@@ -7,6 +7,8 @@
 #include "twip/linear/minimal.hpp"
 #include "twip/linear/transfer_function.hpp"
 
+#include "support/robots.hpp"
+
 namespace twip::linear {
 namespace {
 
@@ -47,8 +49,8 @@ TEST(MinimalChannel, KeepsAMinimalSystem) {
 // second denominator coefficient is R/L = 474.0 for both (printed 473.8 and 474.2: no friction
 // value gives both, see docs/appendix-a-audit.md).
 TEST(MinimalChannel, AppendixTransferFunctionsFromTheFullModel) {
-  const Params& p = FindPreset("appendix-a")->params;
-  const drive::MotorParams& m = drive::FindMotorPreset("appendix-a")->params;
+  const Params& p = test::RobotA();
+  const drive::MotorParams& m = test::MotorA();
   const auto op = FindEquilibrium(p, m, Variant::kModified);
   const StateSpace sys = LinearizeVoltagePlant(p, m, Variant::kModified, op.x, op.v);
   ASSERT_EQ(sys.states(), 11);

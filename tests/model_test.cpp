@@ -6,11 +6,14 @@
 #include <numbers>
 #include <random>
 
-#include "test_states.hpp"
 #include "twip/model/dynamics.hpp"
+
+#include "support/robots.hpp"
 
 namespace twip {
 namespace {
+
+using namespace twip::test;
 
 TEST(Params, PresetsAreValid) {
   for (const Preset& p : Presets()) EXPECT_TRUE(Validate(p.params).empty()) << p.name;
@@ -44,7 +47,8 @@ TEST(Params, ValidateRejectsEachNonPhysicalKind) {
 // Upright at rest with no torque is an equilibrium; so is hanging straight down.
 TEST(Dynamics, EquilibriaHaveZeroAcceleration) {
   for (double gamma : {0.0, std::numbers::pi}) {
-    const auto a = CalcAccelerations(Table5(), Variant::kModified, MakeState(gamma, 0, 0, 0), Input{});
+    const auto a =
+        CalcAccelerations(Table5(), Variant::kModified, MakeState(gamma, 0, 0, 0), Input{});
     // sin(pi) is 1.2e-16 in doubles, times omega^2 ~ 80 1/s^2: allow 1e-13.
     EXPECT_NEAR(a.u_dot, 0, 1e-13);
     EXPECT_NEAR(a.theta_ddot, 0, 1e-13);

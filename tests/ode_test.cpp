@@ -2,28 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <new>
 #include <numbers>
 #include <string>
 #include <vector>
 
-// Counts heap allocations of this test binary, to check that stepping never allocates.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-// Out of line, so that GCC does not pair the inlined free() with a new-expression and warn
-// (-Wmismatched-new-delete false positive).
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/numbers.hpp"
 
 namespace twip::sim {
 namespace {
@@ -31,11 +15,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 // Measured numbers go to the XML report (--gtest_output=xml), in scientific notation.
-std::string Sci(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3e", v);
-  return buf;
-}
+using test::Sci;
 
 // x'' = -x as (x, v); exact (cos t, -sin t) from (1, 0).
 auto Oscillator() {
@@ -113,30 +93,6 @@ TEST(DormandPrince54, DenseOutputIsExactForQuarticSolutions) {
   Vec<1> y;
   dp.Interpolate(0.5, y);
   EXPECT_GT(std::abs(y[0] - 0.03125), 1e-4);
-}
-
-TEST(Steppers, DoNotAllocate) {
-  // Fixed-size vectors and a template rhs: zero heap allocations, in the building blocks and in
-  // whole solves without events (whatever the number of steps).
-  const long before = g_allocations.load();
-  Vec<2> x{1.0, 0.0};
-  for (int i = 0; i < 100; ++i) Rk4Step<2>(Oscillator(), 0.01 * i, x, 0.01, x);
-  DormandPrince54<2> dp;
-  dp.Reset(Oscillator(), 0.0, x);
-  for (int i = 0; i < 100; ++i) {
-    if (dp.TryStep(Oscillator(), 0.01) <= 1) dp.Accept();
-  }
-  OdeResult<2> r = SolveOde<2>(Oscillator(), 0.0, 50.0, x, Dp54(1e-10));
-  r = SolveOde<2>(Oscillator(), 0.0, 50.0, x, Rk4(1e-3));
-  EXPECT_EQ(g_allocations.load() - before, 0);
-  // With an event (cold path), the allocations are set-up only: independent of the step count.
-  const std::vector<OdeEvent<2>> ev{{"never", [](double, const Vec<2>&) { return 1.0; }, 0, true}};
-  auto count = [&](double t1) {
-    const long b = g_allocations.load();
-    SolveOde<2>(Oscillator(), 0.0, t1, x, Dp54(1e-10), ev);
-    return g_allocations.load() - b;
-  };
-  EXPECT_EQ(count(1.0), count(100.0));
 }
 
 // ---------------------------------------------------------------- harmonic oscillator

@@ -1,16 +1,16 @@
 // The speed-related guarantees of the fixed-size path: no heap allocation inside an integration
 // step, subnormals flushed during a solve, and the inline sin/cos used by the equations of motion
-// agreeing with the C library's to 1 ulp. (The timings themselves are in bench/, not here.)
+// agreeing with the C library's to 1 ulp. (The timings themselves are in bench/, not here.) The
+// allocation counter (support/allocation_counter.cpp) is compiled into this executable alone, so
+// every no-allocation test is here.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <bit>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -19,47 +19,14 @@
 #include "twip/numerics/trig.hpp"
 #include "twip/numerics/ode.hpp"
 
-// ---- allocation counting: every global operator new, and (glibc) every malloc ----
-// The replacements below allocate with malloc, so free is the matching release.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  ++g_allocations;
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-#ifdef __GLIBC__
-// Eigen's dynamic-size storage calls malloc, not operator new: count malloc as well.
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  ++g_allocations;
-  return __libc_malloc(n);
-}
-#endif
+#include "support/allocation_counter.hpp"
+#include "support/numbers.hpp"
+#include "support/robots.hpp"
 
 namespace twip {
 namespace {
 
+using namespace twip::test;
 using V9 = sim::Vec<kStateSize>;
 
 struct RobotRhs {
@@ -70,10 +37,13 @@ struct RobotRhs {
 };
 
 TEST(NoAllocation, CountingWorks) {
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   auto* p = new int(3);
   void* m = std::malloc(16);
-  const long after = g_allocations.load();
+  // The pointers escape, so that the compiler may not leave the allocations out (it may omit a
+  // new-expression or a malloc whose memory is never used).
+  asm volatile("" : : "r"(p), "r"(m) : "memory");
+  const long after = AllocationCount();
   delete p;
   std::free(m);
 #ifdef __GLIBC__
@@ -84,46 +54,88 @@ TEST(NoAllocation, CountingWorks) {
 }
 
 TEST(NoAllocation, Rk4StepsOfTheRobot) {
-  const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
+  const RobotRhs f{ModelConstants(Table5())};
   V9 x = Table6InitialState();
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int i = 0; i < 10'000; ++i) sim::Rk4Step<kStateSize>(f, 1e-3 * i, x, 1e-3, x);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
   EXPECT_TRUE(x.allFinite());
 }
 
 TEST(NoAllocation, DormandPrinceStepsOfTheRobot) {
-  const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
+  const RobotRhs f{ModelConstants(Table5())};
   sim::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
   dp.Reset(f, 0.0, V9(Table6InitialState()));
   V9 out;
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int i = 0; i < 10'000; ++i) {
     const double err = dp.TryStep(f, 1e-3);
     ASSERT_LE(err, 1.0);
     dp.Accept();
     dp.Interpolate(dp.t() - 5e-4, out);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
 }
 
 // The whole solver allocates only for its result (a fixed amount), not per step.
 TEST(NoAllocation, SolveOdeAllocationsDoNotGrowWithTheNumberOfSteps) {
-  const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
+  const RobotRhs f{ModelConstants(Table5())};
   sim::OdeOptions opt;
   opt.method = sim::Method::kRk4;
   opt.step = 1e-3;
   auto count = [&](double t1) {
-    const long before = g_allocations.load();
+    const long before = AllocationCount();
     const sim::OdeResult<kStateSize> r =
         sim::SolveOde<kStateSize>(f, 0.0, t1, V9(Table6InitialState()), opt);
     EXPECT_EQ(r.status, sim::OdeStatus::kCompleted);
-    return g_allocations.load() - before;
+    return AllocationCount() - before;
   };
   EXPECT_EQ(count(1.0), count(20.0));
   opt.method = sim::Method::kDormandPrince54;
   opt.rtol = 1e-10;
   EXPECT_EQ(count(1.0), count(20.0));
+}
+
+// x'' = -x as (x, v).
+struct OscillatorRhs {
+  void operator()(double, const sim::Vec<2>& x, sim::Vec<2>& d) const {
+    d[0] = x[1];
+    d[1] = -x[0];
+  }
+};
+
+TEST(Steppers, DoNotAllocate) {
+  // Fixed-size vectors and a template rhs: zero heap allocations, in the building blocks and in
+  // whole solves without events (whatever the number of steps).
+  const OscillatorRhs f;
+  sim::OdeOptions dp54;
+  dp54.method = sim::Method::kDormandPrince54;
+  dp54.rtol = 1e-10;
+  dp54.atol = 1e-14;
+  dp54.step = 0;
+  sim::OdeOptions rk4;
+  rk4.method = sim::Method::kRk4;
+  rk4.step = 1e-3;
+  const long before = AllocationCount();
+  sim::Vec<2> x{1.0, 0.0};
+  for (int i = 0; i < 100; ++i) sim::Rk4Step<2>(f, 0.01 * i, x, 0.01, x);
+  sim::DormandPrince54<2> dp;
+  dp.Reset(f, 0.0, x);
+  for (int i = 0; i < 100; ++i) {
+    if (dp.TryStep(f, 0.01) <= 1) dp.Accept();
+  }
+  sim::OdeResult<2> r = sim::SolveOde<2>(f, 0.0, 50.0, x, dp54);
+  r = sim::SolveOde<2>(f, 0.0, 50.0, x, rk4);
+  EXPECT_EQ(AllocationCount() - before, 0);
+  // With an event (cold path), the allocations are set-up only: independent of the step count.
+  const std::vector<sim::OdeEvent<2>> ev{
+      {"never", [](double, const sim::Vec<2>&) { return 1.0; }, 0, true}};
+  auto count = [&](double t1) {
+    const long b = AllocationCount();
+    sim::SolveOde<2>(f, 0.0, t1, x, dp54, ev);
+    return AllocationCount() - b;
+  };
+  EXPECT_EQ(count(1.0), count(100.0));
 }
 
 // ---- subnormals ----
@@ -193,7 +205,8 @@ TEST(SinCos, WithinOneUlpOfLibmOnRandomArguments) {
   }
   EXPECT_LE(worst_s, 1.0);
   EXPECT_LE(worst_c, 1.0);
-  std::cout << "max distance to libm: sin " << worst_s << " ulp, cos " << worst_c << " ulp\n";
+  RecordProperty("sin_ulp_to_libm", Sci(worst_s));
+  RecordProperty("cos_ulp_to_libm", Sci(worst_c));
 }
 
 // Below kSinCosQuarterLimit SinCos skips the reduction; that must change no bit.

@@ -8,18 +8,17 @@
 
 #include "twip/report/report.hpp"
 
+#include "support/expect.hpp"
+
 namespace {
 
 using twip::report::ParseCsv;
 using twip::report::ReportError;
 
-std::string ErrorOf(const std::string& csv) {
-  try {
-    ParseCsv(csv, "f.csv");
-  } catch (const ReportError& e) {
-    return e.what();
-  }
-  return "";
+// The message of the error that reading `csv` as f.csv throws.
+std::string CsvError(const std::string& csv) {
+  const auto e = twip::test::ErrorOf<ReportError>([&] { ParseCsv(csv, "f.csv"); }, csv);
+  return e ? e->what() : "";
 }
 
 TEST(Csv, ParsesHeaderUnitsAndRows) {
@@ -34,13 +33,16 @@ TEST(Csv, ParsesHeaderUnitsAndRows) {
 }
 
 TEST(Csv, ErrorsNameFileAndLine) {
-  EXPECT_EQ(ErrorOf("t[s],x[m]\n0,1\n0.1\n"), "f.csv:3: expected 2 values (as in the header), found 1");
-  EXPECT_EQ(ErrorOf("t[s],x[m]\n0,1\n0.1,abc\n"), "f.csv:3: column 2 (x): 'abc' is not a number");
-  EXPECT_EQ(ErrorOf("x[m],t[s]\n1,0\n"), "f.csv:1: the first column must be the time t, found 'x'");
-  EXPECT_EQ(ErrorOf("t[s],x[m],x[m]\n0,1,1\n"), "f.csv:1: column 'x' appears twice in the header");
-  EXPECT_EQ(ErrorOf("t[s],x[m]\n"), "f.csv: no data rows after the header");
-  EXPECT_EQ(ErrorOf(""), "f.csv: empty file (expected a header t[s],x[m],... and rows)");
-  EXPECT_EQ(ErrorOf("t[s],x[m]\n1,0\n0.5,0\n"), "f.csv:3: time t = 0.5 is not finite or goes backwards");
+  EXPECT_EQ(CsvError("t[s],x[m]\n0,1\n0.1\n"),
+            "f.csv:3: expected 2 values (as in the header), found 1");
+  EXPECT_EQ(CsvError("t[s],x[m]\n0,1\n0.1,abc\n"), "f.csv:3: column 2 (x): 'abc' is not a number");
+  EXPECT_EQ(CsvError("x[m],t[s]\n1,0\n"),
+            "f.csv:1: the first column must be the time t, found 'x'");
+  EXPECT_EQ(CsvError("t[s],x[m],x[m]\n0,1,1\n"), "f.csv:1: column 'x' appears twice in the header");
+  EXPECT_EQ(CsvError("t[s],x[m]\n"), "f.csv: no data rows after the header");
+  EXPECT_EQ(CsvError(""), "f.csv: empty file (expected a header t[s],x[m],... and rows)");
+  EXPECT_EQ(CsvError("t[s],x[m]\n1,0\n0.5,0\n"),
+            "f.csv:3: time t = 0.5 is not finite or goes backwards");
 }
 
 TEST(Decimate, KeepsAllWhenSmall) {
@@ -78,7 +80,8 @@ TEST(Page, EscapesStringsFromFiles) {
 
 TEST(Page, WriteReportIsAllOrNothing) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("twip-report-test-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("twip-report-test-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "run");
   std::ofstream(dir / "run" / "timeseries.csv") << "t[s],x[m]\n0,1\n1,2\n";

@@ -11,7 +11,6 @@
 #include <limits>
 #include <numbers>
 #include <random>
-#include <sstream>
 
 #include "twip/analysis/compare.hpp"
 #include "twip/drive/dc_motor.hpp"
@@ -19,8 +18,14 @@
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 
+#include "support/files.hpp"
+#include "support/numbers.hpp"
+#include "support/robots.hpp"
+
 namespace twip {
 namespace {
+
+using namespace twip::test;
 
 scenario::Scenario Table6(std::vector<std::string> sets = {}) {
   return scenario::Parse(scenario::DefaultText(), "<built-in>", sets);
@@ -130,9 +135,9 @@ TEST(Simulate, PitchLimitEventEndsTheRun) {
 }
 
 TEST(Simulate, FloorContactEventWhenTheChassisIsLongerThanTheWheelRadius) {
-  const scenario::Scenario sc = Table6({"robot.chassis_extent=0.5", "initial.gamma=0.05", "initial.u=0",
-                              "initial.theta_dot=0", "initial.gamma_dot=0",
-                              "simulation.duration=10"});
+  const scenario::Scenario sc =
+      Table6({"robot.chassis_extent=0.5", "initial.gamma=0.05", "initial.u=0",
+              "initial.theta_dot=0", "initial.gamma_dot=0", "simulation.duration=10"});
   const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_EQ(r.status, sim::OdeStatus::kTerminalEvent);
   EXPECT_EQ(r.events.at(0).name, "floor_contact");
@@ -153,9 +158,10 @@ TEST(Simulate, WarnsWhenNoSlipNeedsMoreFriction) {
 // Output grid values are sampled from the dense output: a finer grid does not move the values
 // at the shared times.
 TEST(Simulate, OutputGridDoesNotChangeTheSolution) {
-  const sim::SimulationResult a = scenario::Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.5"}));
-  const sim::SimulationResult b = scenario::Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.1",
-                                              "simulation.max_step=0.5"}));
+  const sim::SimulationResult a =
+      scenario::Simulate(Table6({"simulation.duration=5", "simulation.output_step=0.5"}));
+  const sim::SimulationResult b = scenario::Simulate(
+      Table6({"simulation.duration=5", "simulation.output_step=0.1", "simulation.max_step=0.5"}));
   ASSERT_EQ(a.samples.size(), 11u);
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     EXPECT_EQ(a.samples[i].x, b.samples[5 * i].x) << "t = " << a.samples[i].t;
@@ -165,10 +171,8 @@ TEST(Simulate, OutputGridDoesNotChangeTheSolution) {
 // ---------------------------------------------------------------------------------------------
 // Voltage-driven runs
 
-const std::filesystem::path kExamples = std::filesystem::path(TWIP_SOURCE_DIR) / "examples";
-
 scenario::Scenario VoltageStep(std::vector<std::string> sets = {}) {
-  return scenario::Load(kExamples / "appendix_a_voltage_step.toml", sets);
+  return scenario::Load(ExamplesDir() / "appendix_a_voltage_step.toml", sets);
 }
 
 // The simulator's voltage-driven run is exactly a SolveOde of drive::CalcDrivenTimeDerivatives
@@ -206,7 +210,8 @@ void ExpectSameAsDirectIntegration(scenario::Scenario sc) {
   std::vector<V> xs;
   const sim::OdeResult<N> ode = sim::SolveOde<N>(
       rhs, 0.0, sc.run.solver.duration, x0, opt, grid, [&](double, const V& x) { xs.push_back(x); },
-      std::span<const sim::OdeEvent<N>>{}, sc.run.input.signal.Breakpoints(0.0, sc.run.solver.duration));
+      std::span<const sim::OdeEvent<N>>{},
+      sc.run.input.signal.Breakpoints(0.0, sc.run.solver.duration));
   ASSERT_EQ(ode.status, sim::OdeStatus::kCompleted);
   ASSERT_EQ(r.samples.size(), xs.size());
   EXPECT_EQ(r.stats.steps_accepted, ode.stats.steps_accepted);
@@ -215,8 +220,8 @@ void ExpectSameAsDirectIntegration(scenario::Scenario sc) {
     const sim::Sample& s = r.samples[k];
     EXPECT_EQ(s.t, grid[k]);
     EXPECT_EQ(s.x, State(xs[k].template head<kStateSize>())) << "t = " << s.t;
-    const drive::MotorOutputs o = drive::CalcMotorOutputs<N>(p, m, xs[k], {sc.run.input.signal.At(s.t).ch1,
-                                                                          sc.run.input.signal.At(s.t).ch2});
+    const drive::MotorOutputs o = drive::CalcMotorOutputs<N>(
+        p, m, xs[k], {sc.run.input.signal.At(s.t).ch1, sc.run.input.signal.At(s.t).ch2});
     EXPECT_EQ(s.motor->i1, o.i1) << "t = " << s.t;
     EXPECT_EQ(s.motor->i2, o.i2) << "t = " << s.t;
     if constexpr (N == drive::kDrivenStateSize) {
@@ -234,8 +239,8 @@ TEST(SimulateVoltage, MatchesADirectIntegrationBitForBit) {
   }
   {
     SCOPED_TRACE("nxtway-gs, 9 states");
-    ExpectSameAsDirectIntegration<kStateSize>(
-        scenario::Load(kExamples / "nxtway_gs.toml", std::vector<std::string>{"simulation.duration=0.4"}));
+    ExpectSameAsDirectIntegration<kStateSize>(scenario::Load(
+        ExamplesDir() / "nxtway_gs.toml", std::vector<std::string>{"simulation.duration=0.4"}));
   }
 }
 
@@ -281,8 +286,8 @@ TEST(SimulateVoltage, MotorTableIsIgnoredForTorqueInputs) {
   const std::vector<std::string> common{"simulation.duration=2", "simulation.output_step=0.1"};
   std::vector<std::string> with = common;
   with.push_back("motor.preset=appendix-a");
-  const scenario::Scenario a = scenario::Load(kExamples / "step_torque.toml", common);
-  const scenario::Scenario b = scenario::Load(kExamples / "step_torque.toml", with);
+  const scenario::Scenario a = scenario::Load(ExamplesDir() / "step_torque.toml", common);
+  const scenario::Scenario b = scenario::Load(ExamplesDir() / "step_torque.toml", with);
   ASSERT_TRUE(b.run.plant.motor.has_value());
   const sim::SimulationResult ra = scenario::Simulate(a);
   const sim::SimulationResult rb = scenario::Simulate(b);
@@ -293,13 +298,6 @@ TEST(SimulateVoltage, MotorTableIsIgnoredForTorqueInputs) {
 }
 
 using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
-
-std::string Sci(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
-}
 
 // The terms of the energy balance of the driven plant at driven state x under voltages v:
 //   lhs      = d/dt (E_mech + 1/2 L (i1^2 + i2^2)), exact: the directional derivative of
@@ -360,9 +358,9 @@ std::vector<std::pair<Eigen::Matrix<double, N, 1>, drive::VoltageInput>> RandomP
 // closes to round-off at every state, with and without inductance, with axle friction and
 // clamped voltages.
 TEST(SimulateVoltage, EnergyBalanceIsExactForTheMotorShaftBackEmf) {
-  Params p = FindPreset("appendix-a")->params;
+  Params p = RobotA();
   p.b_axle = 0.02;
-  drive::MotorParams m = drive::FindMotorPreset("appendix-a")->params;
+  drive::MotorParams m = MotorA();
   m.back_emf_side = drive::BackEmfSide::kMotorShaft;
   m.V_max = 6;
   double worst = 0;
@@ -386,9 +384,9 @@ TEST(SimulateVoltage, EnergyBalanceIsExactForTheMotorShaftBackEmf) {
 // times the electrical power K_e i w its back-EMF absorbs, so the balance misses exactly
 // (n1 K_t - K_e) sum i w: the motors create energy.
 TEST(SimulateVoltage, EnergyBalanceFailsByTheFactorN1ForTheWheelSideBackEmf) {
-  Params p = FindPreset("appendix-a")->params;
+  Params p = RobotA();
   p.b_axle = 0.02;
-  const drive::MotorParams& m = drive::FindMotorPreset("appendix-a")->params;
+  const drive::MotorParams& m = MotorA();
   ASSERT_EQ(m.back_emf_side, drive::BackEmfSide::kWheelSide);
   EXPECT_EQ(m.n1 * m.K_t / m.K_e, 30.0);  // the factor by which power is not conserved
   double worst = 0, smallest_gap = std::numeric_limits<double>::infinity();
@@ -410,8 +408,9 @@ TEST(SimulateVoltage, EnergyBalanceFailsByTheFactorN1ForTheWheelSideBackEmf) {
 // 2.1 ms): ~1.4e-6 J at dt = 0.1 ms, and it falls as dt^2.
 TEST(SimulateVoltage, RunEnergyChangeEqualsElectricalWorkMinusLosses) {
   const auto gap_and_work = [](const std::string& dt) {
-    const scenario::Scenario sc = VoltageStep({"motor.back_emf_side=motor_shaft", "robot.b_axle=0.01",
-                                     "simulation.duration=0.5", "simulation.output_step=" + dt});
+    const scenario::Scenario sc =
+        VoltageStep({"motor.back_emf_side=motor_shaft", "robot.b_axle=0.01",
+                     "simulation.duration=0.5", "simulation.output_step=" + dt});
     const sim::SimulationResult r = scenario::Simulate(sc);
     EXPECT_TRUE(r.ok()) << r.message;
     const Params& p = sc.run.plant.robot;

@@ -5,11 +5,9 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <set>
-#include <sstream>
 #include <unistd.h>
 
 #include "twip/scenario/scenario.hpp"
@@ -17,13 +15,18 @@
 #include "twip/sweep/sampler.hpp"
 #include "twip/sweep/sweep.hpp"
 
+#include "support/files.hpp"
+#include "support/robots.hpp"
+
 namespace twip::sweep {
 namespace {
 
-const std::filesystem::path kExamples = std::filesystem::path(TWIP_SOURCE_DIR) / "examples";
+using namespace twip::test;
 
 // A sweep file placed in examples/ (so `scenario` resolves), parsed from text.
-SweepSpec Parse(const std::string& text) { return ParseSweep(text, kExamples / "test_sweep.toml"); }
+SweepSpec Parse(const std::string& text) {
+  return ParseSweep(text, ExamplesDir() / "test_sweep.toml");
+}
 
 TEST(Sampler, SplitMix64ReferenceValues) {
   // First outputs of the reference implementation (Vigna, splitmix64.c) from state 0.
@@ -107,7 +110,8 @@ TEST(Sampler, UniformAndNormalMoments) {
     sg += b, sg2 += b * b, sg4 += z * z * z * z;
   }
   const double mu = su / kN, vu = su2 / kN - mu * mu;
-  // 5 sigma bounds: mean sigma = sd/sqrt(N); variance of a uniform's sample variance ~ 0.8 var^2 / N.
+  // 5 sigma bounds: mean sigma = sd/sqrt(N); variance of a uniform's sample variance
+  // ~ 0.8 var^2 / N.
   EXPECT_NEAR(mu, 3.5, 5 * std::sqrt(0.75 / kN));
   EXPECT_NEAR(vu, 0.75, 5 * std::sqrt(0.8 * 0.75 * 0.75 / kN));
   const double mg = sg / kN, vg = sg2 / kN - mg * mg;
@@ -149,7 +153,9 @@ TEST(Sampler, TruncatedNormalRespectsBoundsAndItsMean) {
   }
   // Mean of the truncated normal: mu + sigma (phi(a) - phi(b)) / (Phi(b) - Phi(a)).
   const double a = (3.8 - 3.99) / 0.5, b = (4.5 - 3.99) / 0.5;
-  const auto phi = [](double z) { return std::exp(-0.5 * z * z) / std::sqrt(2 * std::numbers::pi); };
+  const auto phi = [](double z) {
+    return std::exp(-0.5 * z * z) / std::sqrt(2 * std::numbers::pi);
+  };
   const double expected = 3.99 + 0.5 * (phi(a) - phi(b)) / (NormalCdf(b) - NormalCdf(a));
   const double m = s / kN, sd = std::sqrt(s2 / kN - m * m);
   EXPECT_NEAR(m, expected, 5 * sd / std::sqrt(kN));
@@ -202,12 +208,13 @@ TEST(Sampler, SampleDependsOnlyOnSeedAndIndex) {
 }
 
 // "FILE:LINE: KEY: ..." for a sweep file with a defect.
-void ExpectError(const std::string& text, int line, const std::string& key, const std::string& fragment) {
+void ExpectError(const std::string& text, int line, const std::string& key,
+                 const std::string& fragment) {
   try {
     SweepPlan plan(Parse(text));
     FAIL() << "no error for:\n" << text;
   } catch (const scenario::ScenarioError& e) {
-    EXPECT_EQ(e.file, (kExamples / "test_sweep.toml").string()) << e.what();
+    EXPECT_EQ(e.file, (ExamplesDir() / "test_sweep.toml").string()) << e.what();
     EXPECT_EQ(e.line, line) << e.what();
     EXPECT_EQ(e.key, key) << e.what();
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
@@ -215,48 +222,88 @@ void ExpectError(const std::string& text, int line, const std::string& key, cons
 }
 
 TEST(SweepFile, ErrorsNameFileLineAndKey) {
-  const std::string head = "[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"monte_carlo\"\nruns = 10\n";
-  ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_chh\"\ndistribution = \"uniform\"\nlow = 1\nhigh = 2\n", 6,
-              "sweep.parameter[1].key", "unknown key 'm_chh' in [robot]");
-  ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"normal\"\nmean = 4\nstd = -1\n", 9,
-              "sweep.parameter[1].std", "must be > 0");
+  const std::string head =
+      "[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"monte_carlo\"\nruns = 10\n";
+  ExpectError(
+      head +
+          "[[sweep.parameter]]\nkey = \"robot.m_chh\"\ndistribution = \"uniform\"\nlow = 1\n"
+          "high = 2\n",
+      6, "sweep.parameter[1].key", "unknown key 'm_chh' in [robot]");
+  ExpectError(
+      head +
+          "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"normal\"\nmean = 4\n"
+          "std = -1\n",
+      9, "sweep.parameter[1].std", "must be > 0");
   ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"gauss\"\n", 7,
               "sweep.parameter[1].distribution", "unknown distribution 'gauss'");
-  ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\nhigh = 2\nmean = 3\n",
-              10, "sweep.parameter[1].mean", "does not apply");
-  ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\n", 5,
-              "sweep.parameter[1].high", "missing key 'high'");
-  ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"normal\"\nmean = 4\nstd = 0.1\nlow = 5\n",
-              10, "sweep.parameter[1].low", "truncation bounds keep only");
-  ExpectError(head + "sed = 3\n[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\nhigh = 2\n",
-              5, "sweep.sed", "unknown key 'sed' in [sweep]");
-  ExpectError("[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"grid\"\n[[sweep.parameter]]\nkey = \"initial.gamma\"\nrange = [0, 1]\n",
-              4, "sweep.parameter[1].steps", "missing key 'steps'");
-  ExpectError("[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"grid\"\n[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
-              "values = [1]\ndistribution = \"uniform\"\n",
-              7, "sweep.parameter[1].distribution", "needs mode = \"monte_carlo\"");
-  ExpectError("[sweep]\nscenario = \"missing.toml\"\nmode = \"grid\"\n[[sweep.parameter]]\nkey = \"initial.gamma\"\nvalues = [1]\n",
-              2, "sweep.scenario", "cannot read the scenario file");
-  ExpectError("[sweep]\nscenario = \"ghaffari2015_table6.toml\"\nmode = \"grid\"\n[[sweep.parameter]]\nkey = \"initial.gamma\"\nvalues = [1]\n",
-              2, "sweep.scenario", "has no [controller]");
-  ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\nhigh = 2\n"
-              "[sweep.metrics]\ninclude = [\"peak_pitch\", \"pitch_rmss\"]\n",
-              11, "sweep.metrics.include", "unknown metric 'pitch_rmss'");
-  ExpectError(head + "set = [\"robot.m_ch=-1\"]\n[[sweep.parameter]]\nkey = \"initial.gamma\"\ndistribution = \"uniform\"\nlow = 0\nhigh = 0.1\n",
-              5, "sweep.set", "robot.m_ch");
-  ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\nhigh = 2\n"
-              "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\nhigh = 2\n",
-              11, "sweep.parameter[2].key", "already swept");
-  ExpectError("[sweep]\nscenario = \"balance_lqr.toml\"\nmode = = \"grid\"\n", 3, "", "TOML syntax error");
+  ExpectError(
+      head +
+          "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\n"
+          "high = 2\nmean = 3\n",
+      10, "sweep.parameter[1].mean", "does not apply");
+  ExpectError(
+      head + "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\n", 5,
+      "sweep.parameter[1].high", "missing key 'high'");
+  ExpectError(
+      head +
+          "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"normal\"\nmean = 4\n"
+          "std = 0.1\nlow = 5\n",
+      10, "sweep.parameter[1].low", "truncation bounds keep only");
+  ExpectError(
+      head +
+          "sed = 3\n[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\n"
+          "low = 1\nhigh = 2\n",
+      5, "sweep.sed", "unknown key 'sed' in [sweep]");
+  ExpectError(
+      "[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"grid\"\n[[sweep.parameter]]\n"
+      "key = \"initial.gamma\"\nrange = [0, 1]\n",
+      4, "sweep.parameter[1].steps", "missing key 'steps'");
+  ExpectError(
+      "[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"grid\"\n[[sweep.parameter]]\n"
+      "key = \"initial.gamma\"\n"
+      "values = [1]\ndistribution = \"uniform\"\n",
+      7, "sweep.parameter[1].distribution", "needs mode = \"monte_carlo\"");
+  ExpectError(
+      "[sweep]\nscenario = \"missing.toml\"\nmode = \"grid\"\n[[sweep.parameter]]\n"
+      "key = \"initial.gamma\"\nvalues = [1]\n",
+      2, "sweep.scenario", "cannot read the scenario file");
+  ExpectError(
+      "[sweep]\nscenario = \"ghaffari2015_table6.toml\"\nmode = \"grid\"\n[[sweep.parameter]]\n"
+      "key = \"initial.gamma\"\nvalues = [1]\n",
+      2, "sweep.scenario", "has no [controller]");
+  ExpectError(
+      head +
+          "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\n"
+          "high = 2\n"
+          "[sweep.metrics]\ninclude = [\"peak_pitch\", \"pitch_rmss\"]\n",
+      11, "sweep.metrics.include", "unknown metric 'pitch_rmss'");
+  ExpectError(
+      head +
+          "set = [\"robot.m_ch=-1\"]\n[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
+          "distribution = \"uniform\"\nlow = 0\nhigh = 0.1\n",
+      5, "sweep.set", "robot.m_ch");
+  ExpectError(
+      head +
+          "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\n"
+          "high = 2\n"
+          "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = 1\n"
+          "high = 2\n",
+      11, "sweep.parameter[2].key", "already swept");
+  ExpectError("[sweep]\nscenario = \"balance_lqr.toml\"\nmode = = \"grid\"\n", 3, "",
+              "TOML syntax error");
 }
 
 std::string ShortSweep(const std::string& params, int runs = 8) {
-  return "[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"monte_carlo\"\nruns = " + std::to_string(runs) +
-         "\nseed = 5\nset = [\"simulation.duration=0.5\", \"simulation.output_step=0.01\"]\n" + params;
+  return "[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"monte_carlo\"\nruns = " +
+         std::to_string(runs) +
+         "\nseed = 5\nset = [\"simulation.duration=0.5\", \"simulation.output_step=0.01\"]\n" +
+         params;
 }
 
 TEST(SweepRun, InvalidSampleIsAnErrorRunNotAnErrorOfTheSweep) {
-  SweepPlan plan(Parse(ShortSweep("[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = -4\nhigh = 4\n")));
+  SweepPlan plan(Parse(ShortSweep(
+      "[[sweep.parameter]]\nkey = \"robot.m_ch\"\ndistribution = \"uniform\"\nlow = -4\n"
+      "high = 4\n")));
   int errors = 0, good = 0;
   for (std::int64_t i = 0; i < plan.runs(); ++i) {
     const RunRecord r = plan.Run(i);
@@ -281,9 +328,13 @@ TEST(SweepRun, InvalidSampleIsAnErrorRunNotAnErrorOfTheSweep) {
 }
 
 TEST(SweepRun, WriterPutsRowsInIndexOrderAndSummarises) {
-  SweepPlan plan(Parse(ShortSweep("[[sweep.parameter]]\nkey = \"initial.gamma\"\ndistribution = \"uniform\"\nlow = -0.2\nhigh = 0.2\n"
-                                  "[sweep.metrics]\ninclude = [\"peak_pitch\", \"energy_drawn\"]\n", 6)));
-  const auto dir = std::filesystem::temp_directory_path() / ("twip_sweep_writer_" + std::to_string(::getpid()));
+  SweepPlan plan(Parse(ShortSweep(
+      "[[sweep.parameter]]\nkey = \"initial.gamma\"\ndistribution = \"uniform\"\nlow = -0.2\n"
+      "high = 0.2\n"
+      "[sweep.metrics]\ninclude = [\"peak_pitch\", \"energy_drawn\"]\n",
+      6)));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("twip_sweep_writer_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::vector<RunRecord> recs;
   for (std::int64_t i = 0; i < 6; ++i) recs.push_back(plan.Run(i));
@@ -292,17 +343,15 @@ TEST(SweepRun, WriterPutsRowsInIndexOrderAndSummarises) {
     for (int i : {3, 1, 0, 5, 2}) w.Add(recs[static_cast<std::size_t>(i)]);  // 4 missing
     EXPECT_EQ(w.written(), 4);
     EXPECT_TRUE(std::filesystem::exists(dir / "runs.csv.partial"));
-    const nlohmann::json s = w.Finish({.interrupted = true, .wall_time = 1, .parallelism = "threads", .workers = 1});
+    const nlohmann::json s =
+        w.Finish({.interrupted = true, .wall_time = 1, .parallelism = "threads", .workers = 1});
     EXPECT_TRUE(s["interrupted"].get<bool>());
     EXPECT_EQ(s["runs"]["finished"].get<int>(), 4);
     EXPECT_EQ(s["metrics"]["peak_pitch"]["n"].get<int>(), 4);
   }
-  std::ifstream f(dir / "runs.csv");
-  std::stringstream ss;
-  ss << f.rdbuf();
   std::string expected = plan.CsvHeader();
   for (int i = 0; i < 4; ++i) expected += recs[static_cast<std::size_t>(i)].row;
-  EXPECT_EQ(ss.str(), expected);
+  EXPECT_EQ(ReadFile(dir / "runs.csv"), expected);
   EXPECT_FALSE(std::filesystem::exists(dir / "runs.csv.partial"));
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
   EXPECT_TRUE(std::filesystem::exists(dir / "sweep.toml"));
@@ -324,17 +373,10 @@ TEST(SweepRun, Quantiles) {
 
 // ---- Region of attraction --------------------------------------------------------------------
 
-std::string ReadFile(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 RoaEdge ZeroRateEdge(const std::vector<std::string>& extra, double gamma_max) {
-  const std::filesystem::path path = kExamples / "balance_lqr.toml";
-  std::vector<std::string> o = {"simulation.duration=3", "simulation.output_step=0.01", "estimator.type=true_state",
-                                "sensors.enabled=false"};
+  const std::filesystem::path path = ExamplesDir() / "balance_lqr.toml";
+  std::vector<std::string> o = {"simulation.duration=3", "simulation.output_step=0.01",
+                                "estimator.type=true_state", "sensors.enabled=false"};
   o.insert(o.end(), extra.begin(), extra.end());
   RoaOptions opt;
   opt.gamma_max = gamma_max;
@@ -361,11 +403,13 @@ TEST(Roa, UnlimitedLqrOnTrueStateRecoversAlmostToHorizontal) {
 // The pitch can only start back towards upright if the largest torque makes g'' <= 0, so no
 // controller recovers from beyond the root g* of T_max (1 + m_ch h cos g / (r M)) = m_ch g h sin g.
 double StaticEdge(double torque_limit) {
-  const Params p = FindPreset("ghaffari2015")->params;
+  const Params p = Table5();
   EXPECT_EQ(p.J_rotor, 0.0);
   const double M = p.m_ch + 2 * p.m_w + 2 * p.I1w / (p.r_w * p.r_w);
   const double T = 2 * torque_limit;
-  const auto f = [&](double g) { return p.m_ch * p.g * p.h * std::sin(g) - T * (1 + p.m_ch * p.h * std::cos(g) / (p.r_w * M)); };
+  const auto f = [&](double g) {
+    return p.m_ch * p.g * p.h * std::sin(g) - T * (1 + p.m_ch * p.h * std::cos(g) / (p.r_w * M));
+  };
   double lo = 0, hi = std::numbers::pi / 2;
   for (int k = 0; k < 100; ++k) (f(0.5 * (lo + hi)) < 0 ? lo : hi) = 0.5 * (lo + hi);
   return lo;
