@@ -1,16 +1,16 @@
 // The speed-related guarantees of the fixed-size path: no heap allocation inside an integration
 // step, subnormals flushed during a solve, and the inline sin/cos used by the equations of motion
-// agreeing with the C library's to 1 ulp. (The timings themselves are in bench/, not here.)
+// agreeing with the C library's to 1 ulp. (The timings themselves are in bench/, not here.) The
+// allocation counter (support/allocation_counter.cpp) is compiled into this executable alone, so
+// every no-allocation test is here.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <bit>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -19,52 +19,14 @@
 #include "twip/numerics/trig.hpp"
 #include "twip/numerics/ode.hpp"
 
-// ---- allocation counting: every global operator new, and (glibc) every malloc ----
-// The replacements below allocate with malloc, so free is the matching release.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  ++g_allocations;
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-#ifdef __GLIBC__
-// Eigen's dynamic-size storage calls malloc, not operator new: count malloc as well.
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  ++g_allocations;
-  return __libc_malloc(n);
-}
-#endif
+#include "support/allocation_counter.hpp"
+#include "support/numbers.hpp"
+#include "support/robots.hpp"
 
 namespace twip {
 namespace {
 
-using numerics::SinCos;
-using numerics::SinCos2;
-using numerics::SinCosT;
-using numerics::kSinCosFastLimit;
-using numerics::kSinCosQuarterLimit;
+using namespace twip::test;
 using V9 = numerics::Vec<kStateSize>;
 
 struct RobotRhs {
@@ -75,10 +37,13 @@ struct RobotRhs {
 };
 
 TEST(NoAllocation, CountingWorks) {
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   auto* p = new int(3);
   void* m = std::malloc(16);
-  const long after = g_allocations.load();
+  // The pointers escape, so that the compiler may not leave the allocations out (it may omit a
+  // new-expression or a malloc whose memory is never used).
+  asm volatile("" : : "r"(p), "r"(m) : "memory");
+  const long after = AllocationCount();
   delete p;
   std::free(m);
 #ifdef __GLIBC__
@@ -89,46 +54,88 @@ TEST(NoAllocation, CountingWorks) {
 }
 
 TEST(NoAllocation, Rk4StepsOfTheRobot) {
-  const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
+  const RobotRhs f{ModelConstants(Table5())};
   V9 x = Table6InitialState();
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int i = 0; i < 10'000; ++i) numerics::Rk4Step<kStateSize>(f, 1e-3 * i, x, 1e-3, x);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
   EXPECT_TRUE(x.allFinite());
 }
 
 TEST(NoAllocation, DormandPrinceStepsOfTheRobot) {
-  const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
+  const RobotRhs f{ModelConstants(Table5())};
   numerics::DormandPrince54<kStateSize> dp(1e-10, 1e-12);
   dp.Reset(f, 0.0, V9(Table6InitialState()));
   V9 out;
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int i = 0; i < 10'000; ++i) {
     const double err = dp.TryStep(f, 1e-3);
     ASSERT_LE(err, 1.0);
     dp.Accept();
     dp.Interpolate(dp.t() - 5e-4, out);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
 }
 
 // The whole solver allocates only for its result (a fixed amount), not per step.
 TEST(NoAllocation, SolveOdeAllocationsDoNotGrowWithTheNumberOfSteps) {
-  const RobotRhs f{ModelConstants(FindPreset("ghaffari2015")->params)};
+  const RobotRhs f{ModelConstants(Table5())};
   numerics::OdeOptions opt;
   opt.method = numerics::Method::kRk4;
   opt.step = 1e-3;
   auto count = [&](double t1) {
-    const long before = g_allocations.load();
+    const long before = AllocationCount();
     const numerics::OdeResult<kStateSize> r =
         numerics::SolveOde<kStateSize>(f, 0.0, t1, V9(Table6InitialState()), opt);
     EXPECT_EQ(r.status, numerics::OdeStatus::kCompleted);
-    return g_allocations.load() - before;
+    return AllocationCount() - before;
   };
   EXPECT_EQ(count(1.0), count(20.0));
   opt.method = numerics::Method::kDormandPrince54;
   opt.rtol = 1e-10;
   EXPECT_EQ(count(1.0), count(20.0));
+}
+
+// x'' = -x as (x, v).
+struct OscillatorRhs {
+  void operator()(double, const numerics::Vec<2>& x, numerics::Vec<2>& d) const {
+    d[0] = x[1];
+    d[1] = -x[0];
+  }
+};
+
+TEST(Steppers, DoNotAllocate) {
+  // Fixed-size vectors and a template rhs: zero heap allocations, in the building blocks and in
+  // whole solves without events (whatever the number of steps).
+  const OscillatorRhs f;
+  numerics::OdeOptions dp54;
+  dp54.method = numerics::Method::kDormandPrince54;
+  dp54.rtol = 1e-10;
+  dp54.atol = 1e-14;
+  dp54.step = 0;
+  numerics::OdeOptions rk4;
+  rk4.method = numerics::Method::kRk4;
+  rk4.step = 1e-3;
+  const long before = AllocationCount();
+  numerics::Vec<2> x{1.0, 0.0};
+  for (int i = 0; i < 100; ++i) numerics::Rk4Step<2>(f, 0.01 * i, x, 0.01, x);
+  numerics::DormandPrince54<2> dp;
+  dp.Reset(f, 0.0, x);
+  for (int i = 0; i < 100; ++i) {
+    if (dp.TryStep(f, 0.01) <= 1) dp.Accept();
+  }
+  numerics::OdeResult<2> r = numerics::SolveOde<2>(f, 0.0, 50.0, x, dp54);
+  r = numerics::SolveOde<2>(f, 0.0, 50.0, x, rk4);
+  EXPECT_EQ(AllocationCount() - before, 0);
+  // With an event (cold path), the allocations are set-up only: independent of the step count.
+  const std::vector<numerics::OdeEvent<2>> ev{
+      {"never", [](double, const numerics::Vec<2>&) { return 1.0; }, 0, true}};
+  auto count = [&](double t1) {
+    const long b = AllocationCount();
+    numerics::SolveOde<2>(f, 0.0, t1, x, dp54, ev);
+    return AllocationCount() - b;
+  };
+  EXPECT_EQ(count(1.0), count(100.0));
 }
 
 // ---- subnormals ----
@@ -192,23 +199,24 @@ TEST(SinCos, WithinOneUlpOfLibmOnRandomArguments) {
     std::uniform_real_distribution<double> d(-range, range);
     for (int i = 0; i < 200'000; ++i) {
       const double x = d(rng);
-      const SinCosT<double> sc = SinCos(x);
+      const numerics::SinCosT<double> sc = numerics::SinCos(x);
       worst_s = std::max(worst_s, UlpDistance(sc.s, std::sin(x)));
       worst_c = std::max(worst_c, UlpDistance(sc.c, std::cos(x)));
     }
   }
   EXPECT_LE(worst_s, 1.0);
   EXPECT_LE(worst_c, 1.0);
-  std::cout << "max distance to libm: sin " << worst_s << " ulp, cos " << worst_c << " ulp\n";
+  RecordProperty("sin_ulp_to_libm", Sci(worst_s));
+  RecordProperty("cos_ulp_to_libm", Sci(worst_c));
 }
 
-// Below kSinCosQuarterLimit SinCos skips the reduction; that must change no bit.
+// Below numerics::kSinCosQuarterLimit SinCos skips the reduction; that must change no bit.
 TEST(SinCos, SmallArgumentsSkipTheReductionBitForBit) {
   const auto bits = [](double d) { return std::bit_cast<std::uint64_t>(d); };
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> d(-kSinCosQuarterLimit, kSinCosQuarterLimit);
-  std::vector<double> xs = {0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e-160, -1e-8, kSinCosQuarterLimit,
-                            -kSinCosQuarterLimit, std::nextafter(kSinCosQuarterLimit, 0.0)};
+  std::uniform_real_distribution<double> d(-numerics::kSinCosQuarterLimit, numerics::kSinCosQuarterLimit);
+  std::vector<double> xs = {0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e-160, -1e-8, numerics::kSinCosQuarterLimit,
+                            -numerics::kSinCosQuarterLimit, std::nextafter(numerics::kSinCosQuarterLimit, 0.0)};
   for (int i = 0; i < 1'000'000; ++i) xs.push_back(d(rng));
   for (const double x : xs) {
     double s_full, c_full, s_small, c_small;
@@ -217,14 +225,14 @@ TEST(SinCos, SmallArgumentsSkipTheReductionBitForBit) {
     ASSERT_EQ(bits(s_small), bits(s_full)) << x;
     ASSERT_EQ(bits(c_small), bits(c_full)) << x;
     // The public paths: one angle, and two in one pass (small with small, small with large).
-    ASSERT_EQ(bits(SinCos(x).s), bits(s_full)) << x;
-    const auto [a, b] = SinCos2(x, 3.0 + x);
+    ASSERT_EQ(bits(numerics::SinCos(x).s), bits(s_full)) << x;
+    const auto [a, b] = numerics::SinCos2(x, 3.0 + x);
     ASSERT_EQ(bits(a.s), bits(s_full)) << x;
     ASSERT_EQ(bits(a.c), bits(c_full)) << x;
-    ASSERT_EQ(bits(b.s), bits(SinCos(3.0 + x).s)) << x;
-    const auto [p, q] = SinCos2(x, -x);
+    ASSERT_EQ(bits(b.s), bits(numerics::SinCos(3.0 + x).s)) << x;
+    const auto [p, q] = numerics::SinCos2(x, -x);
     ASSERT_EQ(bits(p.c), bits(c_full)) << x;
-    ASSERT_EQ(bits(q.s), bits(SinCos(-x).s)) << x;
+    ASSERT_EQ(bits(q.s), bits(numerics::SinCos(-x).s)) << x;
   }
 }
 
@@ -234,29 +242,29 @@ TEST(SinCos, SpecialArguments) {
   for (int k = -64; k <= 64; ++k) {
     for (const double dx : {0.0, 1e-12, -1e-9, 3e-7}) {
       const double x = k * (pi / 4) + dx;
-      const SinCosT<double> sc = SinCos(x);
+      const numerics::SinCosT<double> sc = numerics::SinCos(x);
       EXPECT_NEAR(sc.s, std::sin(x), 2.3e-16) << x;
       EXPECT_NEAR(sc.c, std::cos(x), 2.3e-16) << x;
     }
   }
   for (const double x : {0.0, 1e-300, -1e-20, 1e-8, 0.5, -0.785398, 2.0}) {
-    EXPECT_LE(UlpDistance(SinCos(x).s, std::sin(x)), 1.0) << x;
-    EXPECT_LE(UlpDistance(SinCos(x).c, std::cos(x)), 1.0) << x;
+    EXPECT_LE(UlpDistance(numerics::SinCos(x).s, std::sin(x)), 1.0) << x;
+    EXPECT_LE(UlpDistance(numerics::SinCos(x).c, std::cos(x)), 1.0) << x;
   }
-  EXPECT_EQ(SinCos(0.0).s, 0.0);
-  EXPECT_EQ(SinCos(0.0).c, 1.0);
+  EXPECT_EQ(numerics::SinCos(0.0).s, 0.0);
+  EXPECT_EQ(numerics::SinCos(0.0).c, 1.0);
   // Beyond the fast range and at non-finite arguments it is the library's sin/cos.
-  for (const double x : {kSinCosFastLimit * 1.5, -3e7, 1e300}) {
-    EXPECT_EQ(SinCos(x).s, std::sin(x));
-    EXPECT_EQ(SinCos(x).c, std::cos(x));
+  for (const double x : {numerics::kSinCosFastLimit * 1.5, -3e7, 1e300}) {
+    EXPECT_EQ(numerics::SinCos(x).s, std::sin(x));
+    EXPECT_EQ(numerics::SinCos(x).c, std::cos(x));
   }
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_TRUE(std::isnan(SinCos(inf).s));
-  EXPECT_TRUE(std::isnan(SinCos(-inf).c));
-  EXPECT_TRUE(std::isnan(SinCos(std::nan("")).s));
+  EXPECT_TRUE(std::isnan(numerics::SinCos(inf).s));
+  EXPECT_TRUE(std::isnan(numerics::SinCos(-inf).c));
+  EXPECT_TRUE(std::isnan(numerics::SinCos(std::nan("")).s));
   // sin^2 + cos^2 = 1 to round-off.
   for (double x = -20; x < 20; x += 0.0123) {
-    const SinCosT<double> sc = SinCos(x);
+    const numerics::SinCosT<double> sc = numerics::SinCos(x);
     EXPECT_NEAR(sc.s * sc.s + sc.c * sc.c, 1.0, 4e-16) << x;
   }
 }

@@ -5,11 +5,9 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <set>
-#include <sstream>
 #include <unistd.h>
 
 #include "twip/scenario/scenario.hpp"
@@ -23,13 +21,18 @@
 #include "twip/sweep/value.hpp"
 #include "twip/sweep/writer.hpp"
 
+#include "support/files.hpp"
+#include "support/robots.hpp"
+
 namespace twip::sweep {
 namespace {
 
-const std::filesystem::path kExamples = std::filesystem::path(TWIP_SOURCE_DIR) / "examples";
+using namespace twip::test;
 
 // A sweep file placed in examples/ (so `scenario` resolves), parsed from text.
-SweepSpec Parse(const std::string& text) { return ParseSweep(text, kExamples / "test_sweep.toml"); }
+SweepSpec Parse(const std::string& text) {
+  return ParseSweep(text, ExamplesDir() / "test_sweep.toml");
+}
 
 TEST(Sampler, SplitMix64ReferenceValues) {
   // First outputs of the reference implementation (Vigna, splitmix64.c) from state 0.
@@ -219,7 +222,7 @@ void ExpectError(const std::string& text, int line, const std::string& key,
     SweepPlan plan(Parse(text));
     FAIL() << "no error for:\n" << text;
   } catch (const scenario::ScenarioError& e) {
-    EXPECT_EQ(e.file, (kExamples / "test_sweep.toml").string()) << e.what();
+    EXPECT_EQ(e.file, (ExamplesDir() / "test_sweep.toml").string()) << e.what();
     EXPECT_EQ(e.line, line) << e.what();
     EXPECT_EQ(e.key, key) << e.what();
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
@@ -320,12 +323,9 @@ TEST(SweepRun, WriterPutsRowsInIndexOrderAndSummarises) {
     EXPECT_EQ(s["runs"]["finished"].get<int>(), 4);
     EXPECT_EQ(s["metrics"]["peak_pitch"]["n"].get<int>(), 4);
   }
-  std::ifstream f(dir / "runs.csv");
-  std::stringstream ss;
-  ss << f.rdbuf();
   std::string expected = plan.CsvHeader();
   for (int i = 0; i < 4; ++i) expected += recs[static_cast<std::size_t>(i)].row;
-  EXPECT_EQ(ss.str(), expected);
+  EXPECT_EQ(ReadFile(dir / "runs.csv"), expected);
   EXPECT_FALSE(std::filesystem::exists(dir / "runs.csv.partial"));
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
   EXPECT_TRUE(std::filesystem::exists(dir / "sweep.toml"));
@@ -347,15 +347,8 @@ TEST(SweepRun, Quantiles) {
 
 // ---- Region of attraction --------------------------------------------------------------------
 
-std::string ReadFile(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 RoaEdge ZeroRateEdge(const std::vector<std::string>& extra, double gamma_max) {
-  const std::filesystem::path path = kExamples / "balance_lqr.toml";
+  const std::filesystem::path path = ExamplesDir() / "balance_lqr.toml";
   std::vector<std::string> o = {"simulation.duration=3", "simulation.output_step=0.01",
                                 "estimator.type=true_state", "sensors.enabled=false"};
   o.insert(o.end(), extra.begin(), extra.end());
@@ -384,7 +377,7 @@ TEST(Roa, UnlimitedLqrOnTrueStateRecoversAlmostToHorizontal) {
 // The pitch can only start back towards upright if the largest torque makes g'' <= 0, so no
 // controller recovers from beyond the root g* of T_max (1 + m_ch h cos g / (r M)) = m_ch g h sin g.
 double StaticEdge(double torque_limit) {
-  const Params p = FindPreset("ghaffari2015")->params;
+  const Params p = Table5();
   EXPECT_EQ(p.J_rotor, 0.0);
   const double M = p.m_ch + 2 * p.m_w + 2 * p.I1w / (p.r_w * p.r_w);
   const double T = 2 * torque_limit;
