@@ -122,3 +122,10 @@ add_test(NAME reproduce
                  ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/reproduce_out)
 set_tests_properties(reproduce PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The installed library: cmake --install, then examples/cpp built against it with
+# find_package(twip) and run (the C++ quick start of the README).
+add_test(NAME install
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_out)
+set_tests_properties(install PROPERTIES TIMEOUT 900)

@@ -342,6 +342,71 @@ TEST(Reference, WaypointPathIsFollowedAndEnds) {
   EXPECT_EQ(last.loop->ref.u, 0.0);  // arrived
 }
 
+// ---- the closed loop with a controller of the caller's ----
+
+// The cascade PID's balance loop written against the public Controller interface: half of
+// kp gamma + kd gamma' on each wheel.
+class PitchPd : public control::Controller {
+ public:
+  PitchPd(double kp, double kd) : kp_(kp), kd_(kd) {}
+  InputValues Compute(double, const State& x, const control::ReferenceValues&) override {
+    ++ticks;
+    const double tau = 0.5 * (kp_ * x.gamma() + kd_ * x.gamma_dot());
+    return {tau, tau};
+  }
+  long ticks = 0;
+
+ private:
+  double kp_, kd_;
+};
+
+// With only the balance gains set, the built-in PID commands what PitchPd commands (its other
+// terms add exact zeros), so the user's controller in the same sampled-data loop (sensors,
+// Kalman filter, delay, torque limit) must reproduce the built-in run to the bit.
+TEST(ClosedLoop, UserControllerReproducesTheBuiltInLaw) {
+  sim::RunSpec run = scenario::Load(ExamplesDir() / "balance_pid.toml").run;
+  run.solver.duration = 3;
+  run.loop->controller.pid = {.balance_kp = 40, .balance_kd = 4};
+  const sim::SimulationResult builtin = sim::Simulate(run);
+  PitchPd pd(40, 4);
+  const sim::SimulationResult user = sim::SimulateClosedLoop(run, pd);
+  ASSERT_TRUE(builtin.ok() && user.ok());
+  ASSERT_FALSE(builtin.closed_loop->fell);
+  EXPECT_EQ(pd.ticks, builtin.closed_loop->ticks);
+  EXPECT_GT(builtin.closed_loop->saturation_time, 0);  // the torque limit acts
+  ASSERT_EQ(user.samples.size(), builtin.samples.size());
+  const auto signals = sim::Signals(false, true);
+  for (std::size_t k = 0; k < user.samples.size(); ++k) {
+    for (const sim::Signal& sig : signals) {
+      const double a = sig.get(user.samples[k]), b = sig.get(builtin.samples[k]);
+      ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << sig.name << " at t = " << user.samples[k].t;
+    }
+  }
+}
+
+// A user's estimator gets the readings of the scenario's sensors; one that reports the state
+// it is told at construction (here: upright at rest, whatever happens) makes the controller
+// blind, and the robot released at 0.2 rad falls, where the built-in Kalman filter balances it.
+TEST(ClosedLoop, UserEstimatorIsWhatTheControllerSees) {
+  struct Frozen : estimation::Estimator {
+    void OnImu(const estimation::ImuReading&) override { ++imu; }
+    void OnEncoders(const estimation::EncoderReading&) override { ++encoders; }
+    State Estimate() const override { return State(); }
+    long imu = 0, encoders = 0;
+  };
+  sim::RunSpec run = scenario::Load(ExamplesDir() / "balance_pid.toml").run;
+  run.solver.duration = 2;
+  const std::unique_ptr<control::Controller> pid = sim::MakeLoopController(run);
+  Frozen frozen;
+  const sim::SimulationResult r = sim::SimulateClosedLoop(run, *pid, &frozen);
+  EXPECT_TRUE(r.closed_loop->fell);
+  EXPECT_FALSE(sim::Simulate(run).closed_loop->fell);
+  // 500 Hz sensors until the fall: every reading was delivered.
+  EXPECT_NEAR(static_cast<double>(frozen.imu), 500 * r.closed_loop->fall_time, 2);
+  EXPECT_EQ(frozen.imu, frozen.encoders);
+  EXPECT_EQ(r.samples.back().loop->estimate, State());
+}
+
 // ---- errors of the closed-loop tables ----
 
 // Lines 1-5; the cases append tables from line 6 on.
