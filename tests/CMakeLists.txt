@@ -79,7 +79,7 @@ set_source_files_properties(batch_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psab
 
 # src/scenario: reading and defaults, overrides and templates, errors, the canonical round trip.
 twip_test(test_scenario scenario_read_test.cpp scenario_override_test.cpp
-          scenario_errors_test.cpp scenario_round_trip_test.cpp)
+          scenario_errors_test.cpp scenario_round_trip_test.cpp scenario_reference_test.cpp)
 
 # src/sweep: sampler, sweep-file errors, ordered writer, RoA against independent expectations.
 twip_test(test_sweep sweep_test.cpp)

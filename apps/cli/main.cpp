@@ -403,6 +403,9 @@ int main(int argc, char** argv) {
 
   auto* show = app.add_subcommand("scenario", "print a scenario fully resolved (preset, overrides, defaults)");
   AddScenarioArgs(show, show_args);
+  bool show_reference = false;
+  show->add_flag("--reference", show_reference,
+                 "print the reference of every table and key instead (docs/scenario-reference.md)");
 
   LinearArgs lin_args, tf_args, bode_args, step_args;
   auto* lin = app.add_subcommand("linearize", "exact linearisation (state space) about an operating point");
@@ -443,6 +446,10 @@ int main(int argc, char** argv) {
     if (*bode) return RunLinear("bode", bode_args);
     if (*step) return RunLinear("step", step_args);
     if (*show) {
+      if (show_reference) {
+        std::cout << twip::scenario::ReferenceMarkdown();
+        return 0;
+      }
       const Scenario sc = Load(show_args);
       twip::scenario::CheckDesign(sc);
       std::cout << twip::scenario::ToToml(sc);

@@ -149,6 +149,7 @@ class FieldLister {
  private:
   static std::string Num(const FieldInfo& f, double v);
   void Add(const FieldInfo& f, std::string type, std::string default_text) {
+    if (!f.default_text.empty()) default_text = std::string(f.default_text);
     fields_.push_back({section_, f, std::move(type), condition_, std::move(default_text)});
   }
   std::string section_, condition_;

@@ -65,6 +65,9 @@ struct FieldInfo {
   std::string_view required_text;  ///< what the missing message says the value is
   std::span<const std::string_view> choices;  ///< Choice: the names, in enum order
   std::string_view choice_what;  ///< Choice: what the names name, e.g. "controller type"
+  /// How the default follows from other fields when it is not a constant ("output_step",
+  /// "the robot's h"); empty: the default is the value of a default-constructed spec.
+  std::string_view default_text;
   /// Choice: the other fields of the table depend on this one (their When() conditions read it),
   /// so a reader reads it first and names it when a key is "not used by" its value.
   bool discriminator = false;

@@ -211,14 +211,15 @@ void VisitFields(ControllerSpec& c, V& v) {
            c.output);
   v.Number({.key = "torque_limit", .unit = "N*m", .doc = "per-wheel torque limit of a torque "
                                                          "command (default: none)",
-            .bound = common::Bound::kPositive, .infinity_is_none = true},
+            .bound = common::Bound::kPositive, .infinity_is_none = true, .default_text = "none"},
            c.torque_limit);
   using K = ControllerKind;
   v.When(c.kind == K::kSlidingMode, "type = smc", [&] { VisitFields(c.smc, v); });
   LinearFeedbackSpec& l = c.linear;
   v.When(c.kind == K::kLqr || c.kind == K::kDiscreteLqr, "type = lqr | dlqr", [&] {
     v.Numbers({.key = "q", .unit = "SI", .doc = "diagonal state weight on [xi, theta, gamma, u, "
-                                                "theta', gamma'] (+ the integral)"},
+                                                "theta', gamma'] (+ the integral)",
+               .default_text = "[1, 1, 10, 1, 0.1, 0.1], and 1 on the integral"},
               l.q, EffectiveQ(l));
     v.Numbers({.key = "r", .unit = "SI", .doc = "diagonal input weight on the two commands"}, l.r,
               l.r);

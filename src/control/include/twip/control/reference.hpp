@@ -39,18 +39,20 @@ void VisitFields(ReferenceSpec& r, V& v) {
            r.t_step);
   v.Number({.key = "gamma", .unit = "rad", .doc = "pitch reference", .angle = true}, r.gamma);
   v.Points({.key = "waypoints", .unit = "m", .doc = "path [[x, y], ...] from the start, followed "
-                                                    "by pure pursuit"},
+                                                    "by pure pursuit",
+             .default_text = "none"},
            r.waypoints);
   v.When(r.waypoints.empty(), "no waypoints", [&] {
     v.OptionalNumber({.key = "position", .unit = "m", .doc = "travelled-distance reference "
-                                                             "(instead of u)"},
+                                                             "(instead of u)",
+                      .default_text = "none"},
                      r.position, std::nullopt);
     v.When(!r.position, "no position", [&] {
       v.Number({.key = "u", .unit = "m/s", .doc = "speed reference"}, r.u);
     });
     v.OptionalNumber({.key = "theta", .unit = "rad", .doc = "heading reference (instead of "
                                                             "theta_dot)",
-                      .angle = true},
+                      .angle = true, .default_text = "none"},
                      r.theta, std::nullopt);
     v.When(!r.theta, "no theta", [&] {
       v.Number({.key = "theta_dot", .unit = "rad/s", .doc = "heading-rate reference",

@@ -56,7 +56,8 @@ inline constexpr std::string_view kHeadingRateSources[] = {"encoders", "gyro"};
 /// [sensors]
 template <class V>
 void VisitFields(SensorSpec& s, V& v) {
-  v.Bool({.key = "enabled", .doc = "simulate the sensors (the table's presence enables them)"},
+  v.Bool({.key = "enabled", .doc = "simulate the sensors (the table's presence enables them)",
+          .default_text = "true in a [sensors] table"},
          s.enabled);
   v.Integer({.key = "seed", .unit = "1", .doc = "seeds every noise source",
              .bound = common::Bound::kNonNegative, .range_text = "must be an integer >= 0"},

@@ -106,6 +106,10 @@ std::string_view DefaultText();
 /// Scenario (except `source` and `origin`).
 std::string ToToml(const Scenario& s);
 
+/// The scenario file reference in Markdown (docs/scenario-reference.md): every table and key with
+/// its type, unit, default, allowed values, configuration and meaning, from the field lists.
+std::string ReferenceMarkdown();
+
 /// The ScenarioError of a FieldError of s.run ("controller.q": the line of that key, or of its
 /// table, or of the override that set it), as Parse would report it.
 ScenarioError Locate(const Scenario& s, const FieldError& error);

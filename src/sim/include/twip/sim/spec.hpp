@@ -162,7 +162,8 @@ void VisitFields(SolverSpec& s, V& v) {
            s.method);
   v.OptionalNumber({.key = "step", .unit = "s",
                     .doc = "rk4: the fixed step; dopri5: the initial step (0: automatic); "
-                           "default min(1e-3, output_step)"},
+                           "default min(1e-3, output_step)",
+                    .default_text = "min(1e-3, output_step)"},
                    s.step, s.Step());
   v.Number({.key = "rtol", .unit = "1", .doc = "dopri5: relative tolerance of the local error",
             .bound = common::Bound::kPositive},
@@ -173,7 +174,7 @@ void VisitFields(SolverSpec& s, V& v) {
            s.atol);
   v.OptionalNumber({.key = "max_step", .unit = "s", .doc = "dopri5: largest step; default "
                                                            "output_step",
-                    .bound = common::Bound::kPositive},
+                    .bound = common::Bound::kPositive, .default_text = "output_step"},
                    s.max_step, s.MaxStep());
 }
 
@@ -183,7 +184,8 @@ void VisitFields(EventSpec& e, V& v) {
   v.OptionalNumber({.key = "pitch_limit", .unit = "rad", .doc = "end the run when |pitch| "
                                                                 "exceeds this (default: none)",
                     .bound = common::Bound::kRange, .lo = 0, .hi = 3.141592653589793,
-                    .lo_open = true, .range_text = "must be in (0, pi] rad, got {}", .angle = true},
+                    .lo_open = true, .range_text = "must be in (0, pi] rad, got {}", .angle = true,
+                    .default_text = "none"},
                    e.pitch_limit, std::nullopt);
   v.Bool({.key = "floor_contact", .doc = "end the run when the chassis touches the floor"},
          e.floor_contact);
@@ -213,7 +215,8 @@ void VisitFields(DisturbanceSpec& d, const Params& robot, V& v) {
     v.Number({.key = "push_force_x", .unit = "N", .doc = "force forward (frame 1)"}, p.force_x);
     v.Number({.key = "push_force_y", .unit = "N", .doc = "force to the left (frame 1)"}, p.force_y);
     v.OptionalNumber({.key = "push_height", .unit = "m", .doc = "where it acts, on the chassis "
-                                                                "axis above the axle; default h"},
+                                                                "axis above the axle; default h",
+                      .default_text = "the robot's h"},
                      p.height, p.height.value_or(robot.h));
   });
   v.Group("payload_", d.payload, [&](PayloadSpec& p) {
@@ -224,7 +227,8 @@ void VisitFields(DisturbanceSpec& d, const Params& robot, V& v) {
               .required = true, .required_text = "missing: the payload's mass [kg]"},
              p.mass);
     v.OptionalNumber({.key = "payload_height", .unit = "m", .doc = "where it sits, on the chassis "
-                                                                   "axis above the axle; default h"},
+                                                                   "axis above the axle; default h",
+                      .default_text = "the robot's h"},
                      p.height, p.height.value_or(robot.h));
   });
   v.Number({.key = "slope", .unit = "rad", .doc = "floor inclination",
