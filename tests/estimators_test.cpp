@@ -1,6 +1,7 @@
 // The estimators (complementary and Kalman pitch filters, the state estimator) against their
 // discrete transfer functions, statistical consistency and quantisation bounds along prescribed
 // motions; and the errors of bad sensor and estimator parameters.
+#include "twip/common/random.hpp"
 #include "twip/estimation/estimators.hpp"
 
 #include <gtest/gtest.h>
@@ -129,7 +130,7 @@ TEST(PitchKalmanFilter, ErrorIsConsistentWithItsCovariance) {
   PitchKalmanParams kp = PitchKalmanParams::FromImu(ip, p.g);
   kp.initial_bias_std = 0.02;
   std::mt19937_64 gen(555);
-  GaussianSource prior(556);
+  common::SequentialStream prior(556);
   const State x = MakeState(-0.12, 0, 0, 0);
   double nees = 0, ng = 0, nb = 0;
   for (int s = 0; s < M; ++s) {

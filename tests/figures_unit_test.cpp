@@ -20,6 +20,7 @@
 namespace {
 
 using namespace twip::report;
+using namespace twip::reproduce;
 
 struct Point {
   double x, y;

@@ -100,11 +100,11 @@ vc = (0.5 * (svvv + svuu) * suu - 0.5 * (suuu + suvv) * suv) / det
 R = math.sqrt(uc * uc + vc * vc + (suu + svv) / n)
 fc = cl["mm_based"]["final_circle"]
 near("MM-based final circle radius (refit)", fc["radius"], R, 1e-4)
-near("MM-based final circle centre x (refit)", fc["cx"], uc + mx, 1e-4)
-near("MM-based final circle centre y (refit)", fc["cy"], vc + my, 1e-4)
+near("MM-based final circle centre x (refit)", fc["centre_x"], uc + mx, 1e-4)
+near("MM-based final circle centre y (refit)", fc["centre_y"], vc + my, 1e-4)
 near("centre distance", cl["centre_distance"],
-     math.hypot(fc["cx"] - cl["cm_based"]["final_circle"]["cx"],
-                fc["cy"] - cl["cm_based"]["final_circle"]["cy"]), 1e-12)
+     math.hypot(fc["centre_x"] - cl["cm_based"]["final_circle"]["centre_x"],
+                fc["centre_y"] - cl["cm_based"]["final_circle"]["centre_y"]), 1e-12)
 for f in fails:
     print("FAILED:", f)
 sys.exit(1 if fails else 0)

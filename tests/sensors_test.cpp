@@ -1,6 +1,7 @@
 // The sensors (IMU and wheel encoders) and their random numbers against closed forms, finite
 // differences of the inertial motion and statistical bounds (each bound is stated with its
 // confidence next to the check).
+#include "twip/common/random.hpp"
 #include "twip/estimation/sensors.hpp"
 
 #include <gtest/gtest.h>
@@ -132,11 +133,11 @@ TEST(ImuPhysics, MatchesFiniteDifferencesOfInertialMotion) {
 
 // ---- random numbers ----
 
-TEST(GaussianSource, UniformIsA53BitGridOnTheHalfOpenUnitInterval) {
-  GaussianSource g(1);
+TEST(SequentialStream, UniformIsA53BitGridOnTheHalfOpenUnitInterval) {
+  common::SequentialStream g(1);
   std::mt19937_64 ref(1);
   for (int i = 0; i < 1000; ++i) {
-    const double u = g.Uniform();
+    const double u = g.Uniform01();
     EXPECT_EQ(u, static_cast<double>(ref() >> 11) / 9007199254740992.0);
     EXPECT_GE(u, 0);
     EXPECT_LT(u, 1);
@@ -145,8 +146,8 @@ TEST(GaussianSource, UniformIsA53BitGridOnTheHalfOpenUnitInterval) {
 
 // Moments of 1e6 deviates: the mean has std 1/sqrt(n) = 1e-3, the variance sqrt(2/n) = 1.4e-3,
 // the 4th moment (kurtosis 3) sqrt(96/n) = 9.8e-3; bounds at 4 sigma.
-TEST(GaussianSource, NormalHasStandardMoments) {
-  GaussianSource g(2024);
+TEST(SequentialStream, NormalHasStandardMoments) {
+  common::SequentialStream g(2024);
   const int n = 1000000;
   double m1 = 0, m2 = 0, m4 = 0;
   for (int i = 0; i < n; ++i) {
@@ -163,8 +164,8 @@ TEST(GaussianSource, NormalHasStandardMoments) {
 // Pins the generator: any change of the bit source or of the normal method changes these values
 // (recorded from this implementation; std::mt19937_64 is fully specified by the standard, and the
 // polar method uses only IEEE arithmetic, sqrt and log).
-TEST(GaussianSource, FirstDeviatesOfAFixedSeedArePinned) {
-  GaussianSource g(12345);
+TEST(SequentialStream, FirstDeviatesOfAFixedSeedArePinned) {
+  common::SequentialStream g(12345);
   EXPECT_EQ(g.Normal(), -0x1.af67d7c87a9c6p+0);
   EXPECT_EQ(g.Normal(), -0x1.2dace9b522c84p+0);
   EXPECT_EQ(g.Normal(), 0x1.d537046ea937p+0);

@@ -78,10 +78,10 @@ TEST(Simulate, Table6ConventionalPathIsACircleAndModifiedIsNot) {
   scenario::Scenario cm = mm;
   mm.run.plant.variant = Variant::kModified;
   cm.run.plant.variant = Variant::kConventional;
-  const RunComparison c = CompareRuns(scenario::Simulate(mm), scenario::Simulate(cm));
+  const analysis::RunComparison c = analysis::CompareRuns(scenario::Simulate(mm), scenario::Simulate(cm));
   ASSERT_GT(c.samples, 1000u);
-  const CircleFit& fm = c.path_a;
-  const CircleFit& fc = c.path_b;
+  const analysis::CircleFit& fm = c.path_a;
+  const analysis::CircleFit& fc = c.path_b;
   // Measured: CM radius 5.31 m, max off-circle 0.025 m (0.5 %); MM best circle 2.54 m with RMS
   // off-circle 0.22 m (8.6 %): a precessing rosette filling an annulus about 1 m wide.
   EXPECT_LT(fc.max_residual / fc.radius, 0.01) << "CM radius " << fc.radius;
@@ -259,7 +259,7 @@ TEST(SimulateVoltage, ExampleRunsAndFallsToThePitchLimit) {
     EXPECT_EQ(s.motor->V2, s.motor->V1);
   }
   // CSV: the mechanical columns, then the 7 motor columns.
-  const std::string csv = FormatCsv(r);
+  const std::string csv = io::FormatCsv(r);
   const std::string header = csv.substr(0, csv.find('\n'));
   EXPECT_EQ(header.rfind("t[s],x[m],", 0), 0u);
   EXPECT_NE(header.find(",gamma_wrapped[rad],V1[V],V2[V],i1[A],i2[A],omega_m1[rad/s],"
@@ -267,7 +267,7 @@ TEST(SimulateVoltage, ExampleRunsAndFallsToThePitchLimit) {
             std::string::npos)
       << header;
   EXPECT_EQ(sim::Signals(true).size(), sim::Signals().size() + 7);
-  const nlohmann::json j = SummaryJson(sc, r);
+  const nlohmann::json j = io::SummaryJson(sc, r);
   EXPECT_EQ(j["scenario"]["input_quantity"], "voltage");
   EXPECT_EQ(j["motor"]["preset"], "appendix-a");
   EXPECT_EQ(j["motor"]["back_emf_side"], "wheel_side");
@@ -292,8 +292,8 @@ TEST(SimulateVoltage, MotorTableIsIgnoredForTorqueInputs) {
   const sim::SimulationResult ra = scenario::Simulate(a);
   const sim::SimulationResult rb = scenario::Simulate(b);
   EXPECT_FALSE(rb.motor.has_value());
-  EXPECT_EQ(FormatCsv(ra), FormatCsv(rb));
-  EXPECT_EQ(FormatCsv(rb).find("V1[V]"), std::string::npos);
+  EXPECT_EQ(io::FormatCsv(ra), io::FormatCsv(rb));
+  EXPECT_EQ(io::FormatCsv(rb).find("V1[V]"), std::string::npos);
   EXPECT_FALSE(rb.samples.front().motor.has_value());
 }
 

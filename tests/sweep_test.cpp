@@ -12,7 +12,7 @@
 
 #include "twip/scenario/scenario.hpp"
 #include "twip/sweep/plan.hpp"
-#include "twip/sweep/random.hpp"
+#include "twip/common/random.hpp"
 #include "twip/sweep/record.hpp"
 #include "twip/sweep/roa.hpp"
 #include "twip/sweep/sampler.hpp"
@@ -37,9 +37,9 @@ SweepSpec Parse(const std::string& text) {
 TEST(Sampler, SplitMix64ReferenceValues) {
   // First outputs of the reference implementation (Vigna, splitmix64.c) from state 0.
   std::uint64_t s = 0;
-  EXPECT_EQ(SplitMix64(s), 0xE220A8397B1DCDAFULL);
-  EXPECT_EQ(SplitMix64(s), 0x6E789E6AA1B965F4ULL);
-  EXPECT_EQ(SplitMix64(s), 0x06C45D188009454FULL);
+  EXPECT_EQ(common::SplitMix64(s), 0xE220A8397B1DCDAFULL);
+  EXPECT_EQ(common::SplitMix64(s), 0x6E789E6AA1B965F4ULL);
+  EXPECT_EQ(common::SplitMix64(s), 0x06C45D188009454FULL);
 }
 
 TEST(Sampler, GridEnumeratesLastParameterFastest) {
@@ -109,7 +109,7 @@ TEST(Sampler, UniformAndNormalMoments) {
   g.mean = 3.99, g.std = 0.2;
   double su = 0, su2 = 0, sg = 0, sg2 = 0, sg4 = 0;
   for (int i = 0; i < kN; ++i) {
-    RunStream r1(7, static_cast<std::uint64_t>(i), 0), r2(7, static_cast<std::uint64_t>(i), 1);
+    common::CounterStream r1(7, static_cast<std::uint64_t>(i), 0), r2(7, static_cast<std::uint64_t>(i), 1);
     const double a = Draw(u, r1).f, b = Draw(g, r2).f;
     ASSERT_GE(a, 2.0);
     ASSERT_LT(a, 5.0);
@@ -134,7 +134,7 @@ TEST(Sampler, IntegerUniformCoversTheRangeEvenly) {
   constexpr int kN = 100000;
   std::map<std::int64_t, int> count;
   for (int i = 0; i < kN; ++i) {
-    RunStream r(1, static_cast<std::uint64_t>(i), 0);
+    common::CounterStream r(1, static_cast<std::uint64_t>(i), 0);
     const Value v = Draw(p, r);
     ASSERT_EQ(v.kind, Value::Kind::kInteger);
     ++count[v.i];
@@ -153,7 +153,7 @@ TEST(Sampler, TruncatedNormalRespectsBoundsAndItsMean) {
   constexpr int kN = 100000;
   double s = 0, s2 = 0;
   for (int i = 0; i < kN; ++i) {
-    RunStream r(3, static_cast<std::uint64_t>(i), 0);
+    common::CounterStream r(3, static_cast<std::uint64_t>(i), 0);
     const double v = Draw(p, r).f;
     ASSERT_GE(v, 3.8);
     ASSERT_LE(v, 4.5);

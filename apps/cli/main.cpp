@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "twip/analysis/compare.hpp"
+#include "twip/common/text.hpp"
 #include "cli/sweep_commands.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/io/linear_output.hpp"
@@ -50,7 +51,7 @@ std::filesystem::path OutDir(const std::string& out, const Scenario& sc) {
   return out.empty() ? std::filesystem::path("results") / sc.name : std::filesystem::path(out);
 }
 
-std::string FormatComparison(const twip::RunComparison& c) {
+std::string FormatComparison(const twip::analysis::RunComparison& c) {
   std::ostringstream os;
   os.precision(6);
   os << "modified vs conventional over " << c.t_end << " s (" << c.samples << " samples):\n"
@@ -58,7 +59,7 @@ std::string FormatComparison(const twip::RunComparison& c) {
      << c.max_distance << " m at t = " << c.t_max_distance << " s; RMS " << c.rms_distance
      << " m\n"
      << "  final heading difference " << c.final_heading_difference << " rad\n";
-  const auto circle = [&](const char* name, const twip::CircleFit& f) {
+  const auto circle = [&](const char* name, const twip::analysis::CircleFit& f) {
     os << "  " << name << " path: best circle radius " << f.radius << " m, centre ("
        << f.cx << ", " << f.cy << "), RMS off-circle " << f.rms_residual << " m (max "
        << f.max_residual << " m)\n";
@@ -91,8 +92,8 @@ int RunReport(const std::vector<std::string>& dirs, const std::string& out,
 
 int RunReproduce(const std::string& name, const std::string& out, const std::string& figures,
                  bool quiet) {
-  const twip::report::ReproductionResult r =
-      twip::report::Reproduce(name, {.out_dir = out, .figures_dir = figures});
+  const twip::reproduce::ReproductionResult r =
+      twip::reproduce::Reproduce(name, {.out_dir = out, .figures_dir = figures});
   if (!quiet) {
     std::cout << r.text << "written to " << r.dir.string()
               << "/ (report.html, reproduction.json)\n";
@@ -109,10 +110,10 @@ int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool 
   std::optional<twip::sim::IntegrationError> err;
   if (error_estimate) err = twip::sim::EstimateIntegrationError(sc.run, r);
   const auto dir = OutDir(out, sc);
-  twip::WriteRun(dir, sc, r, err ? &*err : nullptr);
+  twip::io::WriteRun(dir, sc, r, err ? &*err : nullptr);
   if (report) twip::report::WriteReport({dir}, dir / "report.html", {});
   if (!quiet) {
-    std::cout << twip::FormatSummaryText(sc, r);
+    std::cout << twip::io::FormatSummaryText(sc, r);
     if (err) {
       std::cout << "  integration error vs " << err->reference << ": position " << err->max_position
                 << " m, angles " << err->max_angle << " rad, speed " << err->max_speed
@@ -130,14 +131,14 @@ int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet, bool r
   cm.run.plant.variant = twip::Variant::kConventional;
   const twip::sim::SimulationResult rm = twip::scenario::Simulate(mm);
   const twip::sim::SimulationResult rc = twip::scenario::Simulate(cm);
-  const twip::RunComparison c = twip::CompareRuns(rm, rc);
+  const twip::analysis::RunComparison c = twip::analysis::CompareRuns(rm, rc);
   const auto dir = OutDir(out, mm);
-  twip::WriteRun(dir / "modified", mm, rm);
-  twip::WriteRun(dir / "conventional", cm, rc);
-  twip::WriteFileAtomically(dir / "comparison.json", twip::ComparisonJson(c).dump(2) + "\n");
+  twip::io::WriteRun(dir / "modified", mm, rm);
+  twip::io::WriteRun(dir / "conventional", cm, rc);
+  twip::io::WriteFileAtomically(dir / "comparison.json", twip::io::ComparisonJson(c).dump(2) + "\n");
   if (report) twip::report::WriteReport({dir / "modified", dir / "conventional"}, dir / "report.html", {});
   if (!quiet) {
-    std::cout << twip::FormatSummaryText(mm, rm) << twip::FormatSummaryText(cm, rc)
+    std::cout << twip::io::FormatSummaryText(mm, rm) << twip::io::FormatSummaryText(cm, rc)
               << FormatComparison(c) << "  written to " << dir.string() << "/"
               << (report ? " (with report.html)" : "") << "\n";
   }
@@ -158,17 +159,15 @@ int RunPresets(const std::string& name) {
   }
   std::cout << "# " << p->source << "\n[robot]\npreset = \"" << p->name << "\"\n";
   for (const twip::ParamField& f : twip::ParamFields()) {
-    char v[32];
-    *std::to_chars(v, v + sizeof v - 1, p->params.*f.member).ptr = '\0';  // shortest exact form
-    std::printf("%-15s = %-22s # [%s] %s\n", std::string(f.name).c_str(), v,
+    const std::string v = twip::common::FormatShortest(p->params.*f.member);
+    std::printf("%-15s = %-22s # [%s] %s\n", std::string(f.name).c_str(), v.c_str(),
                 std::string(f.unit).c_str(), std::string(f.description).c_str());
   }
   if (const twip::drive::MotorPreset* m = twip::drive::FindMotorPreset(name)) {
     std::cout << "\n# " << m->source << "\n[motor]\npreset = \"" << m->name << "\"\n";
     for (const twip::drive::MotorParamField& f : twip::drive::MotorParamFields()) {
-      char v[32];
-      *std::to_chars(v, v + sizeof v - 1, m->params.*f.member).ptr = '\0';
-      std::printf("%-15s = %-22s # [%s] %s\n", std::string(f.name).c_str(), v,
+      const std::string v = twip::common::FormatShortest(m->params.*f.member);
+      std::printf("%-15s = %-22s # [%s] %s\n", std::string(f.name).c_str(), v.c_str(),
                   std::string(f.unit).c_str(), std::string(f.description).c_str());
     }
     std::printf("%-15s = %-22s # which side of the gear the back-EMF constant is on\n", "back_emf_side",
@@ -305,7 +304,7 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
   }
 }
 
-std::vector<twip::linear::Channel> Channels(const twip::linear::StateSpace& sys, const LinearArgs& a) {
+std::vector<twip::io::Channel> Channels(const twip::linear::StateSpace& sys, const LinearArgs& a) {
   std::vector<int> ins, outs;
   try {
     if (a.inputs.empty()) {
@@ -317,7 +316,7 @@ std::vector<twip::linear::Channel> Channels(const twip::linear::StateSpace& sys,
   } catch (const std::invalid_argument& e) {
     throw BadInput(e.what());
   }
-  std::vector<twip::linear::Channel> ch;
+  std::vector<twip::io::Channel> ch;
   for (int o : outs)
     for (int i : ins) ch.push_back({i, o});
   return ch;
@@ -327,27 +326,27 @@ void Emit(const std::string& text, const std::string& out) {
   if (out.empty()) {
     std::cout << text;
   } else {
-    twip::WriteFileAtomically(out, text);
+    twip::io::WriteFileAtomically(out, text);
   }
 }
 
 int RunLinear(const std::string& what, const LinearArgs& a) {
   const twip::linear::StateSpace sys = BuildLinearModel(a);
   if (what == "linearize") {
-    Emit(a.json ? twip::linear::StateSpaceJson(sys).dump(2) + "\n" : twip::linear::FormatStateSpace(sys), a.out);
+    Emit(a.json ? twip::io::StateSpaceJson(sys).dump(2) + "\n" : twip::io::FormatStateSpace(sys), a.out);
     return 0;
   }
   const auto ch = Channels(sys, a);
   if (what == "tf") {
-    Emit(a.json ? twip::linear::TransferFunctionsJson(sys, ch).dump(2) + "\n"
-                : twip::linear::FormatTransferFunctions(sys, ch),
+    Emit(a.json ? twip::io::TransferFunctionsJson(sys, ch).dump(2) + "\n"
+                : twip::io::FormatTransferFunctions(sys, ch),
          a.out);
   } else if (what == "bode") {
     if (!(a.w_min > 0 && a.w_max > a.w_min && a.points >= 2)) throw BadInput("need 0 < --wmin < --wmax and --points >= 2");
-    Emit(twip::linear::FormatBodeCsv(sys, ch, twip::linear::LogSpace(a.w_min, a.w_max, a.points)), a.out);
+    Emit(twip::io::FormatBodeCsv(sys, ch, twip::linear::LogSpace(a.w_min, a.w_max, a.points)), a.out);
   } else {
     if (!(a.dt > 0 && a.t_end > 0)) throw BadInput("need --dt > 0 and --t-end > 0");
-    Emit(twip::linear::FormatStepCsv(sys, ch, a.t_end, a.dt, a.impulse), a.out);
+    Emit(twip::io::FormatStepCsv(sys, ch, a.t_end, a.dt, a.impulse), a.out);
   }
   return 0;
 }

@@ -11,7 +11,7 @@ list(TRANSFORM embedded_files REPLACE "^[^=]*=" "")
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py text
-          ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp twip::report::embedded ${embedded}
+          ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp twip::reproduce::embedded ${embedded}
   DEPENDS ${embedded_files} ${PROJECT_SOURCE_DIR}/cmake/embed_text.py
   COMMENT "Embedding the scenarios and the paper data of twip reproduce")
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

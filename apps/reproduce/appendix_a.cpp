@@ -23,7 +23,7 @@
 // Designated initializers leave the other members at their defaults, on purpose.
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
-namespace twip::report {
+namespace twip::reproduce {
 namespace {
 
 namespace fs = std::filesystem;
@@ -437,15 +437,15 @@ Page AppendixA(const fs::path& dir) {
   page.experiments.push_back(StepResponses(page, data, printed, plant));
 
   // The linear-analysis files, as `twip tf --json`, `twip bode`, `twip step` write them.
-  std::vector<linear::Channel> channels;
+  std::vector<io::Channel> channels;
   for (const PrintedTf& p : printed)
     channels.push_back({plant.v2, linear::OutputIndex(plant.sys, p.output)});
-  WriteFileAtomically(dir / "tf.json",
-                      linear::TransferFunctionsJson(plant.sys, channels).dump(2) + "\n");
-  WriteFileAtomically(dir / "bode.csv", linear::FormatBodeCsv(plant.sys, channels, omega));
-  WriteFileAtomically(dir / "step.csv",
-                      linear::FormatStepCsv(plant.sys, channels, kStepEnd, kStepDt));
+  io::WriteFileAtomically(dir / "tf.json",
+                      io::TransferFunctionsJson(plant.sys, channels).dump(2) + "\n");
+  io::WriteFileAtomically(dir / "bode.csv", io::FormatBodeCsv(plant.sys, channels, omega));
+  io::WriteFileAtomically(dir / "step.csv",
+                      io::FormatStepCsv(plant.sys, channels, kStepEnd, kStepDt));
   return page;
 }
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

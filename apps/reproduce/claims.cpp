@@ -4,7 +4,7 @@
 
 #include <charconv>
 
-namespace twip::report {
+namespace twip::reproduce {
 
 Table ClaimsTable(std::string title, const std::vector<Claim>& claims) {
   Table t{std::move(title), {"claim", "paper", "measured (twip)", "verdict", "explanation"}, {}, 3};
@@ -119,4 +119,4 @@ Page PaperData::NewPage(std::string id) const {
   return page;
 }
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

@@ -11,9 +11,9 @@
 #include <string_view>
 #include <vector>
 
-#include "twip/report/page.hpp"
+#include "report_model.hpp"
 
-namespace twip::report {
+namespace twip::reproduce {
 
 struct Claim {
   std::string claim, paper, measured, verdict, explanation;
@@ -68,4 +68,4 @@ class PaperData {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

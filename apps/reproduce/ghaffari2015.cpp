@@ -17,7 +17,7 @@
 // Designated initializers leave the other members at their defaults, on purpose.
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
-namespace twip::report {
+namespace twip::reproduce {
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,14 +32,6 @@ constexpr int kOpen[] = {0, 1};
 constexpr int kClosed[] = {2, 3};
 
 // ---- Measures -----------------------------------------------------------------------------
-
-nlohmann::json CircleJson(const CircleFit& c) {
-  return {{"radius", c.radius},
-          {"cx", c.cx},
-          {"cy", c.cy},
-          {"rms_residual", c.rms_residual},
-          {"max_residual", c.max_residual}};
-}
 
 std::pair<double, double> MinMax(const std::vector<double>& v) {
   if (v.empty()) return {NAN, NAN};
@@ -63,14 +55,14 @@ std::vector<const sim::Sample*> FinalSamples(const sim::SimulationResult& r, dou
 }
 
 // Circle through the path over the last `window` seconds of a run.
-CircleFit FinalCircle(const sim::SimulationResult& r, double window) {
+analysis::CircleFit FinalCircle(const sim::SimulationResult& r, double window) {
   std::vector<double> x, y;
   for (const sim::Sample* s : FinalSamples(r, window)) {
     x.push_back(s->x.x());
     y.push_back(s->x.y());
   }
   if (x.size() < 3) return {.radius = NAN};
-  return FitCircle(x, y);
+  return analysis::FitCircle(x, y);
 }
 
 const sim::TrackingMetric* Metric(const sim::SimulationResult& r, std::string_view name) {
@@ -108,7 +100,7 @@ scenario::Scenario Example(std::string_view text, const char* file, std::vector<
 struct OpenLoop {
   scenario::Scenario mm, eq;              // Table 6 as printed; with the wheel inertia of equations (14)
   sim::SimulationResult rm, rc, re;  // the MM, the CM, the MM with eq
-  RunComparison cmp;            // MM (path_a) against CM (path_b)
+  analysis::RunComparison cmp;            // MM (path_a) against CM (path_b)
   EnergyT<double> e5, e14;      // initial energies with Table 5's and eq's wheel inertia
 };
 
@@ -121,20 +113,20 @@ OpenLoop RunOpenLoop(Page& page, const fs::path& dir) {
   o.rm = scenario::Simulate(o.mm);
   o.rc = scenario::Simulate(cm);
   o.re = scenario::Simulate(o.eq);
-  o.cmp = CompareRuns(o.rm, o.rc);
+  o.cmp = analysis::CompareRuns(o.rm, o.rc);
   o.e5 = o.rm.samples.front().energy;
   o.e14 = o.re.samples.front().energy;
   AddRun(page, dir / "table6" / "modified", o.mm, o.rm, "MM (modified model)");
   AddRun(page, dir / "table6" / "conventional", cm, o.rc, "CM (conventional model)");
-  WriteRun(dir / "table6" / "modified-eq14", o.eq, o.re);  // for the energies only
-  WriteFileAtomically(dir / "table6" / "comparison.json", ComparisonJson(o.cmp).dump(2) + "\n");
+  io::WriteRun(dir / "table6" / "modified-eq14", o.eq, o.re);  // for the energies only
+  io::WriteFileAtomically(dir / "table6" / "comparison.json", io::ComparisonJson(o.cmp).dump(2) + "\n");
   return o;
 }
 
 nlohmann::json OpenLoopJson(const OpenLoop& o, const PaperData& d) {
-  const auto run = [](const sim::SimulationResult& r, const CircleFit& c) {
+  const auto run = [](const sim::SimulationResult& r, const analysis::CircleFit& c) {
     const auto [td0, td1] = StateRange(r, kThetaDot);
-    return nlohmann::json{{"circle", CircleJson(c)},
+    return nlohmann::json{{"circle", io::CircleFitJson(c)},
                           {"max_relative_energy_drift", r.max_energy_drift},
                           {"theta_dot_min", td0},
                           {"theta_dot_max", td1},
@@ -154,7 +146,7 @@ nlohmann::json OpenLoopJson(const OpenLoop& o, const PaperData& d) {
   return {{"open_loop",
            {{"modified", run(o.rm, o.cmp.path_a)},
             {"conventional", cm},
-            {"comparison", ComparisonJson(o.cmp)}}},
+            {"comparison", io::ComparisonJson(o.cmp)}}},
           {"energies",
            {{"paper",
              {{"kinetic", d.Number("energies.kinetic")},
@@ -164,12 +156,12 @@ nlohmann::json OpenLoopJson(const OpenLoop& o, const PaperData& d) {
             {"eq14", eq14}}}};
 }
 
-Block Fig4(const Page& page, const PaperData& d, const RunComparison& cmp) {
+Block Fig4(const Page& page, const PaperData& d, const analysis::RunComparison& cmp) {
   Block b{.title = "Fig. 4: paths in the horizontal plane"};
   b.figures.push_back(RunFigure(page, "ghaffari2015-fig4-path",
                                 "Fig. 4: path on the floor (y vs x)", FigureKind::kXY, "x", "y",
                                 "x [m]", "y [m]", kOpen, true));
-  const CircleFit &mm = cmp.path_a, &cm = cmp.path_b;
+  const analysis::CircleFit &mm = cmp.path_a, &cm = cmp.path_b;
   std::vector<Claim> c;
   const double apart = d.Tolerance("paths_differ", "min_distance");
   const bool differ = cmp.max_distance > apart * cm.radius;
@@ -354,7 +346,7 @@ struct LoopRun {
   const sim::TrackingMetric *yaw = nullptr, *pitch = nullptr;
   bool fell = false;
   State final;            // the state at the end
-  CircleFit circle;       // through the path of the final window
+  analysis::CircleFit circle;       // through the path of the final window
   double u_spread = NAN;  // range of u over the final window [m/s]
 };
 
@@ -404,7 +396,7 @@ nlohmann::json ClosedLoopJson(const ClosedLoop& c) {
                           {"peak_torque", r.closed_loop ? r.closed_loop->peak_torque : NAN},
                           {"yaw_rate", MetricJson(m.yaw)},
                           {"pitch", MetricJson(m.pitch)},
-                          {"final_circle", CircleJson(m.circle)}};
+                          {"final_circle", io::CircleFitJson(m.circle)}};
   };
   return {{"mm_based", run(c.mm)},
           {"cm_based", run(c.cm)},
@@ -420,7 +412,7 @@ Block Fig7(const Page& page, const PaperData& d, const ClosedLoop& c) {
   f.series.push_back(CircleSeries(c.mm.circle, "final circle, MM-based", 0));
   f.series.push_back(CircleSeries(c.cm.circle, "final circle, CM-based", 1));
   b.figures.push_back(std::move(f));
-  const auto circle_text = [](const CircleFit& f) {
+  const auto circle_text = [](const analysis::CircleFit& f) {
     return "radius " + G(f.radius) + " m, centre (" + G(f.cx, 3) + ", " + G(f.cy, 3) +
            ") m, max off-circle " + G(f.max_residual, 2) + " m";
   };
@@ -429,7 +421,7 @@ Block Fig7(const Page& page, const PaperData& d, const ClosedLoop& c) {
     return !m.fell && std::isfinite(m.circle.radius) &&
            m.circle.max_residual < off * m.circle.radius;
   };
-  const CircleFit &fm = c.mm.circle, &fc = c.cm.circle;
+  const analysis::CircleFit &fm = c.mm.circle, &fc = c.cm.circle;
   const double same = d.Tolerance("cm_path", "same_circle");
   const bool same_path = on_circle(c.cm) && on_circle(c.mm) && c.centres < same * fm.radius &&
                          std::abs(fc.radius - fm.radius) < same * fm.radius;
@@ -562,4 +554,4 @@ Page Ghaffari2015(const fs::path& dir) {
   return page;
 }
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

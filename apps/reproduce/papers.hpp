@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <string_view>
 
-#include "twip/report/page.hpp"
+#include "report_model.hpp"
 
-namespace twip::report {
+namespace twip::reproduce {
 
 namespace embedded {
 extern const std::string_view kGhaffari2015Table6;  ///< examples/ghaffari2015_table6.toml
@@ -25,4 +25,4 @@ Page Ghaffari2015(const std::filesystem::path& dir);
 /// step.csv and returns the page of claims and figures.
 Page AppendixA(const std::filesystem::path& dir);
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

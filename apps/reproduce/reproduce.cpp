@@ -8,7 +8,7 @@
 #include "papers.hpp"
 #include "twip/io/output.hpp"
 
-namespace twip::report {
+namespace twip::reproduce {
 namespace {
 
 // The console summary: per block its claims with their verdicts; a non-reproduced claim with
@@ -93,9 +93,9 @@ ReproductionResult Reproduce(std::string_view name, const ReproduceOptions& opti
     res.figures = WriteFigures(figs, options.figures_dir);
     res.figure_count = figs.size();
   }
-  WriteFileAtomically(res.dir / "reproduction.json", res.json.dump(2) + "\n");
+  io::WriteFileAtomically(res.dir / "reproduction.json", res.json.dump(2) + "\n");
   res.report = res.dir / "report.html";
-  WriteFileAtomically(res.report, BuildBlocksPageHtml(page));
+  io::WriteFileAtomically(res.report, BuildBlocksPageHtml(page));
 
   std::ostringstream os;
   os << PageText(page) << "\nverdicts: " << res.verdicts[0] << " reproduced, " << res.verdicts[1]
@@ -104,4 +104,4 @@ ReproductionResult Reproduce(std::string_view name, const ReproduceOptions& opti
   return res;
 }
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

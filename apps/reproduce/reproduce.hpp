@@ -17,9 +17,9 @@
 #include <string_view>
 #include <vector>
 
-#include "twip/report/page.hpp"  // the verdict words kReproduced, kDiffers, kNotReproduced
+#include "report_model.hpp"  // the verdict words kReproduced, kDiffers, kNotReproduced
 
-namespace twip::report {
+namespace twip::reproduce {
 
 /// The reproductions twip knows: "ghaffari2015", "appendix-a".
 std::span<const char* const> ReproductionNames();
@@ -51,4 +51,4 @@ ReproductionResult Reproduce(std::string_view name, const ReproduceOptions& opti
 /// prints it, also to `digits` digits): |value - printed| <= half a unit in the last printed digit.
 bool MatchesPrinted(double printed, double value, int digits = 4);
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

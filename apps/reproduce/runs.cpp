@@ -8,11 +8,11 @@
 // Designated initializers leave the other members at their defaults, on purpose.
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
-namespace twip::report {
+namespace twip::reproduce {
 
 void AddRun(Page& page, const std::filesystem::path& dir, const scenario::Scenario& sc,
             const sim::SimulationResult& r, std::string label) {
-  WriteRun(dir, sc, r);
+  io::WriteRun(dir, sc, r);
   Run run = ReadRun(dir);
   run.label = std::move(label);
   page.runs.push_back(std::move(run));
@@ -54,7 +54,7 @@ Figure TimeFigure(const Page& page, std::string id, std::string title, const cha
                    std::move(y_label), runs);
 }
 
-FigureSeries CircleSeries(const CircleFit& c, std::string label, int colour) {
+FigureSeries CircleSeries(const analysis::CircleFit& c, std::string label, int colour) {
   FigureSeries s{.label = std::move(label), .colour = colour, .dash = 1};
   if (!std::isfinite(c.radius)) return s;
   for (int k = 0; k <= 360; ++k) {
@@ -65,4 +65,4 @@ FigureSeries CircleSeries(const CircleFit& c, std::string label, int colour) {
   return s;
 }
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

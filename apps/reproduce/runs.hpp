@@ -8,11 +8,11 @@
 #include <string_view>
 
 #include "twip/analysis/path.hpp"
-#include "twip/report/page.hpp"
+#include "report_model.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 
-namespace twip::report {
+namespace twip::reproduce {
 
 /// Writes the run folder `dir` (as `twip simulate` does) and appends it, read back, to the
 /// page's runs with legend text `label`.
@@ -34,6 +34,6 @@ Figure TimeFigure(const Page& page, std::string id, std::string title, const cha
                   std::string y_label, std::span<const int> runs);
 
 /// The circle `c` as a dashed series of 361 points (none when its radius is not finite).
-FigureSeries CircleSeries(const CircleFit& c, std::string label, int colour);
+FigureSeries CircleSeries(const analysis::CircleFit& c, std::string label, int colour);
 
-}  // namespace twip::report
+}  // namespace twip::reproduce

@@ -13,8 +13,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string> sets = {"simulation.duration=2"};
     const twip::scenario::Scenario sc = twip::scenario::Load(argv[1], sets);
     const twip::sim::SimulationResult r = twip::scenario::Simulate(sc);
-    twip::WriteRun(argv[2], sc, r);
-    std::printf("%s", twip::FormatSummaryText(sc, r).c_str());
+    twip::io::WriteRun(argv[2], sc, r);
+    std::printf("%s", twip::io::FormatSummaryText(sc, r).c_str());
     return r.ok() ? 0 : 1;
   } catch (const twip::scenario::ScenarioError& e) {
     return std::fprintf(stderr, "%s\n", e.what()), 2;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-namespace twip {
+namespace twip::analysis {
 namespace {
 
 CircleFit FitPath(const sim::SimulationResult& r, std::size_t n) {
@@ -46,4 +46,4 @@ RunComparison CompareRuns(const sim::SimulationResult& a, const sim::SimulationR
   return c;
 }
 
-}  // namespace twip
+}  // namespace twip::analysis

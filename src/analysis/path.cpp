@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace twip {
+namespace twip::analysis {
 
 CircleFit FitCircle(std::span<const double> x, std::span<const double> y) {
   const auto n = static_cast<Eigen::Index>(x.size());
@@ -59,4 +59,4 @@ CircleFit FitCircle(std::span<const double> x, std::span<const double> y) {
   return fit;
 }
 
-}  // namespace twip
+}  // namespace twip::analysis

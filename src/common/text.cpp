@@ -16,6 +16,12 @@ std::string FormatShortest(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string FormatSignificant(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
 void AppendShortest(std::string& out, double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -52,9 +58,16 @@ std::string QuoteToml(std::string_view s) {
   return out + "\"";
 }
 
-std::string FormatComplex(std::complex<double> z) {
-  std::string t = FormatShortest(z.real());
-  if (z.imag() != 0) t += (z.imag() > 0 ? "+" : "") + FormatShortest(z.imag()) + "j";
+std::string FormatComplex(std::complex<double> z, int digits, bool spaced) {
+  const auto num = [digits](double v) {
+    return digits > 0 ? FormatSignificant(v, digits) : FormatShortest(v);
+  };
+  std::string t = num(z.real());
+  if (z.imag() != 0) {
+    const bool minus = !(z.imag() > 0);
+    t += spaced ? (minus ? " - " : " + ") : (minus ? "-" : "+");
+    t += num(std::abs(z.imag())) + "j";
+  }
   return t;
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "sample_rate.hpp"
 #include "twip/common/field_visitors.hpp"
 #include "twip/control/linear_feedback.hpp"
 #include "twip/control/pid.hpp"
@@ -131,12 +132,8 @@ std::unique_ptr<Controller> MakeController(const ControllerSpec& spec, const Par
     const DesignModel d = UprightDesignModel(p, std::nullopt);
     double fastest = 0;
     for (const auto& s : linear::Eigenvalues(d.A)) fastest = std::max(fastest, s.real());
-    if (spec.rate < fastest / std::numbers::pi)
-      throw SpecError("rate", "rate " + std::to_string(spec.rate) +
-                                    " Hz is below the loop's bandwidth: the upright robot's "
-                                    "unstable pole " + std::to_string(fastest) +
-                                    " 1/s needs rate >= " +
-                                    std::to_string(fastest / std::numbers::pi) + " Hz (Nyquist)");
+    detail::CheckSampleRate(spec.rate, fastest, "the loop's", "the upright robot's unstable pole",
+                            "1/s");
   }
   switch (spec.kind) {
     case ControllerKind::kSlidingMode:

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sample_rate.hpp"
 #include "twip/linear/lqr.hpp"
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/state_space.hpp"
@@ -127,16 +128,14 @@ LinearFeedbackController::LinearFeedbackController(const ControllerSpec& spec, c
     const double w = kind == ControllerKind::kDiscreteLqr ? std::abs(std::log(s)) / dt_ : std::abs(s);
     fastest = std::max(fastest, w);
   }
-  if (kind != ControllerKind::kDiscreteLqr && spec.rate < fastest / std::numbers::pi)
-    throw SpecError("rate", "rate " + std::to_string(spec.rate) +
-                                  " Hz is below the closed loop's bandwidth: its fastest pole " +
-                                  std::to_string(fastest) + " rad/s needs rate >= " +
-                                  std::to_string(fastest / std::numbers::pi) + " Hz (Nyquist)");
+  if (kind != ControllerKind::kDiscreteLqr)
+    detail::CheckSampleRate(spec.rate, fastest, "the closed loop's", "its fastest pole", "rad/s");
 }
 
 InputValues LinearFeedbackController::Compute(double, const State& x, const ReferenceValues& ref) {
   // At most 7 entries on the stack: this runs at every tick of every run of a sweep, where a
-  // heap vector and Eigen's general matrix-vector product cost 5 % of the time.
+  // heap vector and Eigen's general matrix-vector product are a measurable part of the time
+  // (docs/performance.md).
   std::array<double, 7> z{Xi(p_, x) - ref.xi, x.theta() - ref.theta, x.gamma() - ref.gamma, x.u() - ref.u,
                           x.theta_dot() - ref.theta_dot, x.gamma_dot() - ref.gamma_dot, 0.0};
   if (integral_ != IntegralAction::kNone) {

@@ -1,3 +1,4 @@
+#include "twip/common/random.hpp"
 #include "twip/estimation/estimation.hpp"
 
 #include <memory>
@@ -23,12 +24,11 @@ std::optional<EstimatorKind> ParseEstimatorKind(std::string_view name) {
 }
 
 namespace {
-// SplitMix64 (Steele et al. 2014): independent-looking streams from one user seed.
+// Independent-looking seeds of the noise sources from one user seed: the stream-th SplitMix64
+// output of the sequence that starts at `seed`.
 std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  std::uint64_t state = seed + 0x9E3779B97F4A7C15ull * stream;
+  return common::SplitMix64(state);
 }
 }  // namespace
 

@@ -11,7 +11,7 @@
 namespace twip::estimation {
 namespace {
 
-Eigen::Vector3d Normal3(GaussianSource& rng) {
+Eigen::Vector3d Normal3(common::SequentialStream& rng) {
   // Drawn in a fixed order (x, y, z): no unspecified evaluation order of function arguments.
   Eigen::Vector3d n;
   n.x() = rng.Normal();
@@ -57,27 +57,6 @@ Eigen::Vector2d CalcEncoderAngles(const State& x) {
 }
 
 double AccelerometerPitch(const Eigen::Vector3d& f_b) { return std::atan2(-f_b.x(), f_b.z()); }
-
-// ---- random numbers ----
-
-double GaussianSource::Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-
-double GaussianSource::Normal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  double v1, v2, s;
-  do {
-    v1 = 2 * Uniform() - 1;
-    v2 = 2 * Uniform() - 1;
-    s = v1 * v1 + v2 * v2;
-  } while (s >= 1 || s == 0);
-  const double m = std::sqrt(-2 * std::log(s) / s);
-  spare_ = v2 * m;
-  has_spare_ = true;
-  return v1 * m;
-}
 
 // ---- IMU ----
 

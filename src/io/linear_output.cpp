@@ -6,25 +6,22 @@
 #include <map>
 #include <sstream>
 
+#include "twip/common/text.hpp"
 #include "twip/linear/minimal.hpp"
 #include "twip/linear/responses.hpp"
 #include "twip/linear/transfer_function.hpp"
 
-namespace twip::linear {
+namespace twip::io {
+
+using linear::Bode;
+using linear::Complex;
+using linear::FormatTransferFunction;
+using linear::StateSpace;
+using linear::TimeResponse;
+using linear::TransferFunction;
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-}
 
-std::string ComplexText(Complex z) {
-  std::ostringstream os;
-  os.precision(6);
-  os << z.real();
-  if (z.imag() != 0) os << (z.imag() > 0 ? " + " : " - ") << std::abs(z.imag()) << "j";
-  return os.str();
-}
 
 // Poles and zeros within 1e-9 of the largest magnitude in the list are round-off of exact zeros
 // (integrators, the wheel-angle and position states).
@@ -96,7 +93,7 @@ std::string FormatStateSpace(const StateSpace& s) {
   PrintMatrix(os, "C", s.C, s.output_names, s.state_names);
   PrintMatrix(os, "D", s.D, s.output_names, s.input_names);
   os << "\npoles:";
-  for (Complex p : Poles(s)) os << "  " << ComplexText(p);
+  for (Complex p : Poles(s)) os << "  " << common::FormatComplex(p, 6, true);
   os << "\ncontrollability rank " << ControllabilityRank(s) << " of " << s.states()
      << ", observability rank " << ObservabilityRank(s) << " of " << s.states() << "\n";
   return os.str();
@@ -133,17 +130,17 @@ std::string FormatTransferFunctions(const StateSpace& s, std::span<const Channel
        << FormatTransferFunction(tf) << "\n  poles:";
     const auto poles = Poles(m);
     const double scale = MaxAbs(poles);
-    for (Complex p : Clean(poles, scale)) os << "  " << ComplexText(p);
+    for (Complex p : Clean(poles, scale)) os << "  " << common::FormatComplex(p, 6, true);
     os << "\n  zeros:";
     const auto z = Clean(Zeros(m, 0, 0), std::max(scale, MaxAbs(Zeros(m, 0, 0))));
     if (z.empty()) os << " none";
-    for (Complex v : z) os << "  " << ComplexText(v);
+    for (Complex v : z) os << "  " << common::FormatComplex(v, 6, true);
     os << "\n  DC gain: " << dc(c.output, c.input) << " " << Unit(s.output_units, c.output) << "/"
        << Unit(s.input_units, c.input) << "\n";
   }
   os << "poles of the whole model:";
   const auto all = Poles(s);
-  for (Complex p : Clean(all, MaxAbs(all))) os << "  " << ComplexText(p);
+  for (Complex p : Clean(all, MaxAbs(all))) os << "  " << common::FormatComplex(p, 6, true);
   os << "\n";
   return os.str();
 }
@@ -168,7 +165,7 @@ nlohmann::json TransferFunctionsJson(const StateSpace& s, std::span<const Channe
                    {"order", m.states()},
                    {"zeros", cplx(Zeros(m, 0, 0))},
                    {"poles", cplx(Poles(m))},
-                   {"dc_gain", std::isfinite(g) ? nlohmann::json(g) : nlohmann::json(Num(g))}});
+                   {"dc_gain", std::isfinite(g) ? nlohmann::json(g) : nlohmann::json(common::FormatShortest(g))}});
   }
   return out;
 }
@@ -184,8 +181,8 @@ std::string FormatBodeCsv(const StateSpace& s, std::span<const Channel> channels
   }
   out += "\n";
   for (std::size_t k = 0; k < omega.size(); ++k) {
-    out += Num(omega[k]);
-    for (const Bode& r : b) out += "," + Num(r.magnitude_db[k]) + "," + Num(r.phase_deg[k]);
+    out += common::FormatShortest(omega[k]);
+    for (const Bode& r : b) out += "," + common::FormatShortest(r.magnitude_db[k]) + "," + common::FormatShortest(r.phase_deg[k]);
     out += "\n";
   }
   return out;
@@ -208,11 +205,11 @@ std::string FormatStepCsv(const StateSpace& s, std::span<const Channel> channels
   out += "\n";
   const TimeResponse& first = by_input.begin()->second;
   for (std::size_t k = 0; k < first.t.size(); ++k) {
-    out += Num(first.t[k]);
-    for (const Channel& c : channels) out += "," + Num(by_input.at(c.input).y(k, c.output));
+    out += common::FormatShortest(first.t[k]);
+    for (const Channel& c : channels) out += "," + common::FormatShortest(by_input.at(c.input).y(k, c.output));
     out += "\n";
   }
   return out;
 }
 
-}  // namespace twip::linear
+}  // namespace twip::io

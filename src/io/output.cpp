@@ -8,25 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace twip {
+#include "twip/common/text.hpp"
+
+namespace twip::io {
 namespace {
-
-void AppendNumber(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
-  out.append(buf, r.ptr);
-}
-
-std::string_view StatusName(numerics::OdeStatus s) {
-  switch (s) {
-    case numerics::OdeStatus::kCompleted: return "completed";
-    case numerics::OdeStatus::kTerminalEvent: return "terminal_event";
-    case numerics::OdeStatus::kStepTooSmall: return "step_too_small";
-    case numerics::OdeStatus::kTooManySteps: return "too_many_steps";
-    case numerics::OdeStatus::kNonFinite: return "non_finite";
-  }
-  return "unknown";
-}
 
 nlohmann::json StateJson(const State& x) {
   nlohmann::json j;
@@ -36,11 +21,6 @@ nlohmann::json StateJson(const State& x) {
 
 nlohmann::json EnergyJson(const EnergyT<double>& e) {
   return {{"kinetic", e.kinetic}, {"potential", e.potential}, {"total", e.total()}};
-}
-
-nlohmann::json CircleJson(const CircleFit& f) {
-  return {{"centre_x", f.cx}, {"centre_y", f.cy}, {"radius", f.radius},
-          {"rms_residual", f.rms_residual}, {"max_residual", f.max_residual}};
 }
 
 // JSON has no infinity; write null there.
@@ -89,7 +69,7 @@ std::string FormatCsv(const sim::SimulationResult& result) {
   for (const sim::Sample& s : result.samples) {
     for (std::size_t i = 0; i < signals.size(); ++i) {
       if (i) out += ',';
-      AppendNumber(out, signals[i].get(s));
+      common::AppendShortest(out, signals[i].get(s));
     }
     out += '\n';
   }
@@ -179,7 +159,7 @@ nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationRe
                   {"parameters", mp}};
   }
   j["initial_state"] = StateJson(run.initial);
-  j["status"] = StatusName(r.status);
+  j["status"] = numerics::OdeStatusName(r.status);
   if (!r.message.empty()) j["message"] = r.message;
   if (!r.samples.empty()) {
     const sim::Sample& first = r.samples.front();
@@ -223,7 +203,12 @@ nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationRe
   return j;
 }
 
-nlohmann::json ComparisonJson(const RunComparison& c) {
+nlohmann::json CircleFitJson(const analysis::CircleFit& f) {
+  return {{"centre_x", f.cx}, {"centre_y", f.cy}, {"radius", f.radius},
+          {"rms_residual", f.rms_residual}, {"max_residual", f.max_residual}};
+}
+
+nlohmann::json ComparisonJson(const analysis::RunComparison& c) {
   return {{"samples", c.samples},
           {"t_end", c.t_end},
           {"final_distance", c.final_distance},
@@ -232,15 +217,15 @@ nlohmann::json ComparisonJson(const RunComparison& c) {
           {"rms_distance", c.rms_distance},
           {"final_heading_difference", c.final_heading_difference},
           {"max_pitch_difference", c.max_pitch_difference},
-          {"circle_fit_a", CircleJson(c.path_a)},
-          {"circle_fit_b", CircleJson(c.path_b)}};
+          {"circle_fit_a", CircleFitJson(c.path_a)},
+          {"circle_fit_b", CircleFitJson(c.path_b)}};
 }
 
 std::string FormatSummaryText(const scenario::Scenario& sc, const sim::SimulationResult& r) {
   std::ostringstream os;
   os.precision(6);
   os << sc.name << " [" << VariantName(sc.run.plant.variant) << ", preset " << sc.preset << "]: "
-     << StatusName(r.status);
+     << numerics::OdeStatusName(r.status);
   if (!r.samples.empty()) os << " at t = " << r.samples.back().t << " s";
   os << " (" << r.stats.steps_accepted << " steps, " << r.wall_time * 1e3 << " ms)\n";
   if (!r.message.empty()) os << "  solver: " << r.message << "\n";
@@ -289,4 +274,4 @@ void WriteRun(const std::filesystem::path& dir, const scenario::Scenario& sc, co
   WriteFileAtomically(dir / "summary.json", SummaryJson(sc, r, error).dump(2) + "\n");
 }
 
-}  // namespace twip
+}  // namespace twip::io

@@ -1,3 +1,4 @@
+#include "twip/common/text.hpp"
 #include "twip/linear/linearize.hpp"
 
 #include <Eigen/LU>
@@ -115,11 +116,7 @@ Eigen::Matrix<double, K, 1> SolveNewton(F&& residual, Eigen::Matrix<double, K, 1
   return z;
 }
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string Num(double v) { return common::FormatSignificant(v, 6); }
 
 void CheckSpeeds(double u0, double theta_dot0) {
   if (!std::isfinite(u0) || !std::isfinite(theta_dot0))

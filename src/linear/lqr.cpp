@@ -2,15 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "checks.hpp"
+#include "matrix_equations.hpp"
 #include "twip/linear/state_space.hpp"
 
 namespace twip::linear {
@@ -23,55 +22,19 @@ using Eigen::VectorXd;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-[[noreturn]] void Fail(const std::string& message) { throw std::invalid_argument(message); }
-
-std::string Size(const MatrixXd& M) {
-  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
-}
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(6) << v;
-  return os.str();
-}
-
-std::string Num(Complex z) {
-  if (z.imag() == 0) return Num(z.real());
-  return Num(z.real()) + (z.imag() < 0 ? "-" : "+") + Num(std::abs(z.imag())) + "i";
-}
-
-MatrixXd Sym(const MatrixXd& M) { return 0.5 * (M + M.transpose()); }
+using detail::CheckFinite;
+using detail::CheckShape;
+using detail::CheckSystem;
+using detail::Fail;
+using detail::Num;
+using detail::SizeText;
+using detail::SolveLyapunov;
+using detail::SolveStein;
+using detail::Sym;
 
 double Norm1(const MatrixXd& M) { return M.cwiseAbs().colwise().sum().maxCoeff(); }
-
 // ---------------------------------------------------------------------------------------------
 // Argument checks.
-
-void CheckFinite(const char* who, const char* name, const MatrixXd& M) {
-  if (!M.allFinite()) Fail(std::string(who) + ": " + name + " has non-finite entries");
-}
-
-// A square with at least one state, B n x m with at least one input; both finite.
-void CheckSystem(const char* who, const MatrixXd& A, const MatrixXd& B) {
-  if (A.rows() != A.cols()) Fail(std::string(who) + ": A is " + Size(A) + ", must be square");
-  if (A.rows() == 0) Fail(std::string(who) + ": A is empty (the system needs at least one state)");
-  if (B.rows() != A.rows()) {
-    Fail(std::string(who) + ": B is " + Size(B) + ", needs " + std::to_string(A.rows()) +
-         " rows (states)");
-  }
-  if (B.cols() == 0) Fail(std::string(who) + ": B has no columns (the system needs an input)");
-  CheckFinite(who, "A", A);
-  CheckFinite(who, "B", B);
-}
-
-void CheckShape(const char* who, const char* name, const MatrixXd& M, Index rows, Index cols,
-                const char* meaning) {
-  if (M.rows() != rows || M.cols() != cols) {
-    Fail(std::string(who) + ": " + name + " is " + Size(M) + ", needs " + std::to_string(rows) +
-         "x" + std::to_string(cols) + " (" + meaning + ")");
-  }
-  CheckFinite(who, name, M);
-}
 
 void CheckSymmetric(const char* who, const char* name, const MatrixXd& M) {
   const double asym = (M - M.transpose()).norm();
@@ -169,79 +132,6 @@ void CheckStabilisable(const char* who, const MatrixXd& A, const MatrixXd& B, bo
            (discrete ? "z = " : "s = ") + Num(z) + " is not asymptotically stable");
     }
   }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Linear matrix equations in complex Schur coordinates (Bartels-Stewart): M = U T U^H with T
-// upper triangular turns each into one triangular solve per column of the transformed unknown.
-
-// M = U T U^H (complex Schur form) and the right-hand side C in those coordinates, F = U^H C U,
-// for the symmetric equations below.
-struct SchurCoordinates {
-  MatrixXcd U, T, F;
-};
-SchurCoordinates InSchurCoordinates(const MatrixXd& M, const MatrixXd& C) {
-  const Eigen::ComplexSchur<MatrixXcd> cs(M.cast<Complex>());
-  const MatrixXcd& U = cs.matrixU();
-  return {U, cs.matrixT(), U.adjoint() * C.cast<Complex>() * U};
-}
-
-// Solves M' X + X M = C (continuous Lyapunov; C symmetric), M real.
-MatrixXd SolveLyapunov(const MatrixXd& M, const MatrixXd& C) {
-  const Index n = M.rows();
-  const auto [U, T, F] = InSchurCoordinates(M, C);
-  // M' = U T^H U^H, so with Y = U^H X U: T^H Y + Y T = F; column j:
-  // (T^H + T_jj I) y_j = f_j - sum_{l<j} T_lj y_l, a lower-triangular system.
-  MatrixXcd Y(n, n);
-  const MatrixXcd Th = T.adjoint();
-  for (Index j = 0; j < n; ++j) {
-    Eigen::VectorXcd rhs = F.col(j);
-    for (Index l = 0; l < j; ++l) rhs -= T(l, j) * Y.col(l);
-    MatrixXcd L = Th;
-    L.diagonal().array() += T(j, j);
-    Y.col(j) = L.triangularView<Eigen::Lower>().solve(rhs);
-  }
-  return Sym((U * Y * U.adjoint()).real());
-}
-
-// Solves X - M' X M = C (Stein / discrete Lyapunov; C symmetric), M real.
-MatrixXd SolveStein(const MatrixXd& M, const MatrixXd& C) {
-  const Index n = M.rows();
-  const auto [U, T, F] = InSchurCoordinates(M, C);
-  // Y - T^H Y T = F; column j of Y T is sum_{l<=j} y_l T_lj, so
-  // (I - T_jj T^H) y_j = f_j + T^H sum_{l<j} y_l T_lj.
-  MatrixXcd Y(n, n);
-  const MatrixXcd Th = T.adjoint();
-  for (Index j = 0; j < n; ++j) {
-    Eigen::VectorXcd acc = Eigen::VectorXcd::Zero(n);
-    for (Index l = 0; l < j; ++l) acc += T(l, j) * Y.col(l);
-    const Eigen::VectorXcd rhs = F.col(j) + Th * acc;
-    MatrixXcd L = -T(j, j) * Th;
-    L.diagonal().array() += 1.0;
-    Y.col(j) = L.triangularView<Eigen::Lower>().solve(rhs);
-  }
-  return Sym((U * Y * U.adjoint()).real());
-}
-
-// Solves M X - X L = C (Sylvester), M, L real with disjoint spectra.
-MatrixXd SolveSylvester(const MatrixXd& M, const MatrixXd& L, const MatrixXd& C) {
-  const Eigen::ComplexSchur<MatrixXcd> cm(M.cast<Complex>());
-  const Eigen::ComplexSchur<MatrixXcd> cl(L.cast<Complex>());
-  const MatrixXcd& U = cm.matrixU();
-  const MatrixXcd& T = cm.matrixT();
-  const MatrixXcd& V = cl.matrixU();
-  const MatrixXcd& S = cl.matrixT();
-  const MatrixXcd F = U.adjoint() * C.cast<Complex>() * V;
-  // T Y - Y S = F; column j: (T - S_jj I) y_j = f_j + sum_{l<j} S_lj y_l.
-  MatrixXcd Y(M.rows(), L.rows());
-  for (Index j = 0; j < L.rows(); ++j) {
-    Eigen::VectorXcd rhs = F.col(j);
-    for (Index l = 0; l < j; ++l) rhs += S(l, j) * Y.col(l);
-    MatrixXcd Tj = T;
-    Tj.diagonal().array() -= S(j, j);
-    Y.col(j) = Tj.triangularView<Eigen::Upper>().solve(rhs);
-  }
-  return (U * Y * V.adjoint()).real();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -456,92 +346,6 @@ LqrResult ToResult(Solution s) {
   return {std::move(s.e.K), std::move(s.X), std::move(s.poles), s.e.rel};
 }
 
-// ---------------------------------------------------------------------------------------------
-// Pole placement helpers.
-
-// Requested poles as real 1x1 / 2x2 blocks: (re, im) with im > 0 standing for re +- i im.
-std::vector<std::pair<double, double>> PoleBlocks(const std::vector<Complex>& poles) {
-  std::vector<std::pair<double, double>> blocks;
-  std::vector<Complex> upper, lower;
-  for (const Complex z : poles) {
-    if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) {
-      Fail("PlacePoles: pole " + Num(z) + " is not finite");
-    }
-    if (std::abs(z.imag()) <= 1e-12 * std::abs(z)) {
-      blocks.emplace_back(z.real(), 0.0);
-    } else {
-      (z.imag() > 0 ? upper : lower).push_back(z);
-    }
-  }
-  for (const Complex z : upper) {
-    auto partner = std::find_if(lower.begin(), lower.end(), [&](Complex w) {
-      return std::abs(w - std::conj(z)) <= 1e-10 * std::abs(z);
-    });
-    if (partner == lower.end()) {
-      Fail("PlacePoles: complex pole " + Num(z) + " has no conjugate partner");
-    }
-    lower.erase(partner);
-    blocks.emplace_back(z.real(), z.imag());
-  }
-  if (!lower.empty()) Fail("PlacePoles: complex pole " + Num(lower.front()) + " has no conjugate partner");
-  std::sort(blocks.begin(), blocks.end());  // equal poles adjacent
-  return blocks;
-}
-
-// Real matrix with the requested eigenvalues: block diagonal, with copy k >= m of a repeated
-// block coupled to copy k - m by an identity block above the diagonal (Jordan chains), so that
-// no eigenvalue needs more than m independent eigenvectors.
-MatrixXd PoleMatrix(const std::vector<std::pair<double, double>>& blocks, Index n, Index m) {
-  MatrixXd L = MatrixXd::Zero(n, n);
-  std::vector<Index> offset;
-  Index at = 0;
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    const auto [re, im] = blocks[b];
-    offset.push_back(at);
-    const Index size = im > 0 ? 2 : 1;
-    L.block(at, at, size, size) = re * MatrixXd::Identity(size, size);
-    if (im > 0) {
-      L(at, at + 1) = im;
-      L(at + 1, at) = -im;
-    }
-    // Copies of this block so far: b - first; couple to the copy m places back.
-    std::size_t first = b;
-    while (first > 0 && blocks[first - 1] == blocks[b]) --first;
-    if (b - first >= static_cast<std::size_t>(m)) {
-      L.block(offset[b - static_cast<std::size_t>(m)], at, size, size).setIdentity();
-    }
-    at += size;
-  }
-  return L;
-}
-
-// Largest distance from a requested pole to its (greedily) matched achieved pole.
-double PoleMismatch(const std::vector<Complex>& achieved, std::vector<Complex> requested) {
-  std::vector<bool> used(achieved.size(), false);
-  double worst = 0;
-  for (const Complex z : requested) {
-    std::size_t best = 0;
-    double dist = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < achieved.size(); ++i) {
-      if (!used[i] && std::abs(achieved[i] - z) < dist) {
-        dist = std::abs(achieved[i] - z);
-        best = i;
-      }
-    }
-    used[best] = true;
-    worst = std::max(worst, dist);
-  }
-  return worst;
-}
-
-MatrixXd RandomMatrix(Index rows, Index cols, std::mt19937& gen) {
-  std::normal_distribution<double> normal(0, 1);
-  MatrixXd M(rows, cols);
-  for (Index j = 0; j < cols; ++j)
-    for (Index i = 0; i < rows; ++i) M(i, j) = normal(gen);
-  return M;
-}
-
 }  // namespace
 
 Eigen::MatrixXd SolveContinuousAre(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
@@ -579,65 +383,6 @@ DiscreteSystem DiscretizeZoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   M.topRightCorner(n, m) = B * dt;
   const MatrixXd E = M.exp();
   return {E.topLeftCorner(n, n), E.topRightCorner(n, m), dt};
-}
-
-Eigen::MatrixXd PlacePoles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                           const std::vector<Complex>& poles) {
-  CheckSystem("PlacePoles", A, B);
-  const Index n = A.rows(), m = B.cols();
-  if (static_cast<Index>(poles.size()) != n) {
-    Fail("PlacePoles: " + std::to_string(poles.size()) + " poles requested, need " +
-         std::to_string(n) + " (one per state)");
-  }
-  const auto blocks = PoleBlocks(poles);
-  linear::StateSpace sys;
-  sys.A = A;
-  sys.B = B;
-  sys.C = MatrixXd(0, n);
-  sys.D = MatrixXd(0, m);
-  if (const int rank = linear::ControllabilityRank(sys); rank < n) {
-    Fail("PlacePoles: (A, B) is not controllable (controllability rank " + std::to_string(rank) +
-         " of " + std::to_string(n) + "), so not every pole can be placed");
-  }
-  const MatrixXd L = PoleMatrix(blocks, n, m);
-  // Scale of the spectrum, for the relative pole check.
-  double scale = 0;
-  for (const Complex z : poles) scale = std::max(scale, std::abs(z));
-  for (const Complex z : linear::Eigenvalues(A)) scale = std::max(scale, std::abs(z));
-  if (scale == 0) scale = A.norm() > 0 ? A.norm() : 1.0;
-
-  // Deterministic attempts in batches of 8: first K0 = 0 with different G, then with a
-  // preliminary feedback K0 (for requested poles that are eigenvalues of A). Within the first
-  // batch that succeeds, keep the gain whose X is best conditioned (the closed loop's
-  // eigenvector matrix, so the most robust placement).
-  MatrixXd best;
-  double best_cond = std::numeric_limits<double>::infinity();
-  double best_miss = std::numeric_limits<double>::infinity();
-  const double k0_scale = (A.norm() + scale) / B.norm();
-  for (int attempt = 0; attempt < 32; ++attempt) {
-    std::mt19937 gen(1000u + static_cast<unsigned>(attempt));
-    const MatrixXd K0 = attempt < 8 ? MatrixXd::Zero(m, n) : MatrixXd(k0_scale * RandomMatrix(m, n, gen));
-    const MatrixXd G = RandomMatrix(m, n, gen);
-    const MatrixXd X = SolveSylvester(A - B * K0, L, B * G);
-    if (X.allFinite()) {
-      const Eigen::JacobiSVD<MatrixXd> svd(X);
-      const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
-      if (cond < 1e12) {
-        // K = K0 + G X^-1: X' (K - K0)' = G'.
-        const MatrixXd K = K0 + MatrixXd(X.transpose().partialPivLu().solve(G.transpose())).transpose();
-        const double miss = PoleMismatch(linear::Eigenvalues(A - B * K), poles) / scale;
-        best_miss = std::min(best_miss, miss);
-        if (miss <= 1e-6 && cond < best_cond) {
-          best = K;
-          best_cond = cond;
-        }
-      }
-    }
-    if (attempt % 8 == 7 && best.size() != 0) return best;
-  }
-  Fail("PlacePoles: could not place the poles to 1e-6 relative (best miss " + Num(best_miss) +
-       "): the requested closed loop is too ill-conditioned (many poles per input, or poles "
-       "repeated more often than there are inputs)");
 }
 
 Augmented AugmentWithIntegrators(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,

@@ -8,14 +8,15 @@
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "checks.hpp"
+
 namespace twip::linear {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-[[noreturn]] void Fail(const std::string& message) { throw std::invalid_argument(message); }
-
+using detail::Fail;
 void CheckInput(const StateSpace& sys, int input) {
   sys.Validate();
   if (input < 0 || input >= sys.inputs()) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "twip/linear/transfer_function.hpp"
+#include "checks.hpp"
 
 namespace twip::linear {
 namespace {
@@ -16,12 +17,7 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-[[noreturn]] void Fail(const std::string& message) { throw std::invalid_argument(message); }
-
-std::string Size(const MatrixXd& M) {
-  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
-}
-
+using detail::Fail;
 void CheckLabels(const std::vector<std::string>& labels, Index count, const char* what,
                  bool unique) {
   if (!labels.empty() && static_cast<Index>(labels.size()) != count) {
@@ -109,11 +105,11 @@ int StaircaseRank(MatrixXd A, MatrixXd B, double rtol) {
 
 void StateSpace::Validate() const {
   const Index n = A.rows();
-  if (A.cols() != n) Fail("StateSpace: A is " + Size(A) + ", must be square");
-  if (B.rows() != n) Fail("StateSpace: B is " + Size(B) + ", needs " + std::to_string(n) + " rows (states)");
-  if (C.cols() != n) Fail("StateSpace: C is " + Size(C) + ", needs " + std::to_string(n) + " columns (states)");
+  if (A.cols() != n) Fail("StateSpace: A is " + detail::SizeText(A) + ", must be square");
+  if (B.rows() != n) Fail("StateSpace: B is " + detail::SizeText(B) + ", needs " + std::to_string(n) + " rows (states)");
+  if (C.cols() != n) Fail("StateSpace: C is " + detail::SizeText(C) + ", needs " + std::to_string(n) + " columns (states)");
   if (D.rows() != C.rows() || D.cols() != B.cols()) {
-    Fail("StateSpace: D is " + Size(D) + ", needs " + std::to_string(C.rows()) + "x" +
+    Fail("StateSpace: D is " + detail::SizeText(D) + ", needs " + std::to_string(C.rows()) + "x" +
          std::to_string(B.cols()) + " (outputs x inputs)");
   }
   if (!A.allFinite() || !B.allFinite() || !C.allFinite() || !D.allFinite()) {

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "twip/common/text.hpp"
+
 namespace twip::linear {
 namespace {
 
@@ -147,13 +149,12 @@ std::string FormatPolynomial(const Polynomial& p, int digits, std::string_view v
     const double c = p.coeffs[k];
     if (c == 0) continue;
     const std::size_t power = size - 1 - k;
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*g", digits, std::abs(c));
+    const std::string magnitude = common::FormatSignificant(std::abs(c), digits);
     std::string term;
     if (power == 0) {
-      term = buf;
+      term = magnitude;
     } else {
-      if (std::string_view(buf) != "1") term = std::string(buf) + " ";
+      if (magnitude != "1") term = magnitude + " ";
       term += var;
       if (power > 1) term += "^" + std::to_string(power);
     }

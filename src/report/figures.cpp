@@ -569,9 +569,9 @@ std::vector<std::filesystem::path> WriteFigures(std::span<const Figure> figures,
   for (const std::string& svg : svgs) pngs.push_back(SvgToPng(svg));
   for (std::size_t i = 0; i < figures.size(); ++i) {
     files.push_back(dir / (figures[i].id + ".svg"));
-    WriteFileAtomically(files.back(), svgs[i]);
+    io::WriteFileAtomically(files.back(), svgs[i]);
     files.push_back(dir / (figures[i].id + ".png"));
-    WriteFileAtomically(files.back(), pngs[i]);
+    io::WriteFileAtomically(files.back(), pngs[i]);
   }
   return files;
 }

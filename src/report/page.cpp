@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "twip/common/text.hpp"
+
 namespace twip::report {
 namespace {
 
@@ -36,9 +38,7 @@ std::span<const char* const> VerdictWords() {
 std::string Significant(double v, int digits) {
   if (std::isnan(v)) return "n/a";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+  return common::FormatSignificant(v, digits);
 }
 
 nlohmann::json PageJson(const Page& page, bool with_data, std::size_t max_points) {

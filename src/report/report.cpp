@@ -370,7 +370,7 @@ std::vector<Run> ReadRuns(const std::vector<std::filesystem::path>& dirs) {
 
 void WriteReport(const std::vector<Run>& runs, const std::filesystem::path& out,
                  const ReportOptions& options) {
-  WriteFileAtomically(out, BuildReportHtml(runs, options));
+  io::WriteFileAtomically(out, BuildReportHtml(runs, options));
 }
 
 void WriteReport(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,

@@ -273,8 +273,8 @@ class LoopRun {
       summary_.peak_pitch = std::max(summary_.peak_pitch, std::abs(s.x.gamma()));
       summary_.peak_torque = std::max({summary_.peak_torque, std::abs(s.input.tau1), std::abs(s.input.tau2)});
       if (s.motor) {
-        summary_.peak_voltage = std::max({summary_.peak_voltage, std::abs(s.motor->V1), std::abs(s.motor->V2)});
-        summary_.peak_current = std::max({summary_.peak_current, std::abs(s.motor->i1), std::abs(s.motor->i2)});
+        summary_.peak_voltage = std::max(summary_.peak_voltage, drive::PeakVoltage(*s.motor));
+        summary_.peak_current = std::max(summary_.peak_current, drive::PeakCurrent(*s.motor));
       }
     }
     summary_.energy_drawn = z_[N];
@@ -323,7 +323,8 @@ class LoopRun {
       const InputValues applied = Clamp(command, limit_);
       controller_->Applied(command, applied);
       // Into the loop's view after the calls: copying a result the callee has just stored (as
-      // 8-byte stores, read back 16 bytes at a time) stalled on store forwarding, 2 % of a sweep.
+      // 8-byte stores, read back 16 bytes at a time) stalls on store forwarding
+      // (docs/performance.md).
       loop_.estimate = x_hat;
       loop_.ref = ref;
       loop_.command = command;

@@ -32,7 +32,7 @@ std::vector<numerics::OdeEvent<M>> TerminalEvents(const EventSpec& ev, const Par
     const double lim = *ev.pitch_limit;
     events.push_back({"pitch_limit",
                       [lim](double, const V& x) {
-                        return lim - std::abs(std::atan2(std::sin(x[kGamma]), std::cos(x[kGamma])));
+                        return lim - std::abs(WrapAngle(x[kGamma]));
                       },
                       -1, true});
   }

@@ -59,7 +59,7 @@ const std::array<Signal, 39> kSignals{{
     {"mu1", "1", "friction needed by wheel 1", [](const Sample& s) { return s.forces.mu1; }},
     {"mu2", "1", "friction needed by wheel 2", [](const Sample& s) { return s.forces.mu2; }},
     {"gamma_wrapped", "rad", "pitch wrapped to (-pi, pi]",
-     [](const Sample& s) { return std::atan2(std::sin(s.x.gamma()), std::cos(s.x.gamma())); }},
+     [](const Sample& s) { return WrapAngle(s.x.gamma()); }},
     // Voltage-driven runs only, after the mechanical columns.
     {"V1", "V", "applied voltage, motor 1 (after clamping)", [](const Sample& s) { return MotorOf(s).V1; }},
     {"V2", "V", "applied voltage, motor 2 (after clamping)", [](const Sample& s) { return MotorOf(s).V2; }},
@@ -201,8 +201,8 @@ MotorSummary SummariseMotors(const RunSpec& spec, const SimulationResult& r) {
   MotorSummary m;
   for (const Sample& s : r.samples) {
     const drive::MotorOutputs& o = *s.motor;
-    m.peak_current = std::max({m.peak_current, std::abs(o.i1), std::abs(o.i2)});
-    m.peak_voltage = std::max({m.peak_voltage, std::abs(o.V1), std::abs(o.V2)});
+    m.peak_current = std::max(m.peak_current, drive::PeakCurrent(o));
+    m.peak_voltage = std::max(m.peak_voltage, drive::PeakVoltage(o));
     m.peak_power = std::max(m.peak_power, std::abs(o.P1 + o.P2));
   }
   const double t_end = r.samples.empty() ? 0.0 : r.samples.back().t;

@@ -18,7 +18,7 @@
 #include "twip/sim/batch.hpp"
 #include "twip/sim/closed_loop.hpp"
 #include "twip/sim/simulate.hpp"
-#include "twip/sweep/random.hpp"
+#include "twip/common/random.hpp"
 #include "twip/sweep/sampler.hpp"
 #include "twip/sweep/statistics.hpp"
 #include "twip/sweep/value.hpp"
@@ -165,7 +165,7 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source,
     std::vector<std::string> extra;
     if (m < 0) return extra;
     for (std::size_t j = 0; j < res.nominal.size(); ++j) {
-      RunStream rng(o.seed, static_cast<std::uint64_t>(m), j);
+      common::CounterStream rng(o.seed, static_cast<std::uint64_t>(m), j);
       const double v = res.nominal[j].second + o.uncertainty[j].second * rng.Normal();
       extra.push_back(res.nominal[j].first + "=" + TomlText(Value::Float(v)));
     }

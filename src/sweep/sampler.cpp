@@ -16,7 +16,7 @@ std::vector<double> Linspace(double lo, double hi, int n) {
   return v;
 }
 
-Value Draw(const Parameter& p, RunStream& rng) {
+Value Draw(const Parameter& p, common::CounterStream& rng) {
   switch (*p.distribution) {
     case Distribution::kUniform: return Value::Float(p.low + (p.high - p.low) * rng.Uniform01());
     case Distribution::kNormal: {
@@ -48,7 +48,7 @@ std::vector<Value> SampleRun(const SweepSpec& spec, std::int64_t index) {
     return out;
   }
   for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
-    RunStream rng(spec.seed, static_cast<std::uint64_t>(index), j);
+    common::CounterStream rng(spec.seed, static_cast<std::uint64_t>(index), j);
     out[j] = Draw(spec.parameters[j], rng);
   }
   return out;

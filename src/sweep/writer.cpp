@@ -17,8 +17,8 @@ SweepWriter::SweepWriter(const SweepPlan& plan, std::filesystem::path dir)
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot create " + dir_.string() + ": " + ec.message());
-  WriteFileAtomically(dir_ / "sweep.toml", plan_.spec().text);
-  WriteFileAtomically(dir_ / "scenario.toml", plan_.base_text());
+  io::WriteFileAtomically(dir_ / "sweep.toml", plan_.spec().text);
+  io::WriteFileAtomically(dir_ / "scenario.toml", plan_.base_text());
   const std::filesystem::path partial = dir_ / "runs.csv.partial";
   csv_ = std::fopen(partial.c_str(), "wb");
   if (!csv_)
@@ -160,7 +160,7 @@ nlohmann::json SweepWriter::Finish(const RunInfo& info) {
       {"width", sim::kLaneCount},
       {"isa", isa},
       {"note", "runs simulated in the SIMD lanes of a batch (same results as on their own)"}};
-  WriteFileAtomically(dir_ / "summary.json", j.dump(2) + "\n");
+  io::WriteFileAtomically(dir_ / "summary.json", j.dump(2) + "\n");
   return j;
 }
 

@@ -4,7 +4,7 @@
 #include "twip/analysis/path.hpp"
 #include "twip/sim/simulate.hpp"
 
-namespace twip {
+namespace twip::analysis {
 
 struct RunComparison {
   std::size_t samples = 0;        ///< common output times compared
@@ -21,4 +21,4 @@ struct RunComparison {
 /// Compares the samples the two runs share (same output times, up to the shorter run).
 RunComparison CompareRuns(const sim::SimulationResult& a, const sim::SimulationResult& b);
 
-}  // namespace twip
+}  // namespace twip::analysis

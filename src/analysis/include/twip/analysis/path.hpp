@@ -3,7 +3,7 @@
 
 #include <span>
 
-namespace twip {
+namespace twip::analysis {
 
 /// Least-squares circle through points (x_i, y_i) [m].
 struct CircleFit {
@@ -17,4 +17,4 @@ struct CircleFit {
 /// not all on one line; returns radius = infinity for collinear points.
 CircleFit FitCircle(std::span<const double> x, std::span<const double> y);
 
-}  // namespace twip
+}  // namespace twip::analysis

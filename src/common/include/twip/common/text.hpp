@@ -12,14 +12,18 @@ namespace twip::common {
 
 /// The shortest text that reads back as exactly v ("0.1", "1e-10", "100", "inf", "-nan").
 std::string FormatShortest(double v);
+/// v to `digits` significant digits, as printf's "%.*g" writes it ("inf", "nan" as they are).
+std::string FormatSignificant(double v, int digits);
 /// Appends FormatShortest(v) to out without a temporary string (CSV writers).
 void AppendShortest(std::string& out, double v);
 /// As FormatShortest, but always a TOML float: "100.0" for 100, "inf" and "nan" as they are.
 std::string FormatTomlFloat(double v);
 /// A TOML basic string: quotes, backslashes and control characters escaped.
 std::string QuoteToml(std::string_view s);
-/// A complex number as "re+imj" / "re-imj" (shortest parts), or "re" when the imaginary part is 0.
-std::string FormatComplex(std::complex<double> z);
+/// A complex number as "re+imj" / "re-imj", or "re" when the imaginary part is 0: the parts in
+/// shortest round-trip form, or with `digits` > 0 to that many significant digits; `spaced`
+/// writes "re + imj" (tables).
+std::string FormatComplex(std::complex<double> z, int digits = 0, bool spaced = false);
 
 /// s without leading and trailing spaces, tabs, CR and LF.
 std::string_view Trim(std::string_view s);

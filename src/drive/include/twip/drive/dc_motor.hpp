@@ -12,7 +12,9 @@
 #include "twip/common/fields.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <span>
@@ -281,6 +283,10 @@ struct MotorOutputs {
   double tau1, tau2;      ///< motor torques on the wheels n1 K_t i_i [N m]
   double P1, P2;          ///< electrical input power V_i i_i [W] (negative: regenerating)
 };
+
+/// The larger magnitude of the two voltages [V] and of the two currents [A].
+inline double PeakVoltage(const MotorOutputs& o) { return std::max(std::abs(o.V1), std::abs(o.V2)); }
+inline double PeakCurrent(const MotorOutputs& o) { return std::max(std::abs(o.i1), std::abs(o.i2)); }
 
 /// Motor outputs at driven state x (N = DrivenStateSize(m)) under voltages v [V].
 template <int N>

@@ -15,9 +15,9 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <random>
 #include <vector>
 
+#include "twip/common/random.hpp"
 #include "twip/common/fields.hpp"
 #include "twip/model/dynamics.hpp"
 #include "twip/model/params.hpp"
@@ -51,24 +51,6 @@ Eigen::Vector2d CalcEncoderAngles(const State& x);
 /// Pitch angle that the accelerometer implies if the specific force were gravity only,
 /// atan2(-f_bx, f_bz) [rad]. f_b is the body-frame specific force [m/s^2].
 double AccelerometerPitch(const Eigen::Vector3d& f_b);
-
-// ---- random numbers ----
-
-/// Uniform and standard-normal deviates from std::mt19937_64, made without the standard
-/// library's distributions so that the sequence is the same on every conforming implementation.
-class GaussianSource {
- public:
-  explicit GaussianSource(std::uint64_t seed) : engine_(seed) {}
-  /// Uniform on [0, 1): the 53 high bits of one engine output times 2^-53.
-  double Uniform();
-  /// Standard normal deviate, Marsaglia's polar method (pairs; the second of a pair is cached).
-  double Normal();
-
- private:
-  std::mt19937_64 engine_;
-  bool has_spare_ = false;
-  double spare_ = 0;
-};
 
 // ---- IMU ----
 
@@ -158,7 +140,7 @@ class Imu {
 
  private:
   ImuParams params_;
-  GaussianSource rng_;
+  common::SequentialStream rng_;
   Eigen::Vector3d bias_;
   double t_prev_ = 0;
   bool started_ = false;

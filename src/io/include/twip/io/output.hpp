@@ -10,7 +10,7 @@
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 
-namespace twip {
+namespace twip::io {
 
 /// Writes `content` to `path.tmp-PID`, then renames it over `path`, so a reader never sees a
 /// half-written file. Creates missing parent folders. Throws std::runtime_error naming the path.
@@ -28,7 +28,12 @@ std::string FormatCsv(const sim::SimulationResult& result);
 /// With `error`, also the estimated global integration error.
 nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationResult& result,
                            const sim::IntegrationError* error = nullptr);
-nlohmann::json ComparisonJson(const RunComparison& c);
+/// An MM-against-CM comparison: sample count, largest state differences, both circle fits.
+nlohmann::json ComparisonJson(const analysis::RunComparison& c);
+
+/// A circle fit as every JSON output writes it: centre_x, centre_y, radius, rms_residual,
+/// max_residual [m].
+nlohmann::json CircleFitJson(const analysis::CircleFit& f);
 
 /// A few lines for the terminal: status, energies, drift, events, warnings.
 std::string FormatSummaryText(const scenario::Scenario& sc, const sim::SimulationResult& result);
@@ -37,4 +42,4 @@ std::string FormatSummaryText(const scenario::Scenario& sc, const sim::Simulatio
 void WriteRun(const std::filesystem::path& dir, const scenario::Scenario& sc,
               const sim::SimulationResult& result, const sim::IntegrationError* error = nullptr);
 
-}  // namespace twip
+}  // namespace twip::io

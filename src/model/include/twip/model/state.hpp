@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <numbers>
 #include <string_view>
 
@@ -81,6 +82,9 @@ class StateT : public Eigen::Matrix<Scalar, kStateSize, 1> {
 };
 
 using State = StateT<double>;
+
+/// The angle a [rad] wrapped to (-pi, pi], as atan2(sin a, cos a).
+inline double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 /// Initial state of the paper's open-loop case (Ghaffari et al. 2015, Table 6): pitch gamma =
 /// pi/2 rad (chassis horizontal), forward speed u = 4 m/s, heading rate theta' = pi/5 rad/s, pitch

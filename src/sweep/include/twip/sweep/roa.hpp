@@ -9,7 +9,7 @@
 // recoverable segment that contains gamma = 0.
 //
 // With uncertainty (KEY = STD pairs): M parameter samples, sample m drawing KEY_j ~ nominal_j +
-// STD_j N(0, 1) from RunStream(seed, m, j) (the nominal is the scenario's resolved value). Every
+// STD_j N(0, 1) from common::CounterStream(seed, m, j) (the nominal is the scenario's resolved value). Every
 // cell is run for every sample (the same M samples in all cells), giving the fraction that
 // recovers; the zero-rate edge is bisected for each sample too.
 #pragma once
