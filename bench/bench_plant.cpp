@@ -11,10 +11,10 @@
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/transfer_function.hpp"
 #include "twip/model/dynamics.hpp"
+#include "twip/numerics/ode.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/batch.hpp"
 #include "twip/sim/closed_loop.hpp"
-#include "twip/numerics/ode.hpp"
 #include "twip/sim/simulate.hpp"
 
 namespace twip {
@@ -239,7 +239,8 @@ void BM_ClosedLoopRun(benchmark::State& st) {
   const bool sensors = st.range(0) != 0;
   std::vector<std::string> sets;
   if (!sensors) sets = {"estimator.type=true_state", "sensors.enabled=false"};
-  const scenario::Scenario sc = scenario::Load(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets);
+  const scenario::Scenario sc = scenario::Load(
+      std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets);
   for (auto _ : st) {
     sim::SimulationResult r = scenario::Simulate(sc);
     benchmark::DoNotOptimize(r.samples.data());
@@ -257,7 +258,8 @@ void BM_ClosedLoopRunLanes(benchmark::State& st) {
   for (int i = 0; i < sim::kLaneCount; ++i) {
     std::vector<std::string> sets{"robot.m_ch=" + std::to_string(3.6 + 0.1 * i)};
     if (!sensors) sets.insert(sets.end(), {"estimator.type=true_state", "sensors.enabled=false"});
-    scs.push_back(scenario::Load(std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets));
+    scs.push_back(scenario::Load(
+        std::filesystem::path(TWIP_SOURCE_DIR) / "examples" / "balance_lqr.toml", sets));
   }
   std::vector<const sim::RunSpec*> ptrs;
   for (const scenario::Scenario& sc : scs) ptrs.push_back(&sc.run);

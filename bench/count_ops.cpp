@@ -7,8 +7,8 @@
 #include <cstring>
 
 #include "twip/model/dynamics.hpp"
-#include "twip/sim/batch.hpp"
 #include "twip/numerics/ode.hpp"
+#include "twip/sim/batch.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(
-  g++ cmake make ninja-build
+  g++ cmake make ninja-build clang-format
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   pkg-config librsvg2-dev libcairo2-dev

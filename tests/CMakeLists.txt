@@ -129,3 +129,10 @@ add_test(NAME install
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh $<TARGET_FILE:twip> ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_out)
 set_tests_properties(install PROPERTIES TIMEOUT 900)
+
+# The source's formatting (.clang-format), when clang-format and git are there to check it.
+find_program(CLANG_FORMAT clang-format)
+find_package(Git QUIET)
+if(CLANG_FORMAT AND GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})
+endif()

@@ -10,12 +10,11 @@
 #include <utility>
 #include <vector>
 
+#include "support/numbers.hpp"
+#include "support/robots.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/transfer_function.hpp"
-
-#include "support/numbers.hpp"
-#include "support/robots.hpp"
 
 namespace twip {
 namespace {
@@ -38,10 +37,10 @@ Coordinates MeanDifference(int n) {
   for (auto [a, b] :
        {std::pair{int(kPhi1), int(kPhi2)}, std::pair{int(drive::kI1), int(drive::kI2)}}) {
     if (b >= n) continue;
-    c.T(a, a) = 0.5, c.T(a, b) = 0.5;    // mean
-    c.T(b, a) = -0.5, c.T(b, b) = 0.5;   // half difference
-    c.Ti(a, a) = 1, c.Ti(a, b) = -1;     // x_a = mean - half difference
-    c.Ti(b, a) = 1, c.Ti(b, b) = 1;      // x_b = mean + half difference
+    c.T(a, a) = 0.5, c.T(a, b) = 0.5;   // mean
+    c.T(b, a) = -0.5, c.T(b, b) = 0.5;  // half difference
+    c.Ti(a, a) = 1, c.Ti(a, b) = -1;    // x_a = mean - half difference
+    c.Ti(b, a) = 1, c.Ti(b, b) = 1;     // x_b = mean + half difference
   }
   return c;
 }
@@ -137,12 +136,12 @@ TEST_F(AppendixTransferFunctions, ReproduceA45ToA47) {
   const int wheel = linear::OutputIndex(sys, "wheel_angle");
   const int gamma = linear::OutputIndex(sys, "gamma");
   const int theta = linear::OutputIndex(sys, "theta");
-  const auto g11 = linear::ToTransferFunction(
-      Restrict(sys, T, forward, Unit(2, kVr), Row(sys, wheel)), 0, 0);
-  const auto g21 = linear::ToTransferFunction(
-      Restrict(sys, T, pitch, Unit(2, kVr), Row(sys, gamma)), 0, 0);
-  const auto g31 = linear::ToTransferFunction(
-      Restrict(sys, T, yaw, Unit(2, kVr), Row(sys, theta)), 0, 0);
+  const auto g11 =
+      linear::ToTransferFunction(Restrict(sys, T, forward, Unit(2, kVr), Row(sys, wheel)), 0, 0);
+  const auto g21 =
+      linear::ToTransferFunction(Restrict(sys, T, pitch, Unit(2, kVr), Row(sys, gamma)), 0, 0);
+  const auto g31 =
+      linear::ToTransferFunction(Restrict(sys, T, yaw, Unit(2, kVr), Row(sys, theta)), 0, 0);
   RecordProperty("G11", linear::FormatTransferFunction(g11, 8));
   RecordProperty("G21", linear::FormatTransferFunction(g21, 8));
   RecordProperty("G31", linear::FormatTransferFunction(g31, 8));
@@ -172,8 +171,8 @@ TEST_F(AppendixTransferFunctions, ReproduceA45ToA47) {
 TEST_F(AppendixTransferFunctions, NoFrictionValueExplainsBoth4738And4742) {
   Params p = RobotA();
   p.b_axle = 0.0039;
-  const StateSpace s = linear::LinearizeVoltagePlant(p, MotorA(), Variant::kModified,
-                                                     Eigen::VectorXd::Zero(11), {});
+  const StateSpace s =
+      linear::LinearizeVoltagePlant(p, MotorA(), Variant::kModified, Eigen::VectorXd::Zero(11), {});
   const auto g31 =
       linear::ToTransferFunction(Restrict(s, T, yaw, Unit(2, kVr), Row(s, kTheta)), 0, 0);
   const auto g21 =
@@ -196,10 +195,10 @@ TEST_F(AppendixTransferFunctions, OnlyTheWheelSideBackEmfReproducesThePrintedDen
     m.back_emf_side = side;
     const StateSpace s = linear::LinearizeVoltagePlant(RobotA(), m, Variant::kModified,
                                                        Eigen::VectorXd::Zero(11), {});
-    const auto g31 = linear::ToTransferFunction(
-        Restrict(s, T, yaw, Unit(2, kVr), Row(s, kTheta)), 0, 0);
-    const auto g21 = linear::ToTransferFunction(
-        Restrict(s, T, pitch, Unit(2, kVr), Row(s, kGamma)), 0, 0);
+    const auto g31 =
+        linear::ToTransferFunction(Restrict(s, T, yaw, Unit(2, kVr), Row(s, kTheta)), 0, 0);
+    const auto g21 =
+        linear::ToTransferFunction(Restrict(s, T, pitch, Unit(2, kVr), Row(s, kGamma)), 0, 0);
     const double k_e = side == BackEmfSide::kWheelSide ? K_e : K_e * n1;
     const double c = W * W * n1 * K_t * k_e / (2 * r * r * J_yaw * L);
     EXPECT_NEAR(g31.den.coeffs[2], c, 1e-10 * c);  // round-off of a 3x3 eigen-decomposition
@@ -256,13 +255,13 @@ TEST(AppendixLoopTransferFunctions, HcGmHvGtAndHd) {
   const linear::Polynomial n_wheel = num(c_wheel, tau1, forward);
   const linear::Polynomial n_gamma = num(c_gamma, tau1, forward);
   const linear::Polynomial n_motor = num(c_motor, tau1, forward);
-  const linear::Polynomial den = linear::ToTransferFunction(
-      Restrict(sys, T, forward, tau1, c_gamma), 0, 0).den;
+  const linear::Polynomial den =
+      linear::ToTransferFunction(Restrict(sys, T, forward, tau1, c_gamma), 0, 0).den;
 
-  const double B = (2 * m + M) * r * r + M * r * ell + 2 * J_w;             // a11 + a12
+  const double B = (2 * m + M) * r * r + M * r * ell + 2 * J_w;  // a11 + a12
   const double A_c = (2 * m + M) * r * r + 2 * J_w + 2 * M * r * ell + M * ell * ell + J_psi;
-  for (Complex s : {Complex(0, 0.7), Complex(0, 3.1), Complex(1.3, 0), Complex(-0.4, 2.2),
-                    Complex(0, 25)}) {
+  for (Complex s :
+       {Complex(0, 0.7), Complex(0, 3.1), Complex(1.3, 0), Complex(-0.4, 2.2), Complex(0, 25)}) {
     const auto close = [&](Complex got, Complex want, const char* what) {
       // 1e-10: both sides are round-off-exact rational functions of the same data.
       EXPECT_LT(std::abs(got - want), 1e-10 * std::abs(want)) << what << " at s = " << s;
@@ -271,8 +270,7 @@ TEST(AppendixLoopTransferFunctions, HcGmHvGtAndHd) {
     // n1 times as fast): correct as printed.
     close(n_motor(s) / n_gamma(s), (-A_c * s * s + Mgl) / (B * s * s), "H_c");
     // G_m = s psi / T_psi with T_psi = -(tau1 + tau2) = -tau1 here: correct as printed.
-    close(-s * n_gamma(s) / den(s),
-          B * s / (a11 * (a22 * s * s - Mgl) - a12 * a12 * s * s), "G_m");
+    close(-s * n_gamma(s) / den(s), B * s / (a11 * (a22 * s * s - Mgl) - a12 * a12 * s * s), "G_m");
     // H_v = r s theta / psi: correct as printed.
     close(r * s * n_wheel(s) / n_gamma(s),
           r * (-(J_psi + M * ell * ell + M * r * ell) * s * s + Mgl) / (B * s), "H_v");

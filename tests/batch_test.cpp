@@ -2,6 +2,8 @@
 // for bit what the scalar code computes for the same numbers, on every instruction set the CPU
 // has. The scalar code is the independent reference (it is checked against closed forms and the
 // Kane derivation elsewhere); equality is exact, not within a tolerance.
+#include "twip/sim/batch.hpp"
+
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -14,25 +16,23 @@
 #include <string>
 #include <vector>
 
-#include "twip/drive/dc_motor.hpp"
-#include "twip/numerics/lanes.hpp"
-#include "twip/scenario/scenario.hpp"
-#include "twip/sim/batch.hpp"
-#include "twip/sim/closed_loop.hpp"
-#include "twip/numerics/ode.hpp"
-#include "twip/sweep/sweep.hpp"
-
 #include "support/files.hpp"
 #include "support/robots.hpp"
+#include "twip/drive/dc_motor.hpp"
+#include "twip/numerics/lanes.hpp"
+#include "twip/numerics/ode.hpp"
+#include "twip/scenario/scenario.hpp"
+#include "twip/sim/closed_loop.hpp"
+#include "twip/sweep/sweep.hpp"
 
 namespace twip {
 namespace {
 
+using numerics::SinCos;
+using numerics::SinCosT;
 using sim::kLaneCount;
 using sim::LaneScalar;
 using sim::LaneVec;
-using numerics::SinCos;
-using numerics::SinCosT;
 
 std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
@@ -52,7 +52,13 @@ void ForEachIsa(F body) {
 TEST(Lanes, SinCosIsTheScalarSinCosLaneByLane) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> angle(-50, 50);
-  const double specials[] = {0.0, -0.0, 1e-300, std::numbers::pi / 4, 1e5, 1e5 + 1, -3e7,
+  const double specials[] = {0.0,
+                             -0.0,
+                             1e-300,
+                             std::numbers::pi / 4,
+                             1e5,
+                             1e5 + 1,
+                             -3e7,
                              std::numeric_limits<double>::infinity(),
                              std::numeric_limits<double>::quiet_NaN()};
   // Half the rounds with small angles: mostly every lane below kSinCosQuarterLimit (no reduction),
@@ -395,9 +401,7 @@ TEST(Lanes, QuietStepsInTheKernelAreTheSingleSteps) {
   });
 }
 
-std::filesystem::path Example(const std::string& name) {
-  return test::ExamplesDir() / name;
-}
+std::filesystem::path Example(const std::string& name) { return test::ExamplesDir() / name; }
 // The run of an example scenario with overrides.
 sim::RunSpec Load(const std::string& example, const std::vector<std::string>& overrides = {}) {
   return scenario::Load(Example(example), overrides).run;
@@ -411,7 +415,8 @@ void ExpectSameRun(const sim::SimulationResult& a, const sim::SimulationResult& 
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t s = 0; s < a.samples.size(); ++s) {
     for (const sim::Signal& sig : sim::Signals(false, true))
-      ASSERT_EQ(Bits(sig.get(a.samples[s])), Bits(sig.get(b.samples[s]))) << "sample " << s << " " << sig.name;
+      ASSERT_EQ(Bits(sig.get(a.samples[s])), Bits(sig.get(b.samples[s])))
+          << "sample " << s << " " << sig.name;
   }
   ASSERT_EQ(a.events.size(), b.events.size());
   for (std::size_t e = 0; e < a.events.size(); ++e)
@@ -431,7 +436,8 @@ void ExpectSameRun(const sim::SimulationResult& a, const sim::SimulationResult& 
 }
 
 // Eight runs of one example with different robots, initial pitches (some fall) and seeds.
-std::vector<sim::RunSpec> Variations(const std::string& example, const std::vector<std::string>& common) {
+std::vector<sim::RunSpec> Variations(const std::string& example,
+                                     const std::vector<std::string>& common) {
   std::vector<sim::RunSpec> out;
   for (int i = 0; i < kLaneCount; ++i) {
     std::vector<std::string> o = common;
@@ -479,7 +485,7 @@ TEST(ClosedLoopLanes, FewerRunsThanLanesAndTrueState) {
   std::vector<sim::RunSpec> scs = Variations("balance_lqr.toml", {"estimator.type=true_state"});
   scs.resize(3);  // lanes 3..7 idle
   scs[0] = Load("balance_lqr.toml", {"estimator.type=true_state", "initial.gamma=1.2",
-                                                     "simulation.duration=2"});  // falls at once
+                                     "simulation.duration=2"});  // falls at once
   ExpectLanesEqualScalar(scs);
 }
 
@@ -487,14 +493,18 @@ TEST(ClosedLoopLanes, PayloadFromTheStartEqualsScalarRuns) {
   // The controller designed on the nominal robot, a payload it does not know about on the plant
   // (examples/sweep_grid.toml): the payload is in the lane's robot from the start.
   std::vector<sim::RunSpec> scs = Variations(
-      "balance_lqr.toml", {"disturbance.payload_time=0", "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
+      "balance_lqr.toml", {"disturbance.payload_time=0", "disturbance.payload_height=0.3",
+                           "disturbance.payload_mass=1.5"});
   for (const sim::RunSpec& sc : scs) ASSERT_TRUE(sim::CanRunInLanes(sc));
   ExpectLanesEqualScalar(scs);
   // The payload changes the runs (else this would not test it).
   const sim::RunSpec plain = Load("balance_lqr.toml", {"simulation.duration=2"});
-  const sim::RunSpec loaded = Load("balance_lqr.toml", {"simulation.duration=2", "disturbance.payload_time=0",
-                                                    "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
-  EXPECT_GT(std::abs(sim::Simulate(plain).closed_loop->energy_drawn - sim::Simulate(loaded).closed_loop->energy_drawn), 1e-3);
+  const sim::RunSpec loaded =
+      Load("balance_lqr.toml", {"simulation.duration=2", "disturbance.payload_time=0",
+                                "disturbance.payload_height=0.3", "disturbance.payload_mass=1.5"});
+  EXPECT_GT(std::abs(sim::Simulate(plain).closed_loop->energy_drawn -
+                     sim::Simulate(loaded).closed_loop->energy_drawn),
+            1e-3);
 }
 
 TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
@@ -523,7 +533,8 @@ TEST(ClosedLoopLanes, VoltageOutputEqualsScalarRuns) {
 // Eight runs of one example under a push at 0.5 s and a payload from 1 s, with different push
 // forces (0 to 280 N), slopes (0 to 0.15 rad, towards different azimuths), payload masses (0 to
 // 1 kg), robots and initial pitches; the strongest pushes make the robot fall after them.
-std::vector<sim::RunSpec> DisturbedVariations(const std::string& example, const std::vector<std::string>& common) {
+std::vector<sim::RunSpec> DisturbedVariations(const std::string& example,
+                                              const std::vector<std::string>& common) {
   std::vector<sim::RunSpec> out;
   for (int i = 0; i < kLaneCount; ++i) {
     std::vector<std::string> o = common;
@@ -565,12 +576,17 @@ TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
   EXPECT_TRUE(sim::CanRunInLanes(lqr));
   EXPECT_TRUE(sim::CanRunInLanes(Load("disturbances.toml")));
   // A push's and a payload's times are instants of the time line; their sizes are not.
-  const sim::RunSpec pushed = Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=5"});
-  EXPECT_TRUE(sim::SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=9"})));
-  EXPECT_FALSE(sim::SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1.5", "disturbance.push_force_x=5"})));
+  const sim::RunSpec pushed =
+      Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=5"});
+  EXPECT_TRUE(sim::SameTimeLine(
+      pushed, Load("balance_lqr.toml", {"disturbance.push_time=1", "disturbance.push_force_x=9"})));
+  EXPECT_FALSE(sim::SameTimeLine(pushed, Load("balance_lqr.toml", {"disturbance.push_time=1.5",
+                                                                   "disturbance.push_force_x=5"})));
   EXPECT_FALSE(sim::SameTimeLine(pushed, lqr));
-  const sim::RunSpec loaded = Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"});
-  EXPECT_TRUE(sim::SameTimeLine(loaded, Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=2"})));
+  const sim::RunSpec loaded =
+      Load("balance_lqr.toml", {"disturbance.payload_time=1", "disturbance.payload_mass=1"});
+  EXPECT_TRUE(sim::SameTimeLine(loaded, Load("balance_lqr.toml", {"disturbance.payload_time=1",
+                                                                  "disturbance.payload_mass=2"})));
   EXPECT_FALSE(sim::SameTimeLine(loaded, lqr));
   EXPECT_TRUE(sim::SameTimeLine(lqr, Load("balance_lqr.toml", {"disturbance.slope=0.1"})));
   // Torques, voltages with and without current states: three plants, never in one batch.
@@ -578,7 +594,8 @@ TEST(ClosedLoopLanes, RefusesWhatLanesCannotRun) {
   const sim::RunSpec volts_l0 = Load("balance_lqr_voltage.toml", {"motor.L=0"});
   EXPECT_TRUE(sim::CanRunInLanes(volts));
   EXPECT_FALSE(sim::SameTimeLine(volts, volts_l0));
-  EXPECT_FALSE(sim::SameTimeLine(volts, Load("balance_lqr_voltage.toml", {"controller.output=torque", "motor.L=0"})));
+  EXPECT_FALSE(sim::SameTimeLine(
+      volts, Load("balance_lqr_voltage.toml", {"controller.output=torque", "motor.L=0"})));
   EXPECT_FALSE(sim::CanRunInLanes(Load("balance_lqr.toml", {"simulation.integrator=dopri5"})));
   const sim::RunSpec other_rate = Load("balance_lqr.toml", {"controller.rate=250"});
   EXPECT_FALSE(sim::SameTimeLine(lqr, other_rate));

@@ -3,6 +3,8 @@
 // nonlinear plant against the linear closed loop; a slope's closed-form lean; the power balance
 // of the actuators; bit-for-bit repeatability; and the errors of bad closed-loop tables. (The
 // examples' round trip through ToToml is in scenario_round_trip_test.cpp.)
+#include "twip/sim/closed_loop.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,15 +16,13 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
-#include "twip/control/linear_feedback.hpp"
-#include "twip/control/smc.hpp"
-#include "twip/scenario/scenario.hpp"
-#include "twip/sim/closed_loop.hpp"
-
 #include "support/expect.hpp"
 #include "support/files.hpp"
 #include "support/robots.hpp"
 #include "support/scenario.hpp"
+#include "twip/control/linear_feedback.hpp"
+#include "twip/control/smc.hpp"
+#include "twip/scenario/scenario.hpp"
 
 namespace twip {
 namespace {
@@ -94,13 +94,12 @@ TEST_P(VoltageControllers, BalanceTheMotorDrivenRobot) {
 
 INSTANTIATE_TEST_SUITE_P(
     Controllers, VoltageControllers,
-    ::testing::Values(
-        "type = \"smc\"\nspeed_kp = 0.1\n",
-        "type = \"place\"\npoles = [-12, -6, \"-2.5+1j\", \"-2.5-1j\", -4, -5]\n",
-        "type = \"lqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
-        "type = \"dlqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
-        "type = \"pid\"\nbalance_kp = 8\nbalance_kd = 1\nvelocity_kp = 0.15\n"
-        "velocity_ki = 0.02\n"));
+    ::testing::Values("type = \"smc\"\nspeed_kp = 0.1\n",
+                      "type = \"place\"\npoles = [-12, -6, \"-2.5+1j\", \"-2.5-1j\", -4, -5]\n",
+                      "type = \"lqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
+                      "type = \"dlqr\"\nq = [10, 1, 100, 1, 0.1, 0.1]\nr = [20, 20]\n",
+                      "type = \"pid\"\nbalance_kp = 8\nbalance_kd = 1\nvelocity_kp = 0.15\n"
+                      "velocity_ki = 0.02\n"));
 
 TEST(PolePlacement, DesignHasTheRequestedPolesAndSymmetricWheels) {
   const scenario::Scenario sc = scenario::Load(ExamplesDir() / "balance_place.toml");
@@ -129,7 +128,8 @@ TEST(ClosedLoop, SeededRunsAreBitForBitRepeatable) {
     ASSERT_EQ(
         std::memcmp(a.samples[i].x.data(), b.samples[i].x.data(), sizeof(double) * kStateSize), 0);
     ASSERT_EQ(std::memcmp(a.samples[i].loop->estimate.data(), b.samples[i].loop->estimate.data(),
-                          sizeof(double) * kStateSize), 0);
+                          sizeof(double) * kStateSize),
+              0);
   }
   const scenario::Scenario other =
       scenario::Load(ExamplesDir() / "balance_lqr.toml",
@@ -149,14 +149,21 @@ control::Appendix2Coefficients CorrectedAppendix2(const Params& p, double gamma)
   const double A_t = 2 * (p.m_w * p.l * p.l + p.I2w + p.I1w * p.l * p.l / (r * r)) +
                      (p.I_xx + m * h * h) * s * s + p.I_zz * c * c;
   const double det = A_u * A_g - B_u * B_g;
-  return {(B_u * C_g - A_g * C_u) / det, -C_u * A_g / det, (A_g / r + B_u) / det, B_u * D_g / det,
-          (-C_g * A_u + B_u * C_u) / det, B_g * C_u / det, (-B_g / r - A_u) / det, -A_u * D_g / det,
-          -m * h * s / A_t, -(m * h * h + p.I_xx - p.I_zz) * std::sin(2 * gamma) / A_t,
+  return {(B_u * C_g - A_g * C_u) / det,
+          -C_u * A_g / det,
+          (A_g / r + B_u) / det,
+          B_u * D_g / det,
+          (-C_g * A_u + B_u * C_u) / det,
+          B_g * C_u / det,
+          (-B_g / r - A_u) / det,
+          -A_u * D_g / det,
+          -m * h * s / A_t,
+          -(m * h * h + p.I_xx - p.I_zz) * std::sin(2 * gamma) / A_t,
           -(p.l / r) / A_t};
 }
 
 std::vector<double> Values(const control::Appendix2Coefficients& k) {
-  return {k.Lambda_u, k.Psi_u, k.X_u, k.Phi_u, k.Lambda_g, k.Psi_g,
+  return {k.Lambda_u, k.Psi_u, k.X_u,      k.Phi_u, k.Lambda_g, k.Psi_g,
           k.X_g,      k.Phi_g, k.Lambda_t, k.Psi_t, k.X_t};
 }
 
@@ -245,8 +252,8 @@ TEST(SlidingMode, Section34BothControllersTrackTheYawRate) {
     rms[k] = yaw.rms;
     final_speed[k] = r.samples.back().x.u();
   }
-  EXPECT_GT(rms[1], rms[0]);                      // the CM-based transient is worse ...
-  EXPECT_LT(rms[1], 1.1 * rms[0]);                // ... by a few percent only
+  EXPECT_GT(rms[1], rms[0]);                          // the CM-based transient is worse ...
+  EXPECT_LT(rms[1], 1.1 * rms[0]);                    // ... by a few percent only
   EXPECT_NEAR(final_speed[1], final_speed[0], 0.01);  // both end on circles of ~0.88 m
 }
 

@@ -8,9 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "twip/drive/dc_motor.hpp"
-
 #include "support/robots.hpp"
+#include "twip/drive/dc_motor.hpp"
 
 namespace twip {
 namespace {

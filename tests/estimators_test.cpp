@@ -1,7 +1,6 @@
 // The estimators (complementary and Kalman pitch filters, the state estimator) against their
 // discrete transfer functions, statistical consistency and quantisation bounds along prescribed
 // motions; and the errors of bad sensor and estimator parameters.
-#include "twip/common/random.hpp"
 #include "twip/estimation/estimators.hpp"
 
 #include <gtest/gtest.h>
@@ -14,13 +13,13 @@
 #include <random>
 #include <string>
 
-#include "twip/estimation/sensors.hpp"
-#include "twip/model/dynamics.hpp"
-
 #include "support/expect.hpp"
 #include "support/numbers.hpp"
 #include "support/robots.hpp"
 #include "support/sensors.hpp"
+#include "twip/common/random.hpp"
+#include "twip/estimation/sensors.hpp"
+#include "twip/model/dynamics.hpp"
 
 namespace twip::estimation {
 namespace {
@@ -145,7 +144,7 @@ TEST(PitchKalmanFilter, ErrorIsConsistentWithItsCovariance) {
     ng += e[0] * e[0] / f.covariance()(0, 0);
     nb += e[1] * e[1] / f.covariance()(1, 1);
   }
-  RecordProperty("anees", Sci(nees / M));  // expected 2
+  RecordProperty("anees", Sci(nees / M));                 // expected 2
   RecordProperty("normalised_gamma_error", Sci(ng / M));  // expected 1
   RecordProperty("normalised_bias_error", Sci(nb / M));   // expected 1
   EXPECT_NEAR(nees, 2 * M, 4 * 2 * std::sqrt(M));
@@ -366,9 +365,9 @@ TEST(SensorParams, BadValuesThrowNamingTheField) {
   EXPECT_EQ(Validate(ip)[1].field, "accel_noise");
 
   ExpectThrowWith([] { Encoders(EncoderParams{.rate = 200, .counts_per_rev = 0}); },
-                   "encoder_counts must be a positive integer");
+                  "encoder_counts must be a positive integer");
   ExpectThrowWith([] { Encoders(EncoderParams{.rate = -1, .counts_per_rev = 10}); },
-                   "encoder_rate must be > 0");
+                  "encoder_rate must be > 0");
 
   ExpectThrowWith([] { ComplementaryFilter(0); }, "complementary.time_constant");
   PitchKalmanParams kp;
@@ -381,12 +380,12 @@ TEST(SensorParams, BadValuesThrowNamingTheField) {
   StateEstimatorParams sp;
   sp.rate_window = 0;
   ExpectThrowWith([&] { StateEstimator(Table5(), ImuParams{}, EncoderParams{}, sp); },
-                   "estimator.rate_window must be a positive integer");
+                  "estimator.rate_window must be a positive integer");
   sp = StateEstimatorParams{};
   sp.pitch_filter = PitchFilterKind::kComplementary;
   sp.time_constant = -1;
   ExpectThrowWith([&] { StateEstimator(Table5(), ImuParams{}, EncoderParams{}, sp); },
-                   "complementary.time_constant");
+                  "complementary.time_constant");
   ExpectThrowWith([&] { StateEstimator(Table5(), ip, EncoderParams{}); }, "imu_rate");
 }
 

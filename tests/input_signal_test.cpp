@@ -48,11 +48,11 @@ sim::InputSignal Series(bool hold) {
 
 TEST(InputSignal, SeriesLinear) {
   const sim::InputSignal in = Series(false);
-  EXPECT_EQ(in.At(0.5).ch1, 1.0);   // midpoints
+  EXPECT_EQ(in.At(0.5).ch1, 1.0);  // midpoints
   EXPECT_EQ(in.At(2.0).ch1, 0.0);
   EXPECT_EQ(in.At(2.0).ch2, 3.0);
   EXPECT_EQ(in.At(1.5).ch2, 2.0);
-  EXPECT_EQ(in.At(1.0).ch1, 2.0);   // samples exactly
+  EXPECT_EQ(in.At(1.0).ch1, 2.0);  // samples exactly
   EXPECT_EQ(in.At(3.0).ch2, 5.0);
   EXPECT_EQ(in.At(-4.0).ch1, 0.0);  // clamped to the end values
   EXPECT_EQ(in.At(-4.0).ch2, 1.0);

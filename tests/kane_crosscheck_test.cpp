@@ -20,9 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "twip/model/dynamics.hpp"
-
 #include "support/numbers.hpp"
+#include "twip/model/dynamics.hpp"
 
 #ifndef TWIP_KANE_CSV
 #error "TWIP_KANE_CSV must name the reference CSV written by tests/kane/kane_reference.py"
@@ -100,8 +99,8 @@ Case Unpack(const Table& t, const std::vector<double>& row) {
   for (const ParamField& f : ParamFields()) c.p.*f.member = get(std::string(f.name));
   for (int i = 0; i < kStateSize; ++i) c.x[i] = get(std::string(kStateNames[i]));
   c.in = {get("tau1"), get("tau2")};
-  for (const char* name : {"u_dot", "theta_ddot", "gamma_ddot", "E_kin", "E_pot", "N1", "N2",
-                           "Fx1", "Fx2", "Fy_sum"}) {
+  for (const char* name : {"u_dot", "theta_ddot", "gamma_ddot", "E_kin", "E_pot", "N1", "N2", "Fx1",
+                           "Fx2", "Fy_sum"}) {
     c.expected[name] = get(name);
   }
   return c;
@@ -186,8 +185,8 @@ Scales CalcScales(const Case& k) {
 
 TEST(KaneCrosscheck, ReferenceTableIsComplete) {
   const Table& t = Reference();
-  ASSERT_GE(t.rows.size(), kMinRows) << "reference CSV " << CsvPath()
-                                     << " missing or too short; run the kane_reference test";
+  ASSERT_GE(t.rows.size(), kMinRows)
+      << "reference CSV " << CsvPath() << " missing or too short; run the kane_reference test";
   EXPECT_EQ(t.column.size(), ParamFields().size() + 9u + 2u + 10u);
   for (const auto& row : t.rows) {
     const Case k = Unpack(t, row);
@@ -198,8 +197,8 @@ TEST(KaneCrosscheck, ReferenceTableIsComplete) {
 
 TEST(KaneCrosscheck, ModelMatchesKaneDerivation) {
   const Table& t = Reference();
-  ASSERT_GE(t.rows.size(), kMinRows) << "reference CSV " << CsvPath()
-                                     << " missing or too short; run the kane_reference test";
+  ASSERT_GE(t.rows.size(), kMinRows)
+      << "reference CSV " << CsvPath() << " missing or too short; run the kane_reference test";
   std::map<std::string, double> worst;
   std::size_t n = 0;
   for (const auto& row : t.rows) {
@@ -238,8 +237,8 @@ TEST(KaneCrosscheck, ModelMatchesKaneDerivation) {
 // (14b); nothing else differs, so theta''_CM - theta''_MM = m_ch h sin(gamma) theta' u / J_theta.
 TEST(KaneCrosscheck, ConventionalVariantDropsOnlyTheHeadingTerm) {
   const Table& t = Reference();
-  ASSERT_GE(t.rows.size(), kMinRows) << "reference CSV " << CsvPath()
-                                     << " missing or too short; run the kane_reference test";
+  ASSERT_GE(t.rows.size(), kMinRows)
+      << "reference CSV " << CsvPath() << " missing or too short; run the kane_reference test";
   double worst = 0;
   for (const auto& row : t.rows) {
     const Case k = Unpack(t, row);

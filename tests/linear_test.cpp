@@ -9,11 +9,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "support/numbers.hpp"
 #include "twip/linear/responses.hpp"
 #include "twip/linear/state_space.hpp"
 #include "twip/linear/transfer_function.hpp"
-
-#include "support/numbers.hpp"
 
 namespace twip::linear {
 namespace {
@@ -76,7 +75,7 @@ void ExpectCoeffs(const Polynomial& p, const std::vector<double>& expected, doub
 // ---------------------------------------------------------------------------------------------
 // Mass-spring-damper m x'' + c x' + k x = F, output x.
 constexpr double kM = 2, kC = 0.6, kK = 8;
-const double kWn = std::sqrt(kK / kM);                // 2 rad/s
+const double kWn = std::sqrt(kK / kM);               // 2 rad/s
 const double kZeta = kC / (2 * std::sqrt(kK * kM));  // 0.075
 const double kSigma = kC / (2 * kM);                 // 0.15 1/s = zeta wn
 const double kWd = std::sqrt(kK / kM - kSigma * kSigma);

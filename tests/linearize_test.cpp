@@ -1,6 +1,8 @@
 // The exact linearisation of the torque- and the motor-driven plant (linear::Linearize*) and
 // their operating points (linear::FindEquilibrium), checked against finite differences, the
 // closed forms of appendix A and the nonlinear plant.
+#include "twip/linear/linearize.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,12 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "twip/drive/dc_motor.hpp"
-#include "twip/linear/linearize.hpp"
-#include "twip/numerics/ode.hpp"
-
 #include "support/numbers.hpp"
 #include "support/robots.hpp"
+#include "twip/drive/dc_motor.hpp"
+#include "twip/numerics/ode.hpp"
 
 namespace twip {
 namespace {
@@ -184,8 +184,8 @@ double LinearisationError(double a, double w1, double w2) {
   constexpr int N = 11;
   const Params& p = RobotA();
   const MotorParams& m = MotorA();
-  const StateSpace s = linear::LinearizeVoltagePlant(p, m, Variant::kModified,
-                                                     Eigen::VectorXd::Zero(N), {});
+  const StateSpace s =
+      linear::LinearizeVoltagePlant(p, m, Variant::kModified, Eigen::VectorXd::Zero(N), {});
   const Eigen::Matrix<double, N, N> A = s.A;
   const Eigen::Matrix<double, N, 2> B = s.B;
   const VoltageInput v{a * w1, a * w2};
@@ -205,8 +205,8 @@ double LinearisationError(double a, double w1, double w2) {
       },
       0.0, 0.3, x0, opt, times, [&](double, const numerics::Vec<N>& x) { nl.push_back(x); });
   const auto r2 = numerics::SolveOde<N>(
-      [&](double, const numerics::Vec<N>& x, numerics::Vec<N>& xd) { xd = A * x + B * vv; }, 0.0, 0.3, x0,
-      opt, times, [&](double, const numerics::Vec<N>& x) { lin.push_back(x); });
+      [&](double, const numerics::Vec<N>& x, numerics::Vec<N>& xd) { xd = A * x + B * vv; }, 0.0,
+      0.3, x0, opt, times, [&](double, const numerics::Vec<N>& x) { lin.push_back(x); });
   EXPECT_EQ(r1.status, numerics::OdeStatus::kCompleted);
   EXPECT_EQ(r2.status, numerics::OdeStatus::kCompleted);
   double worst = 0;

@@ -1,6 +1,8 @@
 // Checks of the linear-control design library against closed forms and independent identities:
 // Riccati equations, LQR gains, zero-order hold, pole placement, integral action, bad inputs,
 // and the robot's upright balance.
+#include "twip/linear/lqr.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,14 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "twip/linear/lqr.hpp"
-#include "twip/linear/linearize.hpp"
-#include "twip/linear/state_space.hpp"
-#include "twip/linear/transfer_function.hpp"
-
 #include "support/expect.hpp"
 #include "support/numbers.hpp"
 #include "support/robots.hpp"
+#include "twip/linear/linearize.hpp"
+#include "twip/linear/state_space.hpp"
+#include "twip/linear/transfer_function.hpp"
 
 namespace twip::control {
 using namespace ::twip::linear;  // the Riccati, ZOH and placement tools under test
@@ -46,15 +46,15 @@ double SpectralRadius(const MatrixXd& A) {
 
 // Residuals recomputed here from the equations as written in the header, independently of the
 // library's own evaluation, relative to ||X||_F as the brief defines them.
-double CareResidualOverX(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q,
-                         const MatrixXd& R, const MatrixXd& N, const MatrixXd& X) {
+double CareResidualOverX(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
+                         const MatrixXd& N, const MatrixXd& X) {
   const MatrixXd XBN = X * B + N;
   const MatrixXd Res = A.transpose() * X + X * A - XBN * R.inverse() * XBN.transpose() + Q;
   return Res.norm() / X.norm();
 }
 
-double DareResidualOverX(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q,
-                         const MatrixXd& R, const MatrixXd& N, const MatrixXd& X) {
+double DareResidualOverX(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
+                         const MatrixXd& N, const MatrixXd& X) {
   const MatrixXd AXBN = A.transpose() * X * B + N;
   const MatrixXd Res = A.transpose() * X * A -
                        AXBN * (R + B.transpose() * X * B).inverse() * AXBN.transpose() + Q - X;
@@ -75,8 +75,8 @@ TEST(Lqr, DoubleIntegratorMatchesClosedForm) {
   struct Weights {
     double q1, q2, r;
   };
-  for (const Weights w : {Weights{1, 1, 1}, Weights{10, 0.5, 0.1}, Weights{1, 0, 1},
-                          Weights{0.01, 100, 3}}) {
+  for (const Weights w :
+       {Weights{1, 1, 1}, Weights{10, 0.5, 0.1}, Weights{1, 0, 1}, Weights{0.01, 100, 3}}) {
     SCOPED_TRACE("q1=" + std::to_string(w.q1) + " q2=" + std::to_string(w.q2) +
                  " r=" + std::to_string(w.r));
     const double x2 = std::sqrt(w.q1 * w.r);
@@ -84,8 +84,8 @@ TEST(Lqr, DoubleIntegratorMatchesClosedForm) {
     MatrixXd X(2, 2), K(1, 2);
     X << x2 * x3 / w.r, x2, x2, x3;
     K << std::sqrt(w.q1 / w.r), std::sqrt(w.q2 / w.r + 2 * std::sqrt(w.q1 / w.r));
-    const LqrResult res = Lqr(A, B, Eigen::Vector2d(w.q1, w.q2).asDiagonal().toDenseMatrix(),
-                              M1(w.r));
+    const LqrResult res =
+        Lqr(A, B, Eigen::Vector2d(w.q1, w.q2).asDiagonal().toDenseMatrix(), M1(w.r));
     EXPECT_LT(RelErr(res.X, X), 1e-12);
     EXPECT_LT(RelErr(res.K, K), 1e-12);
     EXPECT_LT(res.residual, 1e-14);
@@ -393,8 +393,11 @@ TEST(PlacePoles, RepeatedPoleGivesExactCharacteristicPolynomial) {
 
 TEST(PlacePoles, RejectsUncontrollableAndBadPoles) {
   const MatrixXd A = Eigen::Vector2d(1, 2).asDiagonal();
-  ExpectThrowWith([&] { PlacePoles(A, Eigen::Vector2d(1, 0), {-1, -2}); },
-                  "PlacePoles: (A, B) is not controllable (controllability rank 1 of 2)");
+  ExpectThrowWith(
+      [&] {
+        PlacePoles(A, Eigen::Vector2d(1, 0), {-1, -2});
+      },
+      "PlacePoles: (A, B) is not controllable (controllability rank 1 of 2)");
   const Eigen::Vector2d b(1, 1);
   ExpectThrowWith([&] { PlacePoles(A, b, {{-1, 1}, -2}); }, "has no conjugate partner");
   ExpectThrowWith([&] { PlacePoles(A, b, {-1}); }, "1 poles requested, need 2");
@@ -519,8 +522,8 @@ TEST(Lqr, RobotUprightBalance) {
 
   // The same, sampled at 200 Hz.
   const DiscreteSystem d = DiscretizeZoh(A, B, 0.005);
-  const LqrResult dres = Dlqr(d.Ad, d.Bd, MatrixXd::Identity(n, n) * 0.005,
-                              MatrixXd::Identity(2, 2) * 0.005);
+  const LqrResult dres =
+      Dlqr(d.Ad, d.Bd, MatrixXd::Identity(n, n) * 0.005, MatrixXd::Identity(2, 2) * 0.005);
   EXPECT_LT(dres.residual, 1e-13);
   for (const Complex z : dres.closed_loop_poles) EXPECT_LT(std::abs(z), 1);
   // O(dt) close to the continuous design: the fastest closed-loop pole (about 23 1/s) times dt

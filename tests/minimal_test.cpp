@@ -1,13 +1,13 @@
 // Minimal realisation of a channel, and the appendix's transfer functions through that generic
 // path (the one `twip tf` prints).
+#include "twip/linear/minimal.hpp"
+
 #include <gtest/gtest.h>
 
+#include "support/robots.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/linear/linearize.hpp"
-#include "twip/linear/minimal.hpp"
 #include "twip/linear/transfer_function.hpp"
-
-#include "support/robots.hpp"
 
 namespace twip::linear {
 namespace {

@@ -6,9 +6,8 @@
 #include <numbers>
 #include <random>
 
-#include "twip/model/dynamics.hpp"
-
 #include "support/robots.hpp"
+#include "twip/model/dynamics.hpp"
 
 namespace twip {
 namespace {
@@ -77,8 +76,8 @@ TEST(Dynamics, TurnOnTheSpotInertia) {
   const Params& p = Table5();
   const Input in{-0.5, 0.5};
   const auto a = CalcAccelerations(p, Variant::kModified, MakeState(0, 0, 0, 0), in);
-  const double J = 2 * p.I2w + 2 * p.m_w * p.l * p.l + 2 * p.I1w * p.l * p.l / (p.r_w * p.r_w) +
-                   p.I_zz;
+  const double J =
+      2 * p.I2w + 2 * p.m_w * p.l * p.l + 2 * p.I1w * p.l * p.l / (p.r_w * p.r_w) + p.I_zz;
   EXPECT_NEAR(a.theta_ddot, (p.l / p.r_w) * 1.0 / J, 1e-14);
   EXPECT_NEAR(a.u_dot, 0, 1e-15);
   EXPECT_NEAR(a.gamma_ddot, 0, 1e-15);
@@ -99,9 +98,9 @@ TEST(Dynamics, EnergyRateEqualsInputPower) {
     for (Variant v : {Variant::kModified, Variant::kConventional}) {
       const State xd = CalcTimeDerivatives(p, v, x, in);
       const double e = 1e-6;
-      const double dE = (CalcEnergy(p, State(x + e * xd)).total() -
-                         CalcEnergy(p, State(x - e * xd)).total()) /
-                        (2 * e);
+      const double dE =
+          (CalcEnergy(p, State(x + e * xd)).total() - CalcEnergy(p, State(x - e * xd)).total()) /
+          (2 * e);
       const auto w = CalcWheelRates(p, x);
       const auto t = CalcAxleTorques(p, x, in);
       double power = t.tau1 * (w.phi1_dot - x.gamma_dot()) + t.tau2 * (w.phi2_dot - x.gamma_dot());
@@ -122,8 +121,8 @@ TEST(Dynamics, EnergyRateEqualsAppliedForcePower) {
     const State x = MakeState(std::numbers::pi * U(rng), 3 * U(rng), 2 * U(rng), 2 * U(rng),
                               std::numbers::pi * U(rng));
     const AppliedForce f{5 * U(rng), 5 * U(rng), 5 * U(rng), 0.5 * (1 + U(rng))};
-    const State xd = CalcTimeDerivatives(p, Variant::kModified, x, Input{},
-                                         CalcGeneralizedForces(x, f));
+    const State xd =
+        CalcTimeDerivatives(p, Variant::kModified, x, Input{}, CalcGeneralizedForces(x, f));
     const auto point = [&](const State& z) {
       const double s = std::sin(z.gamma()), c = std::cos(z.gamma());
       return Eigen::Vector3d(z.x() + f.d * s * std::cos(z.theta()),
@@ -133,9 +132,9 @@ TEST(Dynamics, EnergyRateEqualsAppliedForcePower) {
     const Eigen::Vector3d v = (point(State(x + e * xd)) - point(State(x - e * xd))) / (2 * e);
     const double ct = std::cos(x.theta()), st = std::sin(x.theta());
     const Eigen::Vector3d F0(f.Fx * ct - f.Fy * st, f.Fx * st + f.Fy * ct, f.Fz);
-    const double dE = (CalcEnergy(p, State(x + e * xd)).total() -
-                       CalcEnergy(p, State(x - e * xd)).total()) /
-                      (2 * e);
+    const double dE =
+        (CalcEnergy(p, State(x + e * xd)).total() - CalcEnergy(p, State(x - e * xd)).total()) /
+        (2 * e);
     EXPECT_NEAR(dE, F0.dot(v), 1e-6 * (1 + std::abs(dE))) << "case " << k;
   }
 }

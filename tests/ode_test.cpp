@@ -65,7 +65,8 @@ TEST(Rk4Step, EqualsTheDegree4TaylorPolynomialOnExponential) {
   // 4e-16 allows a few roundings of numbers near 1.1.
   const double h = 0.1;
   numerics::Vec<1> y{1.0}, y1;
-  numerics::Rk4Step<1>([](double, const numerics::Vec<1>& x, numerics::Vec<1>& d) { d = x; }, 0.0, y, h, y1);
+  numerics::Rk4Step<1>([](double, const numerics::Vec<1>& x, numerics::Vec<1>& d) { d = x; }, 0.0,
+                       y, h, y1);
   EXPECT_NEAR(y1[0], 1 + h + h * h / 2 + h * h * h / 6 + h * h * h * h / 24, 4e-16);
 }
 
@@ -100,7 +101,8 @@ TEST(DormandPrince54, DenseOutputIsExactForQuarticSolutions) {
 TEST(SolveOde, Dp54HarmonicOscillatorAtT100) {
   // rtol 1e-10 bounds the local error per step; over ~16 periods the global error accumulates
   // (measured 8.8e-10, growing linearly with t), hence 1e-8 with margin.
-  const numerics::OdeResult<2> r = numerics::SolveOde<2>(Oscillator(), 0.0, 100.0, numerics::Vec<2>{1.0, 0.0}, Dp54(1e-10));
+  const numerics::OdeResult<2> r =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 100.0, numerics::Vec<2>{1.0, 0.0}, Dp54(1e-10));
   ASSERT_EQ(r.status, numerics::OdeStatus::kCompleted) << r.message;
   EXPECT_EQ(r.t_final, 100.0);
   const double err = std::hypot(r.x_final[0] - std::cos(100.0), r.x_final[1] + std::sin(100.0));
@@ -116,13 +118,15 @@ TEST(SolveOde, Dp54HarmonicOscillatorAtT100) {
 
 TEST(SolveOde, Dp54UsesSixEvaluationsPerStep) {
   // FSAL: every attempted step costs 6 evaluations, plus 1 at t0 and 1 for the starting-step probe.
-  const numerics::OdeResult<2> r = numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, Dp54(1e-8));
+  const numerics::OdeResult<2> r =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, Dp54(1e-8));
   EXPECT_EQ(r.stats.rhs_evaluations, 6 * (r.stats.steps_accepted + r.stats.steps_rejected) + 2);
   EXPECT_LE(r.stats.smallest_step, r.stats.largest_step);
 }
 
 double Rk4OscillatorError(double h) {
-  const numerics::OdeResult<2> r = numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, Rk4(h));
+  const numerics::OdeResult<2> r =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, Rk4(h));
   EXPECT_EQ(r.status, numerics::OdeStatus::kCompleted);
   EXPECT_EQ(r.stats.steps_accepted, std::lround(10.0 / h));
   // f at t0, then 4 per step (the end slope is the next step's first stage), but 3 in the last:
@@ -138,13 +142,15 @@ TEST(SolveOde, Rk4LastStepSlopeOnlyForItsDenseOutput) {
   const auto none = [](double, const numerics::Vec<2>&) {};
   // An output time inside the last step (0.95 in (0.9, 1]): 4 per step and f at t0.
   const std::vector<double> inside = {0.5, 0.95};
-  const numerics::OdeResult<2> a = numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Rk4(0.1), inside, none);
+  const numerics::OdeResult<2> a =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Rk4(0.1), inside, none);
   EXPECT_EQ(a.stats.rhs_evaluations, 4 * a.stats.steps_accepted + 1);
   // Output times at step ends only (the last at t1 is the step's end point): one fewer.
   const std::vector<double> ends = {0.5, 1.0};
   std::vector<double> seen;
-  const numerics::OdeResult<2> b = numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Rk4(0.1), ends,
-                                     [&](double, const numerics::Vec<2>& x) { seen.push_back(x[0]); });
+  const numerics::OdeResult<2> b =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Rk4(0.1), ends,
+                            [&](double, const numerics::Vec<2>& x) { seen.push_back(x[0]); });
   EXPECT_EQ(b.stats.rhs_evaluations, 4 * b.stats.steps_accepted);
   ASSERT_EQ(seen.size(), 2u);
   EXPECT_EQ(seen[1], b.x_final[0]);
@@ -156,7 +162,8 @@ TEST(SolveOde, Rk4LastStepSlopeOnlyForItsDenseOutput) {
   ev.g = [](double, const numerics::Vec<2>& x) { return x[0] - 0.6; };
   ev.terminal = true;
   const std::vector<numerics::OdeEvent<2>> events = {ev};
-  const numerics::OdeResult<2> c = numerics::SolveOde<2>(Oscillator(), 0.0, 0.95, x0, Rk4(0.1), {}, none, events);
+  const numerics::OdeResult<2> c =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 0.95, x0, Rk4(0.1), {}, none, events);
   ASSERT_EQ(c.status, numerics::OdeStatus::kTerminalEvent);
   EXPECT_NEAR(c.t_final, std::acos(0.6), 1e-6);
   EXPECT_EQ(c.stats.rhs_evaluations, 4 * c.stats.steps_accepted + 1);
@@ -169,13 +176,15 @@ TEST(SolveOde, Rk4LastStepSlopeOnlyForItsDenseOutput) {
     Oscillator()(t, x, dx);
     if (++calls == 4 * n + 1) dx[1] = std::numeric_limits<double>::infinity();
   };
-  const numerics::OdeResult<2> d = numerics::SolveOde<2>(last_slope_inf, 0.0, 1.0, x0, Rk4(0.1), inside, none);
+  const numerics::OdeResult<2> d =
+      numerics::SolveOde<2>(last_slope_inf, 0.0, 1.0, x0, Rk4(0.1), inside, none);
   EXPECT_EQ(d.status, numerics::OdeStatus::kNonFinite);
   EXPECT_EQ(calls, 4 * n + 1);
   EXPECT_EQ(d.stats.steps_accepted, n - 1);
   EXPECT_NEAR(d.t_final, 0.9, 1e-15);
   calls = 0;
-  const numerics::OdeResult<2> e = numerics::SolveOde<2>(last_slope_inf, 0.0, 1.0, x0, Rk4(0.1), ends, none);
+  const numerics::OdeResult<2> e =
+      numerics::SolveOde<2>(last_slope_inf, 0.0, 1.0, x0, Rk4(0.1), ends, none);
   EXPECT_EQ(e.status, numerics::OdeStatus::kCompleted);
   EXPECT_EQ(calls, 4 * n);
   EXPECT_EQ(e.x_final, b.x_final);
@@ -214,7 +223,9 @@ TEST(SolveOde, Rk4HermiteDenseOutputIsFourthOrder) {
 // sqrt(1 - e^2); starts at pericentre.
 struct Kepler {
   static constexpr double e = 0.5;
-  static numerics::Vec<4> Start() { return numerics::Vec<4>{1 - e, 0, 0, std::sqrt((1 + e) / (1 - e))}; }
+  static numerics::Vec<4> Start() {
+    return numerics::Vec<4>{1 - e, 0, 0, std::sqrt((1 + e) / (1 - e))};
+  }
   void operator()(double, const numerics::Vec<4>& x, numerics::Vec<4>& d) const {
     const double r = std::hypot(x[0], x[1]);
     const double r3 = r * r * r;
@@ -228,7 +239,8 @@ struct Kepler {
 
 TEST(SolveOde, Dp54KeplerErrorFollowsTolerance) {
   auto period_error = [](double rtol) {
-    const numerics::OdeResult<4> r = numerics::SolveOde<4>(Kepler{}, 0.0, 2 * kPi, Kepler::Start(), Dp54(rtol, rtol));
+    const numerics::OdeResult<4> r =
+        numerics::SolveOde<4>(Kepler{}, 0.0, 2 * kPi, Kepler::Start(), Dp54(rtol, rtol));
     EXPECT_EQ(r.status, numerics::OdeStatus::kCompleted);
     return r;
   };
@@ -254,8 +266,9 @@ TEST(SolveOde, Dp54KeplerErrorFollowsTolerance) {
 
 TEST(SolveOde, Dp54ExponentialGrowth) {
   // y' = y to t = 1: e. Relative error of the order of rtol (1e-9) times the few steps; 1e-8.
-  const numerics::OdeResult<1> r = numerics::SolveOde<1>([](double, const numerics::Vec<1>& x, numerics::Vec<1>& d) { d = x; }, 0.0, 1.0,
-                                     numerics::Vec<1>{1.0}, Dp54(1e-9));
+  const numerics::OdeResult<1> r =
+      numerics::SolveOde<1>([](double, const numerics::Vec<1>& x, numerics::Vec<1>& d) { d = x; },
+                            0.0, 1.0, numerics::Vec<1>{1.0}, Dp54(1e-9));
   EXPECT_NEAR(r.x_final[0] / std::numbers::e, 1.0, 1e-8);
 }
 
@@ -267,8 +280,8 @@ TEST(SolveOde, Dp54DenseOutputMatchesExactSolution) {
   const double rtol = 1e-8;
   Samples s;
   const std::vector<double> grid = Grid(0.0, 10.0, 10000);
-  const numerics::OdeResult<2> r =
-      numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, Dp54(rtol), grid, s);
+  const numerics::OdeResult<2> r = numerics::SolveOde<2>(
+      Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, Dp54(rtol), grid, s);
   ASSERT_EQ(s.t.size(), grid.size());
   ASSERT_LT(r.stats.steps_accepted * 10, static_cast<long>(grid.size()));
   double worst = 0;
@@ -291,12 +304,15 @@ TEST(SolveOde, OutputValuesDoNotDependOnTheGrid) {
   for (numerics::Method m : {numerics::Method::kDormandPrince54, numerics::Method::kRk4}) {
     const numerics::OdeOptions o = m == numerics::Method::kRk4 ? Rk4(0.07) : Dp54(1e-7);
     Samples a, b;
-    const numerics::OdeResult<2> ra = numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, o, coarse, a);
-    const numerics::OdeResult<2> rb = numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, o, dense, b);
+    const numerics::OdeResult<2> ra =
+        numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, o, coarse, a);
+    const numerics::OdeResult<2> rb =
+        numerics::SolveOde<2>(Oscillator(), 0.0, 10.0, numerics::Vec<2>{1.0, 0.0}, o, dense, b);
     EXPECT_EQ(ra.stats.steps_accepted, rb.stats.steps_accepted);
     // The same evaluations, but one: 9.999 lies inside RK4's last step (9.94, 10], whose end
     // slope only an output time or event inside it needs.
-    EXPECT_EQ(ra.stats.rhs_evaluations + (m == numerics::Method::kRk4 ? 1 : 0), rb.stats.rhs_evaluations);
+    EXPECT_EQ(ra.stats.rhs_evaluations + (m == numerics::Method::kRk4 ? 1 : 0),
+              rb.stats.rhs_evaluations);
     ASSERT_EQ(b.t.size(), dense.size());
     std::size_t j = 0;
     for (std::size_t i = 0; i < a.t.size(); ++i) {
@@ -324,8 +340,8 @@ TEST(SolveOde, BallHitsTheGround) {
       {"ground", [](double, const numerics::Vec<2>& x) { return x[0]; }, -1, true}};
   Samples s;
   const std::vector<double> grid = Grid(0.0, 1.0, 10);
-  const numerics::OdeResult<2> r =
-      numerics::SolveOde<2>(Ball(), 0.0, 1.0, numerics::Vec<2>{2.0, 0.0}, Dp54(1e-9, 1e-12), grid, s, events);
+  const numerics::OdeResult<2> r = numerics::SolveOde<2>(
+      Ball(), 0.0, 1.0, numerics::Vec<2>{2.0, 0.0}, Dp54(1e-9, 1e-12), grid, s, events);
   ASSERT_EQ(r.status, numerics::OdeStatus::kTerminalEvent) << r.message;
   const double t_hit = std::sqrt(2 * 2.0 / kG);
   RecordProperty("event_time_error", Sci(r.t_final - t_hit));
@@ -373,8 +389,9 @@ TEST(SolveOde, NonTerminalEventsAtZerosOfSine) {
   const auto g = [](double, const numerics::Vec<2>& x) { return x[0]; };
   const std::vector<numerics::OdeEvent<2>> events{
       {"any", g, 0, false}, {"rising", g, +1, false}, {"falling", g, -1, false}};
-  const numerics::OdeResult<2> r = numerics::SolveOde<2>(Oscillator(), 0.0, 20.0, numerics::Vec<2>{0.0, 1.0}, Dp54(1e-10),
-                                     std::span<const numerics::OdeEvent<2>>(events));
+  const numerics::OdeResult<2> r =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 20.0, numerics::Vec<2>{0.0, 1.0}, Dp54(1e-10),
+                            std::span<const numerics::OdeEvent<2>>(events));
   ASSERT_EQ(r.status, numerics::OdeStatus::kCompleted);
   // Zeros at pi..6pi: each reported by "any" and by the matching direction, in time order.
   ASSERT_EQ(r.events.size(), 12u);
@@ -401,7 +418,8 @@ TEST(SolveOde, EarliestOfSeveralEventsInOneStepWins) {
       {"low", [](double, const numerics::Vec<2>& x) { return x[0] - 0.5; }, -1, true},
       {"half", [](double, const numerics::Vec<2>& x) { return x[0] - 1.0; }, -1, false},
       {"high", [](double, const numerics::Vec<2>& x) { return x[0] - 1.5; }, -1, true}};
-  const numerics::OdeResult<2> r = numerics::SolveOde<2>(Ball(), 0.0, 1.0, numerics::Vec<2>{2.0, 0.0}, Rk4(1.0), events);
+  const numerics::OdeResult<2> r =
+      numerics::SolveOde<2>(Ball(), 0.0, 1.0, numerics::Vec<2>{2.0, 0.0}, Rk4(1.0), events);
   ASSERT_EQ(r.status, numerics::OdeStatus::kTerminalEvent);
   ASSERT_EQ(r.events.size(), 1u);
   EXPECT_EQ(r.events[0].name, "high");
@@ -409,7 +427,8 @@ TEST(SolveOde, EarliestOfSeveralEventsInOneStepWins) {
   EXPECT_NEAR(r.t_final, std::sqrt(2 * 0.5 / kG), 1e-12);  // root-finder bracket
   // Without the earliest terminal one, the non-terminal crossing before "low" is recorded too.
   const std::vector<numerics::OdeEvent<2>> two{events[0], events[1]};
-  const numerics::OdeResult<2> r2 = numerics::SolveOde<2>(Ball(), 0.0, 1.0, numerics::Vec<2>{2.0, 0.0}, Rk4(1.0), two);
+  const numerics::OdeResult<2> r2 =
+      numerics::SolveOde<2>(Ball(), 0.0, 1.0, numerics::Vec<2>{2.0, 0.0}, Rk4(1.0), two);
   ASSERT_EQ(r2.events.size(), 2u);
   EXPECT_EQ(r2.events[0].name, "half");
   EXPECT_NEAR(r2.events[0].t, std::sqrt(2 * 1.0 / kG), 1e-12);
@@ -449,20 +468,24 @@ TEST(SolveOde, BreakpointGivesExactPiecewiseLinearSolution) {
 }
 
 TEST(SolveOde, Rk4LandsOnBreakpoints) {
-  auto f = [](double t, const numerics::Vec<1>&, numerics::Vec<1>& d) { d[0] = t < 1.0 ? 1.0 : -1.0; };
+  auto f = [](double t, const numerics::Vec<1>&, numerics::Vec<1>& d) {
+    d[0] = t < 1.0 ? 1.0 : -1.0;
+  };
   const std::vector<double> grid{1.0, 2.0};
   const std::vector<double> breaks{1.0};
   std::vector<double> ys;
   auto obs = [&](double, const numerics::Vec<1>& x) { ys.push_back(x[0]); };
   // h = 0.3 does not divide 1: the 4th step is shortened to 0.1, then steps restart at 1.
-  const numerics::OdeResult<1> r = numerics::SolveOde<1>(f, 0.0, 2.0, numerics::Vec<1>{0.0}, Rk4(0.3), grid, obs, {}, breaks);
+  const numerics::OdeResult<1> r =
+      numerics::SolveOde<1>(f, 0.0, 2.0, numerics::Vec<1>{0.0}, Rk4(0.3), grid, obs, {}, breaks);
   ASSERT_EQ(ys.size(), 2u);
   EXPECT_NEAR(ys[0], 1.0, 1e-12);  // RK4 is exact for piecewise-constant f once steps land
   EXPECT_NEAR(ys[1], 0.0, 1e-12);
   EXPECT_EQ(r.stats.steps_accepted, 8);  // 0.3,0.6,0.9,1 then 1.3,1.6,1.9,2
   EXPECT_NEAR(r.stats.smallest_step, 0.1, 1e-12);
   // Without the breakpoint the step over [0.9, 1.2] smears the kink: error O(h), here 0.1.
-  const numerics::OdeResult<1> naive = numerics::SolveOde<1>(f, 0.0, 2.0, numerics::Vec<1>{0.0}, Rk4(0.3));
+  const numerics::OdeResult<1> naive =
+      numerics::SolveOde<1>(f, 0.0, 2.0, numerics::Vec<1>{0.0}, Rk4(0.3));
   EXPECT_GT(std::abs(naive.x_final[0]), 0.01);
 }
 
@@ -475,7 +498,8 @@ auto Square() {
 TEST(SolveOde, Rk4BlowUpIsNonFinite) {
   // y' = y^2, y(0) = 1: y = 1/(1 - t) blows up at t = 1. Fixed steps step over the pole and
   // overflow within a few steps after it.
-  const numerics::OdeResult<1> r = numerics::SolveOde<1>(Square(), 0.0, 2.0, numerics::Vec<1>{1.0}, Rk4(1e-3));
+  const numerics::OdeResult<1> r =
+      numerics::SolveOde<1>(Square(), 0.0, 2.0, numerics::Vec<1>{1.0}, Rk4(1e-3));
   EXPECT_EQ(r.status, numerics::OdeStatus::kNonFinite) << r.message;
   RecordProperty("t_final", Sci(r.t_final));
   EXPECT_GT(r.t_final, 0.99);
@@ -486,7 +510,8 @@ TEST(SolveOde, Rk4BlowUpIsNonFinite) {
 TEST(SolveOde, Dp54BlowUpStopsWithStepTooSmall) {
   // The adaptive steps shrink like (1 - t) towards the pole; they fall below min_step = 1e-14
   // long before y (~1/(1 - t) <= 1e16) could overflow.
-  const numerics::OdeResult<1> r = numerics::SolveOde<1>(Square(), 0.0, 2.0, numerics::Vec<1>{1.0}, Dp54(1e-9, 1e-12));
+  const numerics::OdeResult<1> r =
+      numerics::SolveOde<1>(Square(), 0.0, 2.0, numerics::Vec<1>{1.0}, Dp54(1e-9, 1e-12));
   EXPECT_EQ(r.status, numerics::OdeStatus::kStepTooSmall) << r.message;
   RecordProperty("t_final", Sci(r.t_final));
   RecordProperty("y_final", Sci(r.x_final[0]));
@@ -499,7 +524,8 @@ TEST(SolveOde, Dp54NonFiniteRhs) {
   auto f = [](double t, const numerics::Vec<1>& x, numerics::Vec<1>& d) {
     d[0] = t <= 1.0 ? -x[0] : std::numeric_limits<double>::quiet_NaN();
   };
-  const numerics::OdeResult<1> r = numerics::SolveOde<1>(f, 0.0, 2.0, numerics::Vec<1>{1.0}, Dp54(1e-9));
+  const numerics::OdeResult<1> r =
+      numerics::SolveOde<1>(f, 0.0, 2.0, numerics::Vec<1>{1.0}, Dp54(1e-9));
   EXPECT_EQ(r.status, numerics::OdeStatus::kNonFinite) << r.message;
   EXPECT_NEAR(r.t_final, 1.0, 1e-9);
   EXPECT_NEAR(r.x_final[0], std::exp(-r.t_final), 1e-8);  // the last good state, still accurate
@@ -513,13 +539,15 @@ TEST(SolveOde, Dp54NonFiniteRhs) {
 TEST(SolveOde, TooManySteps) {
   numerics::OdeOptions o = Dp54(1e-10);
   o.max_steps = 10;
-  const numerics::OdeResult<2> r = numerics::SolveOde<2>(Oscillator(), 0.0, 100.0, numerics::Vec<2>{1.0, 0.0}, o);
+  const numerics::OdeResult<2> r =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 100.0, numerics::Vec<2>{1.0, 0.0}, o);
   EXPECT_EQ(r.status, numerics::OdeStatus::kTooManySteps);
   EXPECT_EQ(r.stats.steps_accepted + r.stats.steps_rejected, 10);
   EXPECT_LT(r.t_final, 100.0);
   numerics::OdeOptions k = Rk4(0.1);
   k.max_steps = 5;
-  const numerics::OdeResult<2> rk = numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, numerics::Vec<2>{1.0, 0.0}, k);
+  const numerics::OdeResult<2> rk =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, numerics::Vec<2>{1.0, 0.0}, k);
   EXPECT_EQ(rk.status, numerics::OdeStatus::kTooManySteps);
   EXPECT_NEAR(rk.t_final, 0.5, 1e-15);
 }
@@ -527,29 +555,36 @@ TEST(SolveOde, TooManySteps) {
 TEST(SolveOde, ObserverSeesEveryOutputOnceInOrder) {
   const std::vector<double> grid{0.0, 0.0, 0.3, 1.0};  // repeated times are sampled twice
   Samples s;
-  const numerics::OdeResult<2> r = numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, numerics::Vec<2>{1.0, 0.0}, Rk4(0.1), grid, s);
+  const numerics::OdeResult<2> r =
+      numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, numerics::Vec<2>{1.0, 0.0}, Rk4(0.1), grid, s);
   EXPECT_EQ(s.t, grid);
   EXPECT_EQ(s.x[0], numerics::Vec<2>(1.0, 0.0));
   EXPECT_EQ(s.x[3], r.x_final);
   // t1 == t0: only the samples at t0.
   Samples z;
   const std::vector<double> at0{0.0};
-  EXPECT_EQ(numerics::SolveOde<2>(Oscillator(), 0.0, 0.0, numerics::Vec<2>{1.0, 0.0}, Dp54(1e-9), at0, z).status,
-            numerics::OdeStatus::kCompleted);
+  EXPECT_EQ(
+      numerics::SolveOde<2>(Oscillator(), 0.0, 0.0, numerics::Vec<2>{1.0, 0.0}, Dp54(1e-9), at0, z)
+          .status,
+      numerics::OdeStatus::kCompleted);
   EXPECT_EQ(z.t.size(), 1u);
 }
 
 TEST(SolveOde, RejectsInconsistentArguments) {
   const numerics::Vec<2> x0{1.0, 0.0};
   const std::vector<double> unsorted{0.5, 0.2}, outside{0.5, 1.5};
-  EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 1.0, 0.0, x0, Dp54(1e-9)), std::invalid_argument);
-  EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Dp54(1e-9), unsorted, numerics::NoObserver{}),
+  EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 1.0, 0.0, x0, Dp54(1e-9)),
                std::invalid_argument);
-  EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Dp54(1e-9), outside, numerics::NoObserver{}),
+  EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Dp54(1e-9), unsorted,
+                                     numerics::NoObserver{}),
+               std::invalid_argument);
+  EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Dp54(1e-9), outside,
+                                     numerics::NoObserver{}),
                std::invalid_argument);
   EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Rk4(0.0)), std::invalid_argument);
   const std::vector<numerics::OdeEvent<2>> no_g{{"empty", {}, 0, true}};
-  EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Dp54(1e-9), no_g), std::invalid_argument);
+  EXPECT_THROW(numerics::SolveOde<2>(Oscillator(), 0.0, 1.0, x0, Dp54(1e-9), no_g),
+               std::invalid_argument);
 }
 
 // The RK4 rules that SolveOde and the closed loop's lanes share (ode/rk4.hpp).

@@ -15,13 +15,12 @@
 #include <random>
 #include <vector>
 
-#include "twip/model/dynamics.hpp"
-#include "twip/numerics/trig.hpp"
-#include "twip/numerics/ode.hpp"
-
 #include "support/allocation_counter.hpp"
 #include "support/numbers.hpp"
 #include "support/robots.hpp"
+#include "twip/model/dynamics.hpp"
+#include "twip/numerics/ode.hpp"
+#include "twip/numerics/trig.hpp"
 
 namespace twip {
 namespace {
@@ -214,9 +213,18 @@ TEST(SinCos, WithinOneUlpOfLibmOnRandomArguments) {
 TEST(SinCos, SmallArgumentsSkipTheReductionBitForBit) {
   const auto bits = [](double d) { return std::bit_cast<std::uint64_t>(d); };
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> d(-numerics::kSinCosQuarterLimit, numerics::kSinCosQuarterLimit);
-  std::vector<double> xs = {0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e-160, -1e-8, numerics::kSinCosQuarterLimit,
-                            -numerics::kSinCosQuarterLimit, std::nextafter(numerics::kSinCosQuarterLimit, 0.0)};
+  std::uniform_real_distribution<double> d(-numerics::kSinCosQuarterLimit,
+                                           numerics::kSinCosQuarterLimit);
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            5e-324,
+                            -5e-324,
+                            1e-300,
+                            1e-160,
+                            -1e-8,
+                            numerics::kSinCosQuarterLimit,
+                            -numerics::kSinCosQuarterLimit,
+                            std::nextafter(numerics::kSinCosQuarterLimit, 0.0)};
   for (int i = 0; i < 1'000'000; ++i) xs.push_back(d(rng));
   for (const double x : xs) {
     double s_full, c_full, s_small, c_small;

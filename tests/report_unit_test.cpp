@@ -1,14 +1,13 @@
 // The report's C++ side: CSV parsing and its errors, decimation, escaping of the page.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
-
-#include "twip/report/report.hpp"
 
 #include "support/expect.hpp"
+#include "twip/report/report.hpp"
 
 namespace {
 

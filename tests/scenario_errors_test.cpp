@@ -7,11 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "twip/scenario/scenario.hpp"
-
 #include "support/expect.hpp"
 #include "support/files.hpp"
 #include "support/scenario.hpp"
+#include "twip/scenario/scenario.hpp"
 
 namespace twip {
 namespace {
@@ -116,15 +115,17 @@ TEST(ScenarioErrors, UnknownPreset) {
   const scenario::ScenarioError e =
       ParseErrorOf("[robot]\npreset = \"ghafari2015\"\n[simulation]\n");
   ExpectAt(e, "t.toml", 2, "robot.preset");
-  EXPECT_CONTAINS(e.what(), "unknown preset 'ghafari2015'; did you mean 'ghaffari2015'? "
-                            "(available: ghaffari2015, ghaffari2015-eq14, appendix-a, nxtway-gs)");
+  EXPECT_CONTAINS(e.what(),
+                  "unknown preset 'ghafari2015'; did you mean 'ghaffari2015'? "
+                  "(available: ghaffari2015, ghaffari2015-eq14, appendix-a, nxtway-gs)");
 }
 
 TEST(ScenarioErrors, UnknownChoices) {
   const scenario::ScenarioError v = ParseErrorOf(kBase + "[model]\nvariant = \"modifed\"\n");
   ExpectAt(v, "t.toml", 7, "model.variant");
-  EXPECT_CONTAINS(v.what(), "unknown variant 'modifed' (expected modified or conventional); "
-                            "did you mean 'modified'?");
+  EXPECT_CONTAINS(v.what(),
+                  "unknown variant 'modifed' (expected modified or conventional); "
+                  "did you mean 'modified'?");
   const scenario::ScenarioError i = ParseErrorOf(kBase + "integrator = \"euler\"\n");
   ExpectAt(i, "t.toml", 6, "simulation.integrator");
   EXPECT_CONTAINS(i.what(), "unknown integrator 'euler' (expected rk4 or dopri5)");
@@ -138,8 +139,9 @@ TEST(ScenarioErrors, UnknownChoices) {
 }
 
 TEST(ScenarioErrors, NonPhysicalParameters) {
-  const std::string robot = "[simulation]\nduration = 1\noutput_step = 0.1\n[robot]\n"
-                            "preset = \"ghaffari2015\"\n";  // [robot] at line 4, preset line 5
+  const std::string robot =
+      "[simulation]\nduration = 1\noutput_step = 0.1\n[robot]\n"
+      "preset = \"ghaffari2015\"\n";  // [robot] at line 4, preset line 5
   const scenario::ScenarioError zero = ParseErrorOf(robot + "m_ch = 0\n");
   ExpectAt(zero, "t.toml", 6, "robot.m_ch");
   EXPECT_CONTAINS(zero.what(), "must be positive (got 0)");
@@ -191,8 +193,7 @@ TEST(ScenarioErrors, SimulationValues) {
   EXPECT_CONTAINS(o.what(), "must be <= duration (1 s), got 2");
   ExpectAt(err("duration = 1e6\noutput_step = 1e-6\n"), "t.toml", 5, "simulation.output_step");
   ExpectAt(err("duration = 1\noutput_step = 0.1\nrtol = 0\n"), "t.toml", 6, "simulation.rtol");
-  ExpectAt(err("duration = 1\noutput_step = 0.1\natol = -1e-12\n"), "t.toml", 6,
-           "simulation.atol");
+  ExpectAt(err("duration = 1\noutput_step = 0.1\natol = -1e-12\n"), "t.toml", 6, "simulation.atol");
   ExpectAt(err("duration = 1\noutput_step = 0.1\nmax_step = 0\n"), "t.toml", 6,
            "simulation.max_step");
   const scenario::ScenarioError rk4 =
@@ -270,8 +271,9 @@ TEST(ScenarioErrors, SeriesCsv) {
 TEST(ScenarioErrors, Overrides) {
   const scenario::ScenarioError variant = ParseErrorOf(kBase, {"model.variant=foo"});
   ExpectAt(variant, "--set", 0, "model.variant");
-  EXPECT_STREQ(variant.what(), "--set model.variant=foo: model.variant: unknown variant 'foo' "
-                               "(expected modified or conventional)");
+  EXPECT_STREQ(variant.what(),
+               "--set model.variant=foo: model.variant: unknown variant 'foo' "
+               "(expected modified or conventional)");
   const scenario::ScenarioError key = ParseErrorOf(kBase, {"initial.gama=1"});
   ExpectAt(key, "--set", 0, "initial.gama");
   EXPECT_CONTAINS(key.what(), "did you mean 'gamma'?");
@@ -318,8 +320,9 @@ TEST(ScenarioMotorErrors, PresetKey) {
   EXPECT_CONTAINS(none.what(), "missing required key (available presets: appendix-a, nxtway-gs)");
   const scenario::ScenarioError unknown = ParseErrorOf(kBase + "[motor]\npreset = \"apendix-a\"\n");
   ExpectAt(unknown, "t.toml", 7, "motor.preset");
-  EXPECT_CONTAINS(unknown.what(), "unknown preset 'apendix-a'; did you mean 'appendix-a'? "
-                                  "(available: appendix-a, nxtway-gs)");
+  EXPECT_CONTAINS(unknown.what(),
+                  "unknown preset 'apendix-a'; did you mean 'appendix-a'? "
+                  "(available: appendix-a, nxtway-gs)");
   // The robot presets without motors are not motor presets.
   ExpectAt(ParseErrorOf(kBase + "[motor]\npreset = \"ghaffari2015\"\n"), "t.toml", 7,
            "motor.preset");
@@ -335,8 +338,9 @@ TEST(ScenarioMotorErrors, UnknownKeyAndTable) {
   const scenario::ScenarioError key =
       ParseErrorOf(kBase + "[motor]\npreset = \"appendix-a\"\nKt = 1\n");
   ExpectAt(key, "t.toml", 8, "motor.Kt");
-  EXPECT_CONTAINS(key.what(), "unknown key 'Kt' in [motor]; did you mean 'K_t'? (valid keys: "
-                              "preset, L, R, K_t, K_e, n1, V_max, back_emf_side)");
+  EXPECT_CONTAINS(key.what(),
+                  "unknown key 'Kt' in [motor]; did you mean 'K_t'? (valid keys: "
+                  "preset, L, R, K_t, K_e, n1, V_max, back_emf_side)");
   ExpectAt(ParseErrorOf(kBase, {"motor.Vmax=2"}), "--set", 0, "motor.Vmax");
   const scenario::ScenarioError table = ParseErrorOf(kBase + "[motors]\npreset = \"appendix-a\"\n");
   ExpectAt(table, "t.toml", 6, "motors");
@@ -365,8 +369,9 @@ TEST(ScenarioMotorErrors, NonPhysicalValues) {
   EXPECT_CONTAINS(type.what(), "wrong type: expected a number, found string \"1 mH\"");
   const scenario::ScenarioError side = ParseErrorOf(motor + "back_emf_side = \"motorshaft\"\n");
   ExpectAt(side, "t.toml", 8, "motor.back_emf_side");
-  EXPECT_CONTAINS(side.what(), "unknown back-EMF side 'motorshaft' (expected motor_shaft or "
-                               "wheel_side); did you mean 'motor_shaft'?");
+  EXPECT_CONTAINS(side.what(),
+                  "unknown back-EMF side 'motorshaft' (expected motor_shaft or "
+                  "wheel_side); did you mean 'motor_shaft'?");
   ExpectAt(ParseErrorOf(motor + "back_emf_side = true\n"), "t.toml", 8, "motor.back_emf_side");
   const scenario::ScenarioError set = ParseErrorOf(motor, {"motor.R=-1"});
   ExpectAt(set, "--set", 0, "motor.R");
@@ -383,15 +388,17 @@ TEST(ScenarioMotorErrors, InputQuantityAndChannels) {
   const scenario::ScenarioError no_motor =
       ParseErrorOf(kBase + "[input]\nquantity = \"voltage\"\nV1 = 1\n");
   ExpectAt(no_motor, "t.toml", 7, "input.quantity");
-  EXPECT_CONTAINS(no_motor.what(), "input quantity 'voltage' needs a [motor] table (preset = one "
-                                   "of: appendix-a, nxtway-gs)");
+  EXPECT_CONTAINS(no_motor.what(),
+                  "input quantity 'voltage' needs a [motor] table (preset = one "
+                  "of: appendix-a, nxtway-gs)");
   ExpectAt(ParseErrorOf(kBase, {"input.quantity=voltage"}), "--set", 0, "input.quantity");
   // A channel of the other quantity, at its line.
   const scenario::ScenarioError v_in_torque =
       ParseErrorOf(motor + "[input]\ntype = \"constant\"\nV1 = 1\n");
   ExpectAt(v_in_torque, "t.toml", 10, "input.V1");
-  EXPECT_CONTAINS(v_in_torque.what(), "is a channel of input quantity 'voltage', but the quantity "
-                                      "is 'torque' (the default): its channels are tau1, tau2");
+  EXPECT_CONTAINS(v_in_torque.what(),
+                  "is a channel of input quantity 'voltage', but the quantity "
+                  "is 'torque' (the default): its channels are tau1, tau2");
   const scenario::ScenarioError tau_in_voltage =
       ParseErrorOf(motor +
                    "[input]\nquantity = \"voltage\"\ntype = \"step\"\nt_step = 1\n"
@@ -403,8 +410,9 @@ TEST(ScenarioMotorErrors, InputQuantityAndChannels) {
   const scenario::ScenarioError unused =
       ParseErrorOf(motor + "[input]\nquantity = \"voltage\"\nV1_before = 1\n");
   ExpectAt(unused, "t.toml", 10, "input.V1_before");
-  EXPECT_CONTAINS(unused.what(), "not used by input type 'constant' (its keys: type, quantity, "
-                                 "V1, V2)");
+  EXPECT_CONTAINS(unused.what(),
+                  "not used by input type 'constant' (its keys: type, quantity, "
+                  "V1, V2)");
   // Values of the voltage channels are checked like the torques.
   ExpectAt(ParseErrorOf(motor + "[input]\nquantity = \"voltage\"\nV2 = inf\n"), "t.toml", 10,
            "input.V2");

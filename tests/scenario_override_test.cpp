@@ -7,12 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "twip/scenario/scenario.hpp"
-
 #include "support/expect.hpp"
 #include "support/files.hpp"
 #include "support/robots.hpp"
 #include "support/scenario.hpp"
+#include "twip/scenario/scenario.hpp"
 
 namespace twip {
 namespace {
@@ -119,7 +118,9 @@ TEST(Scenario, TemplateEqualsAFreshParse) {
   };
   const scenario::Template t(text, name, fixed, ExamplesDir());
   const std::vector<std::vector<std::string>> per_run = {
-      {}, {"robot.m_ch=4.5", "initial.gamma=0.3"}, {"controller.q=[1, 1, 20, 1, 0.1, 0.1]"},
+      {},
+      {"robot.m_ch=4.5", "initial.gamma=0.3"},
+      {"controller.q=[1, 1, 20, 1, 0.1, 0.1]"},
       {"model.variant=conventional", "events.pitch_limit=pi/3"}};
   for (const auto& o : per_run) {
     SCOPED_TRACE(o.empty() ? "no per-run override" : o.front());

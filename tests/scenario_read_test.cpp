@@ -7,13 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "twip/common/text.hpp"
-#include "twip/scenario/scenario.hpp"
-
 #include "support/expect.hpp"
 #include "support/files.hpp"
 #include "support/robots.hpp"
 #include "support/scenario.hpp"
+#include "twip/common/text.hpp"
+#include "twip/scenario/scenario.hpp"
 
 namespace twip {
 namespace {
@@ -247,8 +246,9 @@ TEST(ScenarioMotor, VoltageSeriesCsv) {
                    {}, "t.toml", ScenarioDataDir());
   // Line 3 holds the header (after a comment and a blank line).
   ExpectAt(e, (ScenarioDataDir() / "series_ok.csv").lexically_normal().string(), 3, "input.file");
-  EXPECT_CONTAINS(e.what(), "header must be 't,V1,V2' (units in brackets allowed, e.g. "
-                            "'t[s],V1[V],V2[V]')");
+  EXPECT_CONTAINS(e.what(),
+                  "header must be 't,V1,V2' (units in brackets allowed, e.g. "
+                  "'t[s],V1[V],V2[V]')");
   const scenario::ScenarioError missing =
       ParseErrorOf(kBase +
                        "[motor]\npreset = \"nxtway-gs\"\n[input]\nquantity = \"voltage\"\n"

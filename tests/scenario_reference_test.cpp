@@ -6,9 +6,8 @@
 #include <sstream>
 #include <string>
 
-#include "twip/scenario/scenario.hpp"
-
 #include "support/files.hpp"
+#include "twip/scenario/scenario.hpp"
 
 namespace twip {
 namespace {
@@ -26,7 +25,8 @@ TEST(ScenarioReference, EveryListedKeyIsAccepted) {
   std::string line, table;
   int keys = 0;
   for (std::smatch m; std::getline(doc, line);) {
-    if (std::regex_match(line, m, section)) table = m[1];
+    if (std::regex_match(line, m, section))
+      table = m[1];
     else if (std::regex_search(line, m, row)) {
       const std::string key = table + "." + m[1].str();
       EXPECT_EQ(scenario::CheckOverrideKey(key), "") << key;

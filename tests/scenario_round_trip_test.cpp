@@ -7,10 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "twip/scenario/scenario.hpp"
-
 #include "support/files.hpp"
 #include "support/scenario.hpp"
+#include "twip/scenario/scenario.hpp"
 
 namespace twip {
 namespace {

@@ -1,7 +1,6 @@
 // The sensors (IMU and wheel encoders) and their random numbers against closed forms, finite
 // differences of the inertial motion and statistical bounds (each bound is stated with its
 // confidence next to the check).
-#include "twip/common/random.hpp"
 #include "twip/estimation/sensors.hpp"
 
 #include <gtest/gtest.h>
@@ -14,12 +13,12 @@
 #include <random>
 #include <string>
 
-#include "twip/model/dynamics.hpp"
-
 #include "support/expect.hpp"
 #include "support/numbers.hpp"
 #include "support/robots.hpp"
 #include "support/sensors.hpp"
+#include "twip/common/random.hpp"
+#include "twip/model/dynamics.hpp"
 
 namespace twip::estimation {
 namespace {
@@ -127,8 +126,8 @@ TEST(ImuPhysics, MatchesFiniteDifferencesOfInertialMotion) {
   }
   RecordProperty("worst_specific_force_error", Sci(worst_f));  // [m/s^2]
   RecordProperty("worst_angular_rate_error", Sci(worst_w));    // [rad/s]
-  EXPECT_LT(worst_f, 2e-5);  // [m/s^2]
-  EXPECT_LT(worst_w, 1e-6);  // [rad/s]
+  EXPECT_LT(worst_f, 2e-5);                                    // [m/s^2]
+  EXPECT_LT(worst_w, 1e-6);                                    // [rad/s]
 }
 
 // ---- random numbers ----

@@ -2,25 +2,25 @@
 // balance, events, and agreement between integrators; and the voltage-driven runs of the
 // appendix-A motors: the same integration as a direct SolveOde, the energy balance with the
 // motors, saturation, and the L -> 0 limit.
+#include "twip/sim/simulate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>  // after Eigen/Core, which it needs
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
-
-#include "twip/analysis/compare.hpp"
-#include "twip/drive/dc_motor.hpp"
-#include "twip/io/output.hpp"
-#include "twip/scenario/scenario.hpp"
-#include "twip/sim/simulate.hpp"
+#include <unsupported/Eigen/AutoDiff>  // after Eigen/Core, which it needs
 
 #include "support/files.hpp"
 #include "support/numbers.hpp"
 #include "support/robots.hpp"
+#include "twip/analysis/compare.hpp"
+#include "twip/drive/dc_motor.hpp"
+#include "twip/io/output.hpp"
+#include "twip/scenario/scenario.hpp"
 
 namespace twip {
 namespace {
@@ -49,8 +49,8 @@ TEST(Simulate, ModifiedModelConservesEnergyOver100s) {
 // grid (error ~ dt^2 |E'''| T / 12 ~ 1e-6 J) and compare with the energy change the simulator
 // reports.
 TEST(Simulate, ConventionalModelEnergyChangeEqualsPowerOfDroppedTerm) {
-  const scenario::Scenario sc = Table6({"model.variant=conventional", "simulation.duration=10",
-                              "simulation.output_step=0.001"});
+  const scenario::Scenario sc = Table6(
+      {"model.variant=conventional", "simulation.duration=10", "simulation.output_step=0.001"});
   const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_TRUE(r.ok());
   const Params& p = sc.run.plant.robot;
@@ -78,7 +78,8 @@ TEST(Simulate, Table6ConventionalPathIsACircleAndModifiedIsNot) {
   scenario::Scenario cm = mm;
   mm.run.plant.variant = Variant::kModified;
   cm.run.plant.variant = Variant::kConventional;
-  const analysis::RunComparison c = analysis::CompareRuns(scenario::Simulate(mm), scenario::Simulate(cm));
+  const analysis::RunComparison c =
+      analysis::CompareRuns(scenario::Simulate(mm), scenario::Simulate(cm));
   ASSERT_GT(c.samples, 1000u);
   const analysis::CircleFit& fm = c.path_a;
   const analysis::CircleFit& fc = c.path_b;
@@ -114,9 +115,9 @@ TEST(Simulate, FixedStepRk4ConvergesToAdaptiveSolution) {
 // Upright robot with a small pitch and no torque falls; the terminal event fires exactly when
 // |gamma| reaches the limit, and the run ends there normally.
 TEST(Simulate, PitchLimitEventEndsTheRun) {
-  const scenario::Scenario sc = Table6({"initial.gamma=0.05", "initial.u=0", "initial.theta_dot=0",
-                              "initial.gamma_dot=0", "events.pitch_limit=0.5",
-                              "simulation.duration=10"});
+  const scenario::Scenario sc =
+      Table6({"initial.gamma=0.05", "initial.u=0", "initial.theta_dot=0", "initial.gamma_dot=0",
+              "events.pitch_limit=0.5", "simulation.duration=10"});
   const sim::SimulationResult r = scenario::Simulate(sc);
   ASSERT_EQ(r.status, numerics::OdeStatus::kTerminalEvent);
   ASSERT_EQ(r.events.size(), 1u);
@@ -148,8 +149,8 @@ TEST(Simulate, FloorContactEventWhenTheChassisIsLongerThanTheWheelRadius) {
 // Table 6 at 4 m/s with a 0.2 m half-track spins the robot hard: the summary must say where the
 // no-slip assumption needs more friction than the configured mu.
 TEST(Simulate, WarnsWhenNoSlipNeedsMoreFriction) {
-  const sim::SimulationResult r = scenario::Simulate(Table6({"checks.friction_coefficient=0.01",
-                                              "simulation.duration=5"}));
+  const sim::SimulationResult r =
+      scenario::Simulate(Table6({"checks.friction_coefficient=0.01", "simulation.duration=5"}));
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings[0].find("friction"), std::string::npos);
   EXPECT_GT(r.max_mu_required, 0.01);
@@ -275,9 +276,9 @@ TEST(SimulateVoltage, ExampleRunsAndFallsToThePitchLimit) {
   EXPECT_TRUE(j["motor"]["parameters"]["V_max"]["value"].is_null());  // infinite: no limit
   EXPECT_EQ(j["motor_summary"]["peak_current"], r.motor->peak_current);
   EXPECT_EQ(j["motor_summary"]["time_in_voltage_saturation"], 0.0);
-  EXPECT_NE(j["energy"]["max_relative_drift_meaning"].get<std::string>().find(
-                "mechanical energy change"),
-            std::string::npos);
+  EXPECT_NE(
+      j["energy"]["max_relative_drift_meaning"].get<std::string>().find("mechanical energy change"),
+      std::string::npos);
 }
 
 // The motors never change the mechanics: a [motor] table with torque inputs gives the very same
@@ -395,8 +396,8 @@ TEST(SimulateVoltage, EnergyBalanceFailsByTheFactorN1ForTheWheelSideBackEmf) {
     worst = std::max(worst, std::abs(b.lhs - b.supplied - b.emf_gap) / b.scale);
     smallest_gap = std::min(smallest_gap, std::abs(b.emf_gap) / b.scale);
   }
-  EXPECT_LT(worst, 1e-13);         // the residual is exactly the gap ...
-  EXPECT_GT(smallest_gap, 1e-6);   // ... and the gap is not round-off anywhere
+  EXPECT_LT(worst, 1e-13);        // the residual is exactly the gap ...
+  EXPECT_GT(smallest_gap, 1e-6);  // ... and the gap is not round-off anywhere
   RecordProperty("max_relative_residual", Sci(worst));
   RecordProperty("smallest_relative_gap", Sci(smallest_gap));
 }
@@ -416,8 +417,7 @@ TEST(SimulateVoltage, RunEnergyChangeEqualsElectricalWorkMinusLosses) {
     const Params& p = sc.run.plant.robot;
     const drive::MotorParams& m = *sc.run.plant.motor;
     const auto stored = [&](const sim::Sample& s) {
-      return s.energy.total() +
-             0.5 * m.L * (s.motor->i1 * s.motor->i1 + s.motor->i2 * s.motor->i2);
+      return s.energy.total() + 0.5 * m.L * (s.motor->i1 * s.motor->i1 + s.motor->i2 * s.motor->i2);
     };
     const auto net_power = [&](const sim::Sample& s) {
       const double w1 = s.wheel_rates.phi1_dot - s.x.gamma_dot();
@@ -473,8 +473,8 @@ TEST(SimulateVoltage, SaturationClampsTheAppliedVoltage) {
 // while the inductive one is still the pre-step value (it catches up within microseconds).
 TEST(SimulateVoltage, SmallInductanceConvergesToTheAlgebraicCurrent) {
   const auto run = [](const std::string& L) {
-    scenario::Scenario sc = VoltageStep({"motor.L=" + L, "simulation.duration=0.5",
-                               "simulation.output_step=0.01"});
+    scenario::Scenario sc =
+        VoltageStep({"motor.L=" + L, "simulation.duration=0.5", "simulation.output_step=0.01"});
     sc.run.events.pitch_limit.reset();
     sc.run.events.floor_contact = false;
     return scenario::Simulate(sc);
@@ -495,8 +495,8 @@ TEST(SimulateVoltage, SmallInductanceConvergesToTheAlgebraicCurrent) {
       EXPECT_LT(std::abs(b.motor->i1), 0.01);
       continue;
     }
-    max_current = std::max({max_current, std::abs(b.motor->i1 - a.motor->i1),
-                            std::abs(b.motor->i2 - a.motor->i2)});
+    max_current = std::max(
+        {max_current, std::abs(b.motor->i1 - a.motor->i1), std::abs(b.motor->i2 - a.motor->i2)});
   }
   // Measured: states within 4.0e-5 (the largest: a wheel angle [rad]), currents within
   // 2.5e-5 A.

@@ -2,17 +2,19 @@
 // errors, run records and the ordered writer, and the region of attraction against independent
 // expectations.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <numbers>
 #include <set>
-#include <unistd.h>
 
+#include "support/files.hpp"
+#include "support/robots.hpp"
+#include "twip/common/random.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sweep/plan.hpp"
-#include "twip/common/random.hpp"
 #include "twip/sweep/record.hpp"
 #include "twip/sweep/roa.hpp"
 #include "twip/sweep/sampler.hpp"
@@ -20,9 +22,6 @@
 #include "twip/sweep/sweep_file.hpp"
 #include "twip/sweep/value.hpp"
 #include "twip/sweep/writer.hpp"
-
-#include "support/files.hpp"
-#include "support/robots.hpp"
 
 namespace twip::sweep {
 namespace {
@@ -109,7 +108,8 @@ TEST(Sampler, UniformAndNormalMoments) {
   g.mean = 3.99, g.std = 0.2;
   double su = 0, su2 = 0, sg = 0, sg2 = 0, sg4 = 0;
   for (int i = 0; i < kN; ++i) {
-    common::CounterStream r1(7, static_cast<std::uint64_t>(i), 0), r2(7, static_cast<std::uint64_t>(i), 1);
+    common::CounterStream r1(7, static_cast<std::uint64_t>(i), 0),
+        r2(7, static_cast<std::uint64_t>(i), 1);
     const double a = Draw(u, r1).f, b = Draw(g, r2).f;
     ASSERT_GE(a, 2.0);
     ASSERT_LT(a, 5.0);
@@ -235,34 +235,39 @@ TEST(SweepFile, ErrorsNameFileLineAndKey) {
   const std::string grid = "[sweep]\nscenario = \"balance_lqr.toml\"\nmode = \"grid\"\n";
   const std::string m_ch = "[[sweep.parameter]]\nkey = \"robot.m_ch\"\n";
   const std::string uniform = m_ch + "distribution = \"uniform\"\nlow = 1\nhigh = 2\n";
-  ExpectError(head + "[[sweep.parameter]]\nkey = \"robot.m_chh\"\n"
-                     "distribution = \"uniform\"\nlow = 1\nhigh = 2\n",
+  ExpectError(head +
+                  "[[sweep.parameter]]\nkey = \"robot.m_chh\"\n"
+                  "distribution = \"uniform\"\nlow = 1\nhigh = 2\n",
               6, "sweep.parameter[1].key", "unknown key 'm_chh' in [robot]");
   ExpectError(head + m_ch + "distribution = \"normal\"\nmean = 4\nstd = -1\n", 9,
               "sweep.parameter[1].std", "must be > 0");
-  ExpectError(head + m_ch + "distribution = \"gauss\"\n", 7,
-              "sweep.parameter[1].distribution", "unknown distribution 'gauss'");
+  ExpectError(head + m_ch + "distribution = \"gauss\"\n", 7, "sweep.parameter[1].distribution",
+              "unknown distribution 'gauss'");
   ExpectError(head + uniform + "mean = 3\n", 10, "sweep.parameter[1].mean", "does not apply");
-  ExpectError(head + m_ch + "distribution = \"uniform\"\nlow = 1\n", 5,
-              "sweep.parameter[1].high", "missing key 'high'");
+  ExpectError(head + m_ch + "distribution = \"uniform\"\nlow = 1\n", 5, "sweep.parameter[1].high",
+              "missing key 'high'");
   ExpectError(head + m_ch + "distribution = \"normal\"\nmean = 4\nstd = 0.1\nlow = 5\n", 10,
               "sweep.parameter[1].low", "truncation bounds keep only");
   ExpectError(head + "sed = 3\n" + uniform, 5, "sweep.sed", "unknown key 'sed' in [sweep]");
   ExpectError(grid + "[[sweep.parameter]]\nkey = \"initial.gamma\"\nrange = [0, 1]\n", 4,
               "sweep.parameter[1].steps", "missing key 'steps'");
-  ExpectError(grid + "[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
-                     "values = [1]\ndistribution = \"uniform\"\n",
+  ExpectError(grid +
+                  "[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
+                  "values = [1]\ndistribution = \"uniform\"\n",
               7, "sweep.parameter[1].distribution", "needs mode = \"monte_carlo\"");
-  ExpectError("[sweep]\nscenario = \"missing.toml\"\nmode = \"grid\"\n"
-              "[[sweep.parameter]]\nkey = \"initial.gamma\"\nvalues = [1]\n",
-              2, "sweep.scenario", "cannot read the scenario file");
-  ExpectError("[sweep]\nscenario = \"ghaffari2015_table6.toml\"\nmode = \"grid\"\n"
-              "[[sweep.parameter]]\nkey = \"initial.gamma\"\nvalues = [1]\n",
-              2, "sweep.scenario", "has no [controller]");
+  ExpectError(
+      "[sweep]\nscenario = \"missing.toml\"\nmode = \"grid\"\n"
+      "[[sweep.parameter]]\nkey = \"initial.gamma\"\nvalues = [1]\n",
+      2, "sweep.scenario", "cannot read the scenario file");
+  ExpectError(
+      "[sweep]\nscenario = \"ghaffari2015_table6.toml\"\nmode = \"grid\"\n"
+      "[[sweep.parameter]]\nkey = \"initial.gamma\"\nvalues = [1]\n",
+      2, "sweep.scenario", "has no [controller]");
   ExpectError(head + uniform + "[sweep.metrics]\ninclude = [\"peak_pitch\", \"pitch_rmss\"]\n", 11,
               "sweep.metrics.include", "unknown metric 'pitch_rmss'");
-  ExpectError(head + "set = [\"robot.m_ch=-1\"]\n[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
-                     "distribution = \"uniform\"\nlow = 0\nhigh = 0.1\n",
+  ExpectError(head +
+                  "set = [\"robot.m_ch=-1\"]\n[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
+                  "distribution = \"uniform\"\nlow = 0\nhigh = 0.1\n",
               5, "sweep.set", "robot.m_ch");
   ExpectError(head + uniform + uniform, 11, "sweep.parameter[2].key", "already swept");
   ExpectError("[sweep]\nscenario = \"balance_lqr.toml\"\nmode = = \"grid\"\n", 3, "",
@@ -277,8 +282,9 @@ std::string ShortSweep(const std::string& params, int runs = 8) {
 }
 
 TEST(SweepRun, InvalidSampleIsAnErrorRunNotAnErrorOfTheSweep) {
-  SweepPlan plan(Parse(ShortSweep("[[sweep.parameter]]\nkey = \"robot.m_ch\"\n"
-                                  "distribution = \"uniform\"\nlow = -4\nhigh = 4\n")));
+  SweepPlan plan(
+      Parse(ShortSweep("[[sweep.parameter]]\nkey = \"robot.m_ch\"\n"
+                       "distribution = \"uniform\"\nlow = -4\nhigh = 4\n")));
   int errors = 0, good = 0;
   for (std::int64_t i = 0; i < plan.runs(); ++i) {
     const RunRecord r = plan.Run(i);
@@ -303,10 +309,11 @@ TEST(SweepRun, InvalidSampleIsAnErrorRunNotAnErrorOfTheSweep) {
 }
 
 TEST(SweepRun, WriterPutsRowsInIndexOrderAndSummarises) {
-  SweepPlan plan(Parse(ShortSweep("[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
-                                  "distribution = \"uniform\"\nlow = -0.2\nhigh = 0.2\n"
-                                  "[sweep.metrics]\ninclude = [\"peak_pitch\", \"energy_drawn\"]\n",
-                                  6)));
+  SweepPlan plan(
+      Parse(ShortSweep("[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
+                       "distribution = \"uniform\"\nlow = -0.2\nhigh = 0.2\n"
+                       "[sweep.metrics]\ninclude = [\"peak_pitch\", \"energy_drawn\"]\n",
+                       6)));
   const auto dir =
       std::filesystem::temp_directory_path() / ("twip_sweep_writer_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);

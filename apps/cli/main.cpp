@@ -7,17 +7,17 @@
 #include <optional>
 #include <sstream>
 
+#include "cli/sweep_commands.hpp"
+#include "reproduce/reproduce.hpp"
 #include "twip/analysis/compare.hpp"
 #include "twip/common/text.hpp"
-#include "cli/sweep_commands.hpp"
 #include "twip/drive/dc_motor.hpp"
 #include "twip/io/linear_output.hpp"
+#include "twip/io/output.hpp"
 #include "twip/linear/linearize.hpp"
 #include "twip/linear/responses.hpp"
-#include "twip/io/output.hpp"
 #include "twip/report/figures.hpp"
 #include "twip/report/report.hpp"
-#include "reproduce/reproduce.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 
@@ -37,13 +37,15 @@ struct ScenarioArgs {
 
 void AddScenarioArgs(CLI::App* cmd, ScenarioArgs& a) {
   cmd->add_option("scenario", a.path, "scenario file (TOML); default: the built-in Table 6 case");
-  cmd->add_option("--set", a.sets, "override a scenario field, KEY=VALUE (e.g. model.variant=conventional)")
+  cmd->add_option("--set", a.sets,
+                  "override a scenario field, KEY=VALUE (e.g. model.variant=conventional)")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
 }
 
 Scenario Load(const ScenarioArgs& a) {
-  if (a.path.empty()) return twip::scenario::Parse(twip::scenario::DefaultText(), "<built-in>", a.sets);
+  if (a.path.empty())
+    return twip::scenario::Parse(twip::scenario::DefaultText(), "<built-in>", a.sets);
   return twip::scenario::Load(a.path, a.sets);
 }
 
@@ -55,14 +57,12 @@ std::string FormatComparison(const twip::analysis::RunComparison& c) {
   std::ostringstream os;
   os.precision(6);
   os << "modified vs conventional over " << c.t_end << " s (" << c.samples << " samples):\n"
-     << "  final distance between the robots " << c.final_distance << " m; max "
-     << c.max_distance << " m at t = " << c.t_max_distance << " s; RMS " << c.rms_distance
-     << " m\n"
+     << "  final distance between the robots " << c.final_distance << " m; max " << c.max_distance
+     << " m at t = " << c.t_max_distance << " s; RMS " << c.rms_distance << " m\n"
      << "  final heading difference " << c.final_heading_difference << " rad\n";
   const auto circle = [&](const char* name, const twip::analysis::CircleFit& f) {
-    os << "  " << name << " path: best circle radius " << f.radius << " m, centre ("
-       << f.cx << ", " << f.cy << "), RMS off-circle " << f.rms_residual << " m (max "
-       << f.max_residual << " m)\n";
+    os << "  " << name << " path: best circle radius " << f.radius << " m, centre (" << f.cx << ", "
+       << f.cy << "), RMS off-circle " << f.rms_residual << " m (max " << f.max_residual << " m)\n";
   };
   circle("modified    ", c.path_a);
   circle("conventional", c.path_b);
@@ -119,7 +119,8 @@ int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool 
                 << " m, angles " << err->max_angle << " rad, speed " << err->max_speed
                 << " m/s, rates " << err->max_rate << " rad/s\n";
     }
-    std::cout << "  written to " << dir.string() << "/" << (report ? " (with report.html)" : "") << "\n";
+    std::cout << "  written to " << dir.string() << "/" << (report ? " (with report.html)" : "")
+              << "\n";
   }
   return r.ok() ? 0 : kExitFailed;
 }
@@ -135,8 +136,10 @@ int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet, bool r
   const auto dir = OutDir(out, mm);
   twip::io::WriteRun(dir / "modified", mm, rm);
   twip::io::WriteRun(dir / "conventional", cm, rc);
-  twip::io::WriteFileAtomically(dir / "comparison.json", twip::io::ComparisonJson(c).dump(2) + "\n");
-  if (report) twip::report::WriteReport({dir / "modified", dir / "conventional"}, dir / "report.html", {});
+  twip::io::WriteFileAtomically(dir / "comparison.json",
+                                twip::io::ComparisonJson(c).dump(2) + "\n");
+  if (report)
+    twip::report::WriteReport({dir / "modified", dir / "conventional"}, dir / "report.html", {});
   if (!quiet) {
     std::cout << twip::io::FormatSummaryText(mm, rm) << twip::io::FormatSummaryText(cm, rc)
               << FormatComparison(c) << "  written to " << dir.string() << "/"
@@ -147,7 +150,8 @@ int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet, bool r
 
 int RunPresets(const std::string& name) {
   if (name.empty()) {
-    for (const twip::Preset& p : twip::Presets()) std::cout << p.name << "\n    " << p.source << "\n";
+    for (const twip::Preset& p : twip::Presets())
+      std::cout << p.name << "\n    " << p.source << "\n";
     return 0;
   }
   const twip::Preset* p = twip::FindPreset(name);
@@ -170,8 +174,9 @@ int RunPresets(const std::string& name) {
       std::printf("%-15s = %-22s # [%s] %s\n", std::string(f.name).c_str(), v.c_str(),
                   std::string(f.unit).c_str(), std::string(f.description).c_str());
     }
-    std::printf("%-15s = %-22s # which side of the gear the back-EMF constant is on\n", "back_emf_side",
-                ("\"" + std::string(twip::drive::BackEmfSideName(m->params.back_emf_side)) + "\"").c_str());
+    std::printf(
+        "%-15s = %-22s # which side of the gear the back-EMF constant is on\n", "back_emf_side",
+        ("\"" + std::string(twip::drive::BackEmfSideName(m->params.back_emf_side)) + "\"").c_str());
   }
   return 0;
 }
@@ -180,13 +185,13 @@ int RunPresets(const std::string& name) {
 
 struct LinearArgs {
   ScenarioArgs scenario;
-  std::string preset;            // instead of a scenario: a robot preset (and its motor preset)
-  std::string at = "upright";    // upright | initial | u=U[,theta_dot=W]
-  std::string input;             // torque | voltage; default: voltage when a motor is known
+  std::string preset;          // instead of a scenario: a robot preset (and its motor preset)
+  std::string at = "upright";  // upright | initial | u=U[,theta_dot=W]
+  std::string input;           // torque | voltage; default: voltage when a motor is known
   std::string variant = "modified";
   std::string outputs = "wheel_angle,gamma,theta";
-  std::string inputs;            // default: all
-  std::string out;               // bode/step CSV file; default stdout
+  std::string inputs;  // default: all
+  std::string out;     // bode/step CSV file; default stdout
   bool json = false, impulse = false;
   double w_min = 1e-2, w_max = 1e3, t_end = 2.0, dt = 1e-3;
   int points = 400;
@@ -194,10 +199,14 @@ struct LinearArgs {
 
 void AddLinearArgs(CLI::App* cmd, LinearArgs& a) {
   AddScenarioArgs(cmd, a.scenario);
-  cmd->add_option("--preset", a.preset, "use a parameter preset (robot and its motor) instead of a scenario");
-  cmd->add_option("--at", a.at, "operating point: upright, initial (the scenario's initial state), or u=U[,theta_dot=W]")
+  cmd->add_option("--preset", a.preset,
+                  "use a parameter preset (robot and its motor) instead of a scenario");
+  cmd->add_option(
+         "--at", a.at,
+         "operating point: upright, initial (the scenario's initial state), or u=U[,theta_dot=W]")
       ->capture_default_str();
-  cmd->add_option("--input", a.input, "torque or voltage inputs (default: voltage when the robot has a motor)")
+  cmd->add_option("--input", a.input,
+                  "torque or voltage inputs (default: voltage when the robot has a motor)")
       ->check(CLI::IsMember({"torque", "voltage"}));
   cmd->add_option("--variant", a.variant, "modified or conventional (with --preset)")
       ->check(CLI::IsMember({"modified", "conventional"}))
@@ -230,7 +239,8 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
     const Preset* pr = FindPreset(a.preset);
     if (!pr) {
       std::string names;
-      for (const Preset& q : Presets()) names += std::string(names.empty() ? "" : ", ") + std::string(q.name);
+      for (const Preset& q : Presets())
+        names += std::string(names.empty() ? "" : ", ") + std::string(q.name);
       throw BadInput("unknown preset '" + a.preset + "' (available: " + names + ")");
     }
     p = pr->params;
@@ -242,7 +252,8 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
     motor = sc->run.plant.motor;  // the scenario's [motor] table, with its overrides
   }
   const bool voltage = a.input.empty() ? motor.has_value() : a.input == "voltage";
-  if (voltage && !motor) throw BadInput("voltage inputs need a motor: this robot has no motor preset");
+  if (voltage && !motor)
+    throw BadInput("voltage inputs need a motor: this robot has no motor preset");
 
   // Operating point.
   double u0 = 0, td0 = 0;
@@ -257,9 +268,12 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
       const auto r = std::from_chars(val.data(), val.data() + val.size(), v);
       if (eq == std::string::npos || r.ec != std::errc() || r.ptr != val.data() + val.size())
         throw BadInput("--at " + a.at + ": expected upright, initial or u=U[,theta_dot=W]");
-      if (key == "u") u0 = v;
-      else if (key == "theta_dot") td0 = v;
-      else throw BadInput("--at " + a.at + ": unknown key '" + key + "' (expected u, theta_dot)");
+      if (key == "u")
+        u0 = v;
+      else if (key == "theta_dot")
+        td0 = v;
+      else
+        throw BadInput("--at " + a.at + ": unknown key '" + key + "' (expected u, theta_dot)");
     }
   }
   try {
@@ -333,7 +347,8 @@ void Emit(const std::string& text, const std::string& out) {
 int RunLinear(const std::string& what, const LinearArgs& a) {
   const twip::linear::StateSpace sys = BuildLinearModel(a);
   if (what == "linearize") {
-    Emit(a.json ? twip::io::StateSpaceJson(sys).dump(2) + "\n" : twip::io::FormatStateSpace(sys), a.out);
+    Emit(a.json ? twip::io::StateSpaceJson(sys).dump(2) + "\n" : twip::io::FormatStateSpace(sys),
+         a.out);
     return 0;
   }
   const auto ch = Channels(sys, a);
@@ -342,8 +357,10 @@ int RunLinear(const std::string& what, const LinearArgs& a) {
                 : twip::io::FormatTransferFunctions(sys, ch),
          a.out);
   } else if (what == "bode") {
-    if (!(a.w_min > 0 && a.w_max > a.w_min && a.points >= 2)) throw BadInput("need 0 < --wmin < --wmax and --points >= 2");
-    Emit(twip::io::FormatBodeCsv(sys, ch, twip::linear::LogSpace(a.w_min, a.w_max, a.points)), a.out);
+    if (!(a.w_min > 0 && a.w_max > a.w_min && a.points >= 2))
+      throw BadInput("need 0 < --wmin < --wmax and --points >= 2");
+    Emit(twip::io::FormatBodeCsv(sys, ch, twip::linear::LogSpace(a.w_min, a.w_max, a.points)),
+         a.out);
   } else {
     if (!(a.dt > 0 && a.t_end > 0)) throw BadInput("need --dt > 0 and --t-end > 0");
     Emit(twip::io::FormatStepCsv(sys, ch, a.t_end, a.dt, a.impulse), a.out);
@@ -365,7 +382,8 @@ int main(int argc, char** argv) {
   std::string report_out, report_title, report_figures;
   std::string repro_name, repro_out, repro_figures;
 
-  auto* sim = app.add_subcommand("simulate", "simulate a scenario; write timeseries.csv and summary.json");
+  auto* sim =
+      app.add_subcommand("simulate", "simulate a scenario; write timeseries.csv and summary.json");
   AddScenarioArgs(sim, sim_args);
   sim->add_option("-o,--output", sim_out, "output folder (default: results/NAME)");
   sim->add_flag("-q,--quiet", quiet, "print nothing on success");
@@ -373,22 +391,26 @@ int main(int argc, char** argv) {
                 "also run a tighter reference and report the global integration error");
   sim->add_flag("--report", sim_report, "also write DIR/report.html (see `twip report`)");
 
-  auto* cmp = app.add_subcommand("compare", "run the modified and the conventional model side by side");
+  auto* cmp =
+      app.add_subcommand("compare", "run the modified and the conventional model side by side");
   AddScenarioArgs(cmp, cmp_args);
   cmp->add_option("-o,--output", cmp_out, "output folder (default: results/NAME)");
   cmp->add_flag("-q,--quiet", quiet, "print nothing on success");
   cmp->add_flag("--report", cmp_report, "also write DIR/report.html with both runs overlaid");
 
-  auto* rep = app.add_subcommand("report", "write one self-contained HTML report of one or more run folders");
+  auto* rep = app.add_subcommand("report",
+                                 "write one self-contained HTML report of one or more run folders");
   rep->add_option("runs", report_dirs, "run folders (written by simulate or compare)")->required();
-  rep->add_option("-o,--output", report_out,
-                  "HTML file (default: RUN_DIR/report.html for one run, else report.html beside the first)");
+  rep->add_option(
+      "-o,--output", report_out,
+      "HTML file (default: RUN_DIR/report.html for one run, else report.html beside the first)");
   rep->add_option("--title", report_title, "page title");
   rep->add_option("--figures", report_figures,
                   "also write each plot as SVG and PNG into this folder");
   rep->add_flag("-q,--quiet", quiet, "print nothing on success");
 
-  auto* repro = app.add_subcommand("reproduce", "run every experiment of a paper; one HTML report with claims and verdicts");
+  auto* repro = app.add_subcommand(
+      "reproduce", "run every experiment of a paper; one HTML report with claims and verdicts");
   repro->add_option("paper", repro_name, "ghaffari2015 | appendix-a")
       ->required()
       ->check(CLI::IsMember({"ghaffari2015", "appendix-a"}));
@@ -400,17 +422,20 @@ int main(int argc, char** argv) {
   auto* pre = app.add_subcommand("presets", "list the parameter presets, or print one as TOML");
   pre->add_option("name", preset_name, "preset to print");
 
-  auto* show = app.add_subcommand("scenario", "print a scenario fully resolved (preset, overrides, defaults)");
+  auto* show = app.add_subcommand("scenario",
+                                  "print a scenario fully resolved (preset, overrides, defaults)");
   AddScenarioArgs(show, show_args);
   bool show_reference = false;
   show->add_flag("--reference", show_reference,
                  "print the reference of every table and key instead (docs/scenario-reference.md)");
 
   LinearArgs lin_args, tf_args, bode_args, step_args;
-  auto* lin = app.add_subcommand("linearize", "exact linearisation (state space) about an operating point");
+  auto* lin =
+      app.add_subcommand("linearize", "exact linearisation (state space) about an operating point");
   AddLinearArgs(lin, lin_args);
   lin->add_flag("--json", lin_args.json, "JSON instead of text");
-  auto* tf = app.add_subcommand("tf", "transfer functions, poles, zeros and DC gains of the linear model");
+  auto* tf =
+      app.add_subcommand("tf", "transfer functions, poles, zeros and DC gains of the linear model");
   AddLinearArgs(tf, tf_args);
   tf->add_flag("--json", tf_args.json, "JSON instead of text");
   auto* bode = app.add_subcommand("bode", "frequency responses as CSV");
@@ -419,7 +444,8 @@ int main(int argc, char** argv) {
   bode->add_option("--wmax", bode_args.w_max, "highest frequency [rad/s]")->capture_default_str();
   bode->add_option("--points", bode_args.points, "log-spaced frequencies")->capture_default_str();
   bode->add_option("-o,--output", bode_args.out, "CSV file (default: standard output)");
-  auto* step = app.add_subcommand("step", "unit-step (or impulse) responses of the linear model as CSV");
+  auto* step =
+      app.add_subcommand("step", "unit-step (or impulse) responses of the linear model as CSV");
   AddLinearArgs(step, step_args);
   step->add_option("--t-end", step_args.t_end, "duration [s]")->capture_default_str();
   step->add_option("--dt", step_args.dt, "sample time [s]")->capture_default_str();

@@ -67,9 +67,12 @@ std::string Duration(double s) {
   char buf[32];
   if (!(s >= 0) || s > 1e7) return "?";
   const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", t);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else if (t >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", t);
   return buf;
 }
 
@@ -157,14 +160,15 @@ int RunRoaCommand(const SweepCommands& c) {
   for (const std::string& s : c.roa_sets) command += " --set " + s;
   for (const std::string& u : c.roa_uncertainty) command += " --uncertainty " + u;
   if (!c.roa_uncertainty.empty()) command += " --samples " + std::to_string(o.samples);
-  io::WriteFileAtomically(dir / "report.html",
-                      report::BuildBlocksPageHtml(report::RoaPage(r, o, path.string(), command)));
+  io::WriteFileAtomically(dir / "report.html", report::BuildBlocksPageHtml(
+                                                   report::RoaPage(r, o, path.string(), command)));
   if (!c.quiet) {
     const auto edge = [](const sweep::RoaEdge& e) {
       char buf[96];
       if (std::isnan(e.failed))
         std::snprintf(buf, sizeof buf, ">= %.4f rad (no failure up to --gamma-max)", e.recovered);
-      else std::snprintf(buf, sizeof buf, "%.4f rad (fails at %.4f)", e.recovered, e.failed);
+      else
+        std::snprintf(buf, sizeof buf, "%.4f rad (fails at %.4f)", e.recovered, e.failed);
       return std::string(buf);
     };
     std::printf(

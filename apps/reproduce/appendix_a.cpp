@@ -441,10 +441,10 @@ Page AppendixA(const fs::path& dir) {
   for (const PrintedTf& p : printed)
     channels.push_back({plant.v2, linear::OutputIndex(plant.sys, p.output)});
   io::WriteFileAtomically(dir / "tf.json",
-                      io::TransferFunctionsJson(plant.sys, channels).dump(2) + "\n");
+                          io::TransferFunctionsJson(plant.sys, channels).dump(2) + "\n");
   io::WriteFileAtomically(dir / "bode.csv", io::FormatBodeCsv(plant.sys, channels, omega));
   io::WriteFileAtomically(dir / "step.csv",
-                      io::FormatStepCsv(plant.sys, channels, kStepEnd, kStepDt));
+                          io::FormatStepCsv(plant.sys, channels, kStepEnd, kStepDt));
   return page;
 }
 

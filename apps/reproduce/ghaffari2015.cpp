@@ -91,17 +91,18 @@ std::string MetricText(const sim::TrackingMetric* m) {
                                           : "never (still outside its band)");
 }
 
-scenario::Scenario Example(std::string_view text, const char* file, std::vector<std::string> sets = {}) {
+scenario::Scenario Example(std::string_view text, const char* file,
+                           std::vector<std::string> sets = {}) {
   return scenario::Parse(text, file, sets);
 }
 
 // ---- Open loop: Table 6 ---------------------------------------------------------------------
 
 struct OpenLoop {
-  scenario::Scenario mm, eq;              // Table 6 as printed; with the wheel inertia of equations (14)
+  scenario::Scenario mm, eq;         // Table 6 as printed; with the wheel inertia of equations (14)
   sim::SimulationResult rm, rc, re;  // the MM, the CM, the MM with eq
-  analysis::RunComparison cmp;            // MM (path_a) against CM (path_b)
-  EnergyT<double> e5, e14;      // initial energies with Table 5's and eq's wheel inertia
+  analysis::RunComparison cmp;       // MM (path_a) against CM (path_b)
+  EnergyT<double> e5, e14;           // initial energies with Table 5's and eq's wheel inertia
 };
 
 OpenLoop RunOpenLoop(Page& page, const fs::path& dir) {
@@ -119,7 +120,8 @@ OpenLoop RunOpenLoop(Page& page, const fs::path& dir) {
   AddRun(page, dir / "table6" / "modified", o.mm, o.rm, "MM (modified model)");
   AddRun(page, dir / "table6" / "conventional", cm, o.rc, "CM (conventional model)");
   io::WriteRun(dir / "table6" / "modified-eq14", o.eq, o.re);  // for the energies only
-  io::WriteFileAtomically(dir / "table6" / "comparison.json", io::ComparisonJson(o.cmp).dump(2) + "\n");
+  io::WriteFileAtomically(dir / "table6" / "comparison.json",
+                          io::ComparisonJson(o.cmp).dump(2) + "\n");
   return o;
 }
 
@@ -345,9 +347,9 @@ struct LoopRun {
   sim::SimulationResult r;
   const sim::TrackingMetric *yaw = nullptr, *pitch = nullptr;
   bool fell = false;
-  State final;            // the state at the end
-  analysis::CircleFit circle;       // through the path of the final window
-  double u_spread = NAN;  // range of u over the final window [m/s]
+  State final;                 // the state at the end
+  analysis::CircleFit circle;  // through the path of the final window
+  double u_spread = NAN;       // range of u over the final window [m/s]
 };
 
 LoopRun MeasureLoop(sim::SimulationResult r) {
@@ -377,7 +379,8 @@ ClosedLoop RunClosedLoop(Page& page, const fs::path& dir) {
   const scenario::Scenario smm = Example(embedded::kGhaffari2015Smc, kSmcFile);
   const scenario::Scenario scm =
       Example(embedded::kGhaffari2015Smc, kSmcFile, {"controller.model=conventional"});
-  ClosedLoop c{.mm = MeasureLoop(scenario::Simulate(smm)), .cm = MeasureLoop(scenario::Simulate(scm))};
+  ClosedLoop c{.mm = MeasureLoop(scenario::Simulate(smm)),
+               .cm = MeasureLoop(scenario::Simulate(scm))};
   c.centres = std::hypot(c.mm.circle.cx - c.cm.circle.cx, c.mm.circle.cy - c.cm.circle.cy);
   AddRun(page, dir / "smc" / "mm-based", smm, c.mm.r, "MM-based SMC on the MM");
   AddRun(page, dir / "smc" / "cm-based", scm, c.cm.r, "CM-based SMC on the MM");

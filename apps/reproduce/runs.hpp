@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 
-#include "twip/analysis/path.hpp"
 #include "report_model.hpp"
+#include "twip/analysis/path.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/simulate.hpp"
 

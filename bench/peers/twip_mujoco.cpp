@@ -10,6 +10,7 @@
 // +-l, a floor plane, wheel-floor contacts, and a torque motor on each hinge (torque between
 // wheel and chassis, as twip's tau1, tau2).
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,7 +19,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <unistd.h>
 #include <string>
 
 #include "twip/model/params.hpp"
@@ -42,17 +42,23 @@ std::string RobotXml(const twip::Params& p) {
            " 0.01\" zaxis=\"0 1 0\" friction=\"1 0.005 0.0001\"/>\n" + "      </body>\n";
   };
   return "<mujoco model=\"twip-ghaffari2015\">\n"
-         "  <option timestep=\"0.001\" integrator=\"Euler\" gravity=\"0 0 " + Num(-p.g) + "\"/>\n"
+         "  <option timestep=\"0.001\" integrator=\"Euler\" gravity=\"0 0 " +
+         Num(-p.g) +
+         "\"/>\n"
          "  <worldbody>\n"
          "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" friction=\"1 0.005 0.0001\"/>\n"
-         "    <body name=\"chassis\" pos=\"0 0 " + Num(p.r_w) + "\">\n"
+         "    <body name=\"chassis\" pos=\"0 0 " +
+         Num(p.r_w) +
+         "\">\n"
          "      <freejoint name=\"root\"/>\n"
-         "      <inertial pos=\"0 0 " + Num(p.h) + "\" mass=\"" + Num(p.m_ch) +
-         "\" diaginertia=\"" + Num(p.I_xx) + " " + Num(p.I_yy) + " " + Num(p.I_zz) + "\"/>\n"
-         "      <geom name=\"chassis\" type=\"box\" size=\"0.05 0.15 " + Num(p.chassis_extent / 2) +
-         "\" pos=\"0 0 " + Num(p.chassis_extent / 2) +
-         "\" contype=\"0\" conaffinity=\"0\" mass=\"0\"/>\n" +
-         wheel("wheel1", p.l) + wheel("wheel2", -p.l) +
+         "      <inertial pos=\"0 0 " +
+         Num(p.h) + "\" mass=\"" + Num(p.m_ch) + "\" diaginertia=\"" + Num(p.I_xx) + " " +
+         Num(p.I_yy) + " " + Num(p.I_zz) +
+         "\"/>\n"
+         "      <geom name=\"chassis\" type=\"box\" size=\"0.05 0.15 " +
+         Num(p.chassis_extent / 2) + "\" pos=\"0 0 " + Num(p.chassis_extent / 2) +
+         "\" contype=\"0\" conaffinity=\"0\" mass=\"0\"/>\n" + wheel("wheel1", p.l) +
+         wheel("wheel2", -p.l) +
          "    </body>\n"
          "  </worldbody>\n"
          "  <actuator>\n"
@@ -106,7 +112,8 @@ int Run(double t_end, const std::string& integrator) {
   if (integrator == "RK4") {
     m->opt.integrator = mjINT_RK4;
   } else if (integrator != "Euler") {
-    std::fprintf(stderr, "twip_mujoco: integrator must be Euler or RK4, not '%s'\n", integrator.c_str());
+    std::fprintf(stderr, "twip_mujoco: integrator must be Euler or RK4, not '%s'\n",
+                 integrator.c_str());
     return 2;
   }
   mjData* d = mj_makeData(m);
@@ -130,11 +137,12 @@ int Run(double t_end, const std::string& integrator) {
     ++runs;
   } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 1.0 ||
            runs < 3);
-  std::printf("{\"integrator\": \"%s\", \"timestep\": %.17g, \"t_end\": %.17g, \"steps\": %ld, "
-              "\"wall_s\": %.9g, \"runs\": %d, \"mean_contacts\": %.6g, \"mujoco_version\": %d, "
-              "\"x_final\": [%.9g, %.9g, %.9g]}\n",
-              integrator.c_str(), m->opt.timestep, t_end, n, best, runs, static_cast<double>(contacts) / n,
-              mj_version(), d->qpos[0], d->qpos[1], d->qpos[2]);
+  std::printf(
+      "{\"integrator\": \"%s\", \"timestep\": %.17g, \"t_end\": %.17g, \"steps\": %ld, "
+      "\"wall_s\": %.9g, \"runs\": %d, \"mean_contacts\": %.6g, \"mujoco_version\": %d, "
+      "\"x_final\": [%.9g, %.9g, %.9g]}\n",
+      integrator.c_str(), m->opt.timestep, t_end, n, best, runs, static_cast<double>(contacts) / n,
+      mj_version(), d->qpos[0], d->qpos[1], d->qpos[2]);
   mj_deleteData(d);
   mj_deleteModel(m);
   return 0;

@@ -62,7 +62,7 @@ int Solve(const std::string& method, double param, double t_end, double min_wall
     opt.method = numerics::Method::kDormandPrince54;
     opt.rtol = param;
     opt.atol = std::min(1e-12, 1e-2 * param);  // 1e-12 as SciPy's runs; tighter for references
-    opt.step = 0;  // automatic initial step, as SciPy
+    opt.step = 0;                              // automatic initial step, as SciPy
   }
   double best = 1e300;
   int runs = 0;
@@ -77,12 +77,13 @@ int Solve(const std::string& method, double param, double t_end, double min_wall
   } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() <
                min_wall ||
            runs < 3);
-  std::printf("{\"method\": \"%s\", \"param\": %.17g, \"t_end\": %.17g, \"wall_s\": %.9g, "
-              "\"runs\": %d, \"status\": \"%s\", \"steps\": %ld, \"rejected\": %ld, "
-              "\"rhs_evaluations\": %ld, \"x_final\": [",
-              method.c_str(), param, t_end, best, runs,
-              std::string(numerics::OdeStatusName(r.status)).c_str(), r.stats.steps_accepted,
-              r.stats.steps_rejected, r.stats.rhs_evaluations);
+  std::printf(
+      "{\"method\": \"%s\", \"param\": %.17g, \"t_end\": %.17g, \"wall_s\": %.9g, "
+      "\"runs\": %d, \"status\": \"%s\", \"steps\": %ld, \"rejected\": %ld, "
+      "\"rhs_evaluations\": %ld, \"x_final\": [",
+      method.c_str(), param, t_end, best, runs,
+      std::string(numerics::OdeStatusName(r.status)).c_str(), r.stats.steps_accepted,
+      r.stats.steps_rejected, r.stats.rhs_evaluations);
   for (int i = 0; i < kStateSize; ++i) std::printf("%s%.17g", i ? ", " : "", r.x_final[i]);
   std::printf("]}\n");
   return r.status == numerics::OdeStatus::kCompleted ? 0 : 1;

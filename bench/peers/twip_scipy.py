@@ -2,7 +2,7 @@
 """The twip equations of motion ported to Python, for the SciPy side of the peer comparison.
 
 This is a *port for comparison purposes only*: twip's one implementation is
-src/twip/model/dynamics.hpp (detail::Accelerations, CalcTimeDerivatives); this file repeats it
+src/model/include/twip/model/dynamics.hpp (detail::Accelerations, CalcTimeDerivatives); this file repeats it
 term by term so that SciPy integrates the same ODE. verify_rhs() checks the port against the
 built twip (bench/peers/twip_peer.cpp, `twip_peer rhs`) at random states to 1e-12, so a change of
 the C++ equations that is not made here too makes the comparison fail loudly.

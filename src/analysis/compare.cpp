@@ -33,7 +33,8 @@ RunComparison CompareRuns(const sim::SimulationResult& a, const sim::SimulationR
       c.max_distance = d;
       c.t_max_distance = sa.t;
     }
-    c.max_pitch_difference = std::max(c.max_pitch_difference, std::abs(sa.x.gamma() - sb.x.gamma()));
+    c.max_pitch_difference =
+        std::max(c.max_pitch_difference, std::abs(sa.x.gamma() - sb.x.gamma()));
   }
   const sim::Sample& la = a.samples[n - 1];
   const sim::Sample& lb = b.samples[n - 1];

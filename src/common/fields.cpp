@@ -28,9 +28,12 @@ std::string CheckNumber(const FieldInfo& info, double v) {
   if (!std::isfinite(v)) return "must be a finite number (got " + got + ")";
   switch (info.bound) {
     case Bound::kAny:
-    case Bound::kFinite: return {};
-    case Bound::kPositive: return v > 0 ? std::string() : "must be > 0 (got " + got + ")";
-    case Bound::kNonNegative: return v >= 0 ? std::string() : "must be >= 0 (got " + got + ")";
+    case Bound::kFinite:
+      return {};
+    case Bound::kPositive:
+      return v > 0 ? std::string() : "must be > 0 (got " + got + ")";
+    case Bound::kNonNegative:
+      return v >= 0 ? std::string() : "must be >= 0 (got " + got + ")";
     case Bound::kRange: {
       const bool low = info.lo_open ? !(v > info.lo) : !(v >= info.lo);
       const bool high = info.hi_open ? !(v < info.hi) : !(v <= info.hi);
@@ -45,10 +48,17 @@ std::string CheckNumber(const FieldInfo& info, double v) {
 std::string CheckInteger(const FieldInfo& info, long long v) {
   bool bad = false;
   switch (info.bound) {
-    case Bound::kPositive: bad = v <= 0; break;
-    case Bound::kNonNegative: bad = v < 0; break;
-    case Bound::kRange: bad = static_cast<double>(v) < info.lo || static_cast<double>(v) > info.hi; break;
-    default: break;
+    case Bound::kPositive:
+      bad = v <= 0;
+      break;
+    case Bound::kNonNegative:
+      bad = v < 0;
+      break;
+    case Bound::kRange:
+      bad = static_cast<double>(v) < info.lo || static_cast<double>(v) > info.hi;
+      break;
+    default:
+      break;
   }
   if (!bad) return {};
   return std::string(info.range_text) + ", found integer " + std::to_string(v);

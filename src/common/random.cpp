@@ -57,7 +57,8 @@ std::int64_t CounterStream::Integer(std::int64_t lo, std::int64_t hi) {
   // Reject the top partial block so every value is equally likely.
   const std::uint64_t limit = kMax - kMax % n;
   std::uint64_t r;
-  do r = NextU64(); while (r >= limit);
+  do r = NextU64();
+  while (r >= limit);
   return static_cast<std::int64_t>(static_cast<std::uint64_t>(lo) + r % n);
 }
 

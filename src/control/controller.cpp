@@ -16,18 +16,24 @@ namespace twip::control {
 
 std::string_view ControllerKindName(ControllerKind k) {
   switch (k) {
-    case ControllerKind::kSlidingMode: return "smc";
-    case ControllerKind::kLqr: return "lqr";
-    case ControllerKind::kDiscreteLqr: return "dlqr";
-    case ControllerKind::kPolePlacement: return "place";
-    case ControllerKind::kCascadePid: return "pid";
+    case ControllerKind::kSlidingMode:
+      return "smc";
+    case ControllerKind::kLqr:
+      return "lqr";
+    case ControllerKind::kDiscreteLqr:
+      return "dlqr";
+    case ControllerKind::kPolePlacement:
+      return "place";
+    case ControllerKind::kCascadePid:
+      return "pid";
   }
   return "?";
 }
 
 std::optional<ControllerKind> ParseControllerKind(std::string_view name) {
-  for (ControllerKind k : {ControllerKind::kSlidingMode, ControllerKind::kLqr, ControllerKind::kDiscreteLqr,
-                           ControllerKind::kPolePlacement, ControllerKind::kCascadePid}) {
+  for (ControllerKind k :
+       {ControllerKind::kSlidingMode, ControllerKind::kLqr, ControllerKind::kDiscreteLqr,
+        ControllerKind::kPolePlacement, ControllerKind::kCascadePid}) {
     if (ControllerKindName(k) == name) return k;
   }
   return std::nullopt;
@@ -35,15 +41,19 @@ std::optional<ControllerKind> ParseControllerKind(std::string_view name) {
 
 std::string_view IntegralActionName(IntegralAction a) {
   switch (a) {
-    case IntegralAction::kNone: return "none";
-    case IntegralAction::kPosition: return "position";
-    case IntegralAction::kSpeed: return "speed";
+    case IntegralAction::kNone:
+      return "none";
+    case IntegralAction::kPosition:
+      return "position";
+    case IntegralAction::kSpeed:
+      return "speed";
   }
   return "?";
 }
 
 std::optional<IntegralAction> ParseIntegralAction(std::string_view name) {
-  for (IntegralAction a : {IntegralAction::kNone, IntegralAction::kPosition, IntegralAction::kSpeed}) {
+  for (IntegralAction a :
+       {IntegralAction::kNone, IntegralAction::kPosition, IntegralAction::kSpeed}) {
     if (IntegralActionName(a) == name) return a;
   }
   return std::nullopt;
@@ -114,9 +124,15 @@ std::vector<FieldError> Validate(const ControllerSpec& spec) {
   if (!e.empty()) return e;  // the rules below read the fields
   std::vector<FieldError> rules;
   switch (spec.kind) {
-    case ControllerKind::kSlidingMode: rules = ValidateSlidingModeRules(spec.smc); break;
-    case ControllerKind::kCascadePid: rules = ValidateCascadePidRules(spec.pid); break;
-    default: rules = ValidateLinearFeedbackRules(spec.kind, spec.linear); break;
+    case ControllerKind::kSlidingMode:
+      rules = ValidateSlidingModeRules(spec.smc);
+      break;
+    case ControllerKind::kCascadePid:
+      rules = ValidateCascadePidRules(spec.pid);
+      break;
+    default:
+      rules = ValidateLinearFeedbackRules(spec.kind, spec.linear);
+      break;
   }
   return rules;
 }

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "sample_rate.hpp"
-#include "twip/linear/lqr.hpp"
 #include "twip/linear/linearize.hpp"
+#include "twip/linear/lqr.hpp"
 #include "twip/linear/state_space.hpp"
 
 namespace twip::control {
@@ -47,7 +47,8 @@ Eigen::MatrixXd PlaceDecoupled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   const int n = static_cast<int>(A.rows());
   std::vector<int> lon{0, 2, 3, 5}, head{1, 4};
   if (n == 7) lon.push_back(6);
-  const auto pick = [](const Eigen::MatrixXd& M, const std::vector<int>& rows, const std::vector<int>& cols) {
+  const auto pick = [](const Eigen::MatrixXd& M, const std::vector<int>& rows,
+                       const std::vector<int>& cols) {
     Eigen::MatrixXd out(rows.size(), cols.size());
     for (std::size_t i = 0; i < rows.size(); ++i)
       for (std::size_t j = 0; j < cols.size(); ++j) out(i, j) = M(rows[i], cols[j]);
@@ -57,9 +58,11 @@ Eigen::MatrixXd PlaceDecoupled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   Eigen::Matrix2d T;
   T << 1, 1, 1, -1;
   const Eigen::MatrixXd Bvw = B * (0.5 * T);
-  const std::vector<std::complex<double>> p_lon(poles.begin(), poles.end() - 2), p_head(poles.end() - 2, poles.end());
+  const std::vector<std::complex<double>> p_lon(poles.begin(), poles.end() - 2),
+      p_head(poles.end() - 2, poles.end());
   const Eigen::MatrixXd Klon = linear::PlacePoles(pick(A, lon, lon), pick(Bvw, lon, {0}), p_lon);
-  const Eigen::MatrixXd Khead = linear::PlacePoles(pick(A, head, head), pick(Bvw, head, {1}), p_head);
+  const Eigen::MatrixXd Khead =
+      linear::PlacePoles(pick(A, head, head), pick(Bvw, head, {1}), p_head);
   Eigen::MatrixXd Kvw = Eigen::MatrixXd::Zero(2, n);
   for (std::size_t j = 0; j < lon.size(); ++j) Kvw(0, lon[j]) = Klon(0, static_cast<int>(j));
   for (std::size_t j = 0; j < head.size(); ++j) Kvw(1, head[j]) = Khead(0, static_cast<int>(j));
@@ -76,13 +79,14 @@ linear::LqrResult RiccatiDesign(ControllerKind kind, const Eigen::MatrixXd& A,
 
 }  // namespace
 
-DesignModel UprightDesignModel(const Params& p, const std::optional<drive::MotorParams>& voltage_motor) {
+DesignModel UprightDesignModel(const Params& p,
+                               const std::optional<drive::MotorParams>& voltage_motor) {
   linear::StateSpace full;
   if (voltage_motor) {
     drive::MotorParams m = *voltage_motor;
     m.L = 0;
-    full = linear::LinearizeVoltagePlant(p, m, Variant::kModified, Eigen::VectorXd::Zero(kStateSize),
-                                         drive::VoltageInput{});
+    full = linear::LinearizeVoltagePlant(p, m, Variant::kModified,
+                                         Eigen::VectorXd::Zero(kStateSize), drive::VoltageInput{});
   } else {
     full = linear::LinearizeTorquePlant(p, Variant::kModified, State{}, Input{});
   }
@@ -97,8 +101,9 @@ DesignModel UprightDesignModel(const Params& p, const std::optional<drive::Motor
   return d;
 }
 
-LinearFeedbackController::LinearFeedbackController(const ControllerSpec& spec, const Params& p,
-                                                   const std::optional<drive::MotorParams>& voltage_motor)
+LinearFeedbackController::LinearFeedbackController(
+    const ControllerSpec& spec, const Params& p,
+    const std::optional<drive::MotorParams>& voltage_motor)
     : integral_(spec.linear.integral), dt_(1.0 / spec.rate), p_(p) {
   ThrowIfErrors(ValidateLinearFeedbackRules(spec.kind, spec.linear));
   const DesignModel d = UprightDesignModel(p, voltage_motor);
@@ -117,15 +122,15 @@ LinearFeedbackController::LinearFeedbackController(const ControllerSpec& spec, c
     poles_ = linear::Eigenvalues(A - B * K_);
   } else {
     const Eigen::MatrixXd Q = Diagonal(EffectiveQ(spec.linear)), R = Diagonal(spec.linear.r);
-    const linear::LqrResult r =
-        Designed("q", [&] { return RiccatiDesign(kind, A, B, Q, R, dt_); });
+    const linear::LqrResult r = Designed("q", [&] { return RiccatiDesign(kind, A, B, Q, R, dt_); });
     K_ = r.K;
     poles_ = r.closed_loop_poles;
   }
   // Bandwidth check: the fastest continuous closed-loop pole must sit below the Nyquist rate.
   double fastest = 0;
   for (const auto& s : poles_) {
-    const double w = kind == ControllerKind::kDiscreteLqr ? std::abs(std::log(s)) / dt_ : std::abs(s);
+    const double w =
+        kind == ControllerKind::kDiscreteLqr ? std::abs(std::log(s)) / dt_ : std::abs(s);
     fastest = std::max(fastest, w);
   }
   if (kind != ControllerKind::kDiscreteLqr)
@@ -136,8 +141,13 @@ InputValues LinearFeedbackController::Compute(double, const State& x, const Refe
   // At most 7 entries on the stack: this runs at every tick of every run of a sweep, where a
   // heap vector and Eigen's general matrix-vector product are a measurable part of the time
   // (docs/performance.md).
-  std::array<double, 7> z{Xi(p_, x) - ref.xi, x.theta() - ref.theta, x.gamma() - ref.gamma, x.u() - ref.u,
-                          x.theta_dot() - ref.theta_dot, x.gamma_dot() - ref.gamma_dot, 0.0};
+  std::array<double, 7> z{Xi(p_, x) - ref.xi,
+                          x.theta() - ref.theta,
+                          x.gamma() - ref.gamma,
+                          x.u() - ref.u,
+                          x.theta_dot() - ref.theta_dot,
+                          x.gamma_dot() - ref.gamma_dot,
+                          0.0};
   if (integral_ != IntegralAction::kNone) {
     last_dzeta_ = dt_ * (integral_ == IntegralAction::kPosition ? z[0] : z[3]);
     z[6] = zeta_ + last_dzeta_;

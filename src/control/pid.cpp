@@ -1,11 +1,11 @@
 #include "twip/control/pid.hpp"
 
-#include "twip/common/field_visitors.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "twip/common/field_visitors.hpp"
 
 namespace twip::control {
 
@@ -19,9 +19,9 @@ CascadePidController::CascadePidController(const CascadePidSpec& g, double rate,
 InputValues CascadePidController::Compute(double, const State& x, const ReferenceValues& ref) {
   const double e_u = ref.u + g_.position_kp * (ref.xi - Xi(p_, x)) - x.u();
   last_d_velocity_ = e_u * dt_;
-  const double gamma_ref =
-      std::clamp(ref.gamma + g_.velocity_kp * e_u + g_.velocity_ki * (int_velocity_ + last_d_velocity_),
-                 -g_.max_pitch_ref, g_.max_pitch_ref);
+  const double gamma_ref = std::clamp(
+      ref.gamma + g_.velocity_kp * e_u + g_.velocity_ki * (int_velocity_ + last_d_velocity_),
+      -g_.max_pitch_ref, g_.max_pitch_ref);
   const double e_g = x.gamma() - gamma_ref;
   last_d_balance_ = e_g * dt_;
   const double tau_v = g_.balance_kp * e_g + g_.balance_ki * (int_balance_ + last_d_balance_) +

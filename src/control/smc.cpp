@@ -1,10 +1,10 @@
 #include "twip/control/smc.hpp"
 
-#include "twip/common/field_visitors.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "twip/common/field_visitors.hpp"
 
 namespace twip::control {
 
@@ -13,8 +13,8 @@ ControlAffineForm CalcControlAffineForm(const Params& p, Variant variant, const 
   const AccelerationsT<double> a = CalcAccelerations(p, variant, x, Input{0, 0});
   const AccelerationsT<double> v = CalcAccelerations(p, variant, x, Input{0.5, 0.5});   // tau_v = 1
   const AccelerationsT<double> w = CalcAccelerations(p, variant, x, Input{0.5, -0.5});  // tau_w = 1
-  return {a.u_dot,      v.u_dot - a.u_dot,          a.gamma_ddot,
-          v.gamma_ddot - a.gamma_ddot, a.theta_ddot, w.theta_ddot - a.theta_ddot};
+  return {a.u_dot,      v.u_dot - a.u_dot,          a.gamma_ddot, v.gamma_ddot - a.gamma_ddot,
+          a.theta_ddot, w.theta_ddot - a.theta_ddot};
 }
 
 Appendix2Coefficients CalcAppendix2Coefficients(const Params& p_in, Variant variant, double gamma) {
@@ -91,7 +91,8 @@ InputValues SlidingModeController::Compute(double, const State& x, const Referen
   const ControlAffineForm f = CalcControlAffineForm(p_, spec_.model, x);
   const SlidingModeSpec& g = spec_;
   if (!started_) xi_d_ = Xi(p_, x), u_d_ = x.u(), started_ = true;
-  const double gamma_d = std::clamp(ref.gamma + g.speed_kp * (ref.u - x.u()), -g.max_pitch_ref, g.max_pitch_ref);
+  const double gamma_d =
+      std::clamp(ref.gamma + g.speed_kp * (ref.u - x.u()), -g.max_pitch_ref, g.max_pitch_ref);
   // Error states (33).
   const double e1 = x.theta() - ref.theta, e1d = x.theta_dot() - ref.theta_dot;
   const double e3 = Xi(p_, x) - xi_d_, e3d = x.u() - u_d_;

@@ -8,8 +8,8 @@ namespace {
 constexpr std::array<MotorParamField, 6> kMotorFields{{
     {"L", &MotorParams::L, "H", "armature inductance (0: current algebraic)", true, false},
     {"R", &MotorParams::R, "Ohm", "armature resistance", false, false},
-    {"K_t", &MotorParams::K_t, "N*m/A", "torque constant, motor side (wheel torque n1*K_t*i)", false,
-     false},
+    {"K_t", &MotorParams::K_t, "N*m/A", "torque constant, motor side (wheel torque n1*K_t*i)",
+     false, false},
     {"K_e", &MotorParams::K_e, "V*s/rad", "back-EMF constant (see back_emf_side)", false, false},
     {"n1", &MotorParams::n1, "-", "gear ratio, motor turns per wheel-chassis turn", false, false},
     {"V_max", &MotorParams::V_max, "V", "supply limit, voltages clamped to +-V_max (inf: none)",
@@ -18,26 +18,36 @@ constexpr std::array<MotorParamField, 6> kMotorFields{{
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The names match the robot presets of src/twip/model/params.cpp, which hold the mechanics
+// The names match the robot presets of src/model/params.cpp, which hold the mechanics
 // (including J_rotor = n1^2 J_m and b_axle = f_bw / f_m).
 const std::array<MotorPreset, 2> kMotorPresets{{
     // Table 1 of the appendix. The back-EMF is applied on the wheel side, as (A1) prints it:
     // only that reproduces the printed (A45)-(A47) (the motor-shaft EMF, K_e n1, gives
     // denominators s^4 + 474.0 s^3 + 1.324e5 s^2 - 5994 s - 1.027e6 and s^3 + 474.0 s^2 +
     // 8.865e4 s instead of the printed ... + 4402 s^2 ... - 3.423e4 and ... + 2955 s; see
-    // tests/drive_test.cpp). No supply limit is given.
+    // tests/appendix_a_transfer_test.cpp). No supply limit is given.
     {"appendix-a",
      "TWIP motor model, appendix A, Table 1 (DC motor with inductance, gear n1 = 30); back-EMF on "
      "the wheel side as printed in (A1), which reproduces (A45)-(A47)",
-     MotorParams{.L = 0.001690708828, .R = 0.8013959581, .K_t = 0.0569872414, .K_e = 0.0569872414,
-                 .n1 = 30, .V_max = kInf, .back_emf_side = BackEmfSide::kWheelSide}},
+     MotorParams{.L = 0.001690708828,
+                 .R = 0.8013959581,
+                 .K_t = 0.0569872414,
+                 .K_e = 0.0569872414,
+                 .n1 = 30,
+                 .V_max = kInf,
+                 .back_emf_side = BackEmfSide::kWheelSide}},
     // Yamamoto's NXT motor: no inductance, gear n = 1 (so the EMF side does not matter). The PWM
     // drive of the source scales the duty by the battery voltage; no fixed supply limit is part of
     // its parameter table, so none is set here.
     {"nxtway-gs",
      "Y. Yamamoto, NXTway-GS Model-Based Design, 2008 (MathWorks File Exchange 19147): "
      "R_m = 6.69 Ohm, K_t = 0.317 N m/A, K_b = 0.468 V s/rad, n = 1, L neglected",
-     MotorParams{.L = 0, .R = 6.69, .K_t = 0.317, .K_e = 0.468, .n1 = 1, .V_max = kInf,
+     MotorParams{.L = 0,
+                 .R = 6.69,
+                 .K_t = 0.317,
+                 .K_e = 0.468,
+                 .n1 = 1,
+                 .V_max = kInf,
                  .back_emf_side = BackEmfSide::kMotorShaft}},
 }};
 
@@ -76,7 +86,8 @@ MotorOutputs CalcMotorOutputs(const Params& p, const MotorParams& m, const Eigen
                               const VoltageInput& v) {
   if (x.size() == kDrivenStateSize)
     return CalcMotorOutputs(p, m, Eigen::Matrix<double, kDrivenStateSize, 1>(x), v);
-  if (x.size() == kStateSize) return CalcMotorOutputs(p, m, Eigen::Matrix<double, kStateSize, 1>(x), v);
+  if (x.size() == kStateSize)
+    return CalcMotorOutputs(p, m, Eigen::Matrix<double, kStateSize, 1>(x), v);
   throw std::invalid_argument("CalcMotorOutputs: the driven state has 9 or 11 components, got " +
                               std::to_string(x.size()));
 }

@@ -1,23 +1,28 @@
-#include "twip/common/random.hpp"
 #include "twip/estimation/estimation.hpp"
 
 #include <memory>
 #include <optional>
 #include <stdexcept>
 
+#include "twip/common/random.hpp"
+
 namespace twip::estimation {
 
 std::string_view EstimatorKindName(EstimatorKind k) {
   switch (k) {
-    case EstimatorKind::kTrueState: return "true_state";
-    case EstimatorKind::kComplementary: return "complementary";
-    case EstimatorKind::kKalman: return "kalman";
+    case EstimatorKind::kTrueState:
+      return "true_state";
+    case EstimatorKind::kComplementary:
+      return "complementary";
+    case EstimatorKind::kKalman:
+      return "kalman";
   }
   return "?";
 }
 
 std::optional<EstimatorKind> ParseEstimatorKind(std::string_view name) {
-  for (EstimatorKind k : {EstimatorKind::kTrueState, EstimatorKind::kComplementary, EstimatorKind::kKalman}) {
+  for (EstimatorKind k :
+       {EstimatorKind::kTrueState, EstimatorKind::kComplementary, EstimatorKind::kKalman}) {
     if (EstimatorKindName(k) == name) return k;
   }
   return std::nullopt;
@@ -46,7 +51,8 @@ Estimation::Estimation(const SensorSpec& sensors, const EstimatorSpec& estimator
   if (custom && !sensors.enabled)
     throw std::invalid_argument("a custom estimator needs sensors: enable [sensors]");
   if (estimator.kind != EstimatorKind::kTrueState && !sensors.enabled)
-    throw std::invalid_argument("estimator type '" + std::string(EstimatorKindName(estimator.kind)) +
+    throw std::invalid_argument("estimator type '" +
+                                std::string(EstimatorKindName(estimator.kind)) +
                                 "' needs sensors: add a [sensors] table");
   if (sensors.enabled) {
     impl_->imu.emplace(sensors.imu, DeriveSeed(sensors.seed, 0));
@@ -75,13 +81,16 @@ double Estimation::EncoderPeriod() const {
   return impl_->encoders ? impl_->encoders->period() : std::numeric_limits<double>::infinity();
 }
 
-void Estimation::SampleImu(double t, const Params& p, const State& x, const AccelerationsT<double>& a) {
+void Estimation::SampleImu(double t, const Params& p, const State& x,
+                           const AccelerationsT<double>& a) {
   if (!impl_->imu) return;
   const ImuReading r = impl_->imu->Sample(t, p, x, a);
   last_.gyro_y = r.gyro.y();
   last_.accel_pitch = AccelerometerPitch(r.accel);
-  if (impl_->custom) impl_->custom->OnImu(r);
-  else if (impl_->estimator) impl_->estimator->OnImu(r);
+  if (impl_->custom)
+    impl_->custom->OnImu(r);
+  else if (impl_->estimator)
+    impl_->estimator->OnImu(r);
 }
 
 void Estimation::SampleEncoders(double t, const State& x) {
@@ -89,8 +98,10 @@ void Estimation::SampleEncoders(double t, const State& x) {
   const EncoderReading r = impl_->encoders->Sample(t, x);
   last_.encoder1 = r.angle1;
   last_.encoder2 = r.angle2;
-  if (impl_->custom) impl_->custom->OnEncoders(r);
-  else if (impl_->estimator) impl_->estimator->OnEncoders(r);
+  if (impl_->custom)
+    impl_->custom->OnEncoders(r);
+  else if (impl_->estimator)
+    impl_->estimator->OnEncoders(r);
 }
 
 State Estimation::Estimate(const State& x_true) const {

@@ -1,12 +1,12 @@
 #include "twip/estimation/sensors.hpp"
 
-#include "twip/common/field_visitors.hpp"
-
 #include <cmath>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "twip/common/field_visitors.hpp"
 
 namespace twip::estimation {
 namespace {
@@ -91,8 +91,7 @@ ImuReading Imu::Sample(double t, const Params& p, const State& x, const Accelera
 std::vector<ParamError> Validate(const EncoderParams& enc) { return common::ValidateFields(enc); }
 
 long QuantizeEncoderAngle(double angle, int counts_per_rev) {
-  if (counts_per_rev <= 0)
-    throw std::invalid_argument("encoder_counts must be a positive integer");
+  if (counts_per_rev <= 0) throw std::invalid_argument("encoder_counts must be a positive integer");
   if (!std::isfinite(angle))
     throw std::invalid_argument("QuantizeEncoderAngle: angle must be finite");
   const double q = 2 * std::numbers::pi / counts_per_rev;

@@ -21,8 +21,6 @@ using linear::TimeResponse;
 using linear::TransferFunction;
 namespace {
 
-
-
 // Poles and zeros within 1e-9 of the largest magnitude in the list are round-off of exact zeros
 // (integrators, the wheel-angle and position states).
 std::vector<Complex> Clean(std::vector<Complex> v, double scale) {
@@ -111,12 +109,18 @@ nlohmann::json StateSpaceJson(const StateSpace& s) {
   };
   nlohmann::json poles = nlohmann::json::array();
   for (Complex p : Poles(s)) poles.push_back({p.real(), p.imag()});
-  return {{"states", s.state_names},   {"state_units", s.state_units},
-          {"inputs", s.input_names},   {"input_units", s.input_units},
-          {"outputs", s.output_names}, {"output_units", s.output_units},
-          {"A", mat(s.A)},             {"B", mat(s.B)},
-          {"C", mat(s.C)},             {"D", mat(s.D)},
-          {"poles", poles},            {"controllability_rank", ControllabilityRank(s)},
+  return {{"states", s.state_names},
+          {"state_units", s.state_units},
+          {"inputs", s.input_names},
+          {"input_units", s.input_units},
+          {"outputs", s.output_names},
+          {"output_units", s.output_units},
+          {"A", mat(s.A)},
+          {"B", mat(s.B)},
+          {"C", mat(s.C)},
+          {"D", mat(s.D)},
+          {"poles", poles},
+          {"controllability_rank", ControllabilityRank(s)},
           {"observability_rank", ObservabilityRank(s)}};
 }
 
@@ -165,7 +169,8 @@ nlohmann::json TransferFunctionsJson(const StateSpace& s, std::span<const Channe
                    {"order", m.states()},
                    {"zeros", cplx(Zeros(m, 0, 0))},
                    {"poles", cplx(Poles(m))},
-                   {"dc_gain", std::isfinite(g) ? nlohmann::json(g) : nlohmann::json(common::FormatShortest(g))}});
+                   {"dc_gain", std::isfinite(g) ? nlohmann::json(g)
+                                                : nlohmann::json(common::FormatShortest(g))}});
   }
   return out;
 }
@@ -176,13 +181,16 @@ std::string FormatBodeCsv(const StateSpace& s, std::span<const Channel> channels
   for (const Channel& c : channels) b.push_back(BodeResponse(s, c.input, c.output, omega));
   std::string out = "omega[rad/s]";
   for (const Channel& c : channels) {
-    const std::string n = Name(s.input_names, c.input, "u") + "->" + Name(s.output_names, c.output, "y");
+    const std::string n =
+        Name(s.input_names, c.input, "u") + "->" + Name(s.output_names, c.output, "y");
     out += "," + n + " |G|[dB]," + n + " arg G[deg]";
   }
   out += "\n";
   for (std::size_t k = 0; k < omega.size(); ++k) {
     out += common::FormatShortest(omega[k]);
-    for (const Bode& r : b) out += "," + common::FormatShortest(r.magnitude_db[k]) + "," + common::FormatShortest(r.phase_deg[k]);
+    for (const Bode& r : b)
+      out += "," + common::FormatShortest(r.magnitude_db[k]) + "," +
+             common::FormatShortest(r.phase_deg[k]);
     out += "\n";
   }
   return out;
@@ -206,7 +214,8 @@ std::string FormatStepCsv(const StateSpace& s, std::span<const Channel> channels
   const TimeResponse& first = by_input.begin()->second;
   for (std::size_t k = 0; k < first.t.size(); ++k) {
     out += common::FormatShortest(first.t[k]);
-    for (const Channel& c : channels) out += "," + common::FormatShortest(by_input.at(c.input).y(k, c.output));
+    for (const Channel& c : channels)
+      out += "," + common::FormatShortest(by_input.at(c.input).y(k, c.output));
     out += "\n";
   }
   return out;

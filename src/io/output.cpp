@@ -24,7 +24,9 @@ nlohmann::json EnergyJson(const EnergyT<double>& e) {
 }
 
 // JSON has no infinity; write null there.
-nlohmann::json MaybeFinite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json MaybeFinite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 }  // namespace
 
@@ -62,7 +64,8 @@ std::string FormatCsv(const sim::SimulationResult& result) {
     out += signals[i].name;
     out += '[';
     // Closed-loop command columns carry the output's unit.
-    out += signals[i].unit == "N*m|V" ? std::string_view(with_motor ? "V" : "N*m") : signals[i].unit;
+    out +=
+        signals[i].unit == "N*m|V" ? std::string_view(with_motor ? "V" : "N*m") : signals[i].unit;
     out += ']';
   }
   out += '\n';
@@ -151,7 +154,8 @@ nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationRe
   if (run.plant.motor) {
     nlohmann::json mp;
     for (const drive::MotorParamField& f : drive::MotorParamFields()) {
-      mp[std::string(f.name)] = {{"value", MaybeFinite((*run.plant.motor).*f.member)}, {"unit", f.unit}};
+      mp[std::string(f.name)] = {{"value", MaybeFinite((*run.plant.motor).*f.member)},
+                                 {"unit", f.unit}};
     }
     j["motor"] = {{"preset", sc.motor_preset},
                   {"back_emf_side", drive::BackEmfSideName(run.plant.motor->back_emf_side)},
@@ -182,7 +186,8 @@ nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationRe
   }
   if (r.closed_loop) j["closed_loop"] = ClosedLoopJson(sc, *r.closed_loop);
   j["events"] = nlohmann::json::array();
-  for (const auto& e : r.events) j["events"].push_back({{"name", e.name}, {"t", e.t}, {"description", e.description}});
+  for (const auto& e : r.events)
+    j["events"].push_back({{"name", e.name}, {"t", e.t}, {"description", e.description}});
   j["warnings"] = r.warnings;
   j["contact"] = {{"max_mu_required", r.max_mu_required},
                   {"min_normal_force", MaybeFinite(r.min_normal_force)}};
@@ -204,8 +209,11 @@ nlohmann::json SummaryJson(const scenario::Scenario& sc, const sim::SimulationRe
 }
 
 nlohmann::json CircleFitJson(const analysis::CircleFit& f) {
-  return {{"centre_x", f.cx}, {"centre_y", f.cy}, {"radius", f.radius},
-          {"rms_residual", f.rms_residual}, {"max_residual", f.max_residual}};
+  return {{"centre_x", f.cx},
+          {"centre_y", f.cy},
+          {"radius", f.radius},
+          {"rms_residual", f.rms_residual},
+          {"max_residual", f.max_residual}};
 }
 
 nlohmann::json ComparisonJson(const analysis::RunComparison& c) {
@@ -224,8 +232,8 @@ nlohmann::json ComparisonJson(const analysis::RunComparison& c) {
 std::string FormatSummaryText(const scenario::Scenario& sc, const sim::SimulationResult& r) {
   std::ostringstream os;
   os.precision(6);
-  os << sc.name << " [" << VariantName(sc.run.plant.variant) << ", preset " << sc.preset << "]: "
-     << numerics::OdeStatusName(r.status);
+  os << sc.name << " [" << VariantName(sc.run.plant.variant) << ", preset " << sc.preset
+     << "]: " << numerics::OdeStatusName(r.status);
   if (!r.samples.empty()) os << " at t = " << r.samples.back().t << " s";
   os << " (" << r.stats.steps_accepted << " steps, " << r.wall_time * 1e3 << " ms)\n";
   if (!r.message.empty()) os << "  solver: " << r.message << "\n";
@@ -237,14 +245,13 @@ std::string FormatSummaryText(const scenario::Scenario& sc, const sim::Simulatio
     os << "  energy at end: kinetic " << e1.kinetic << " J, potential " << e1.potential
        << " J, total " << e1.total() << " J; max relative drift " << r.max_energy_drift << "\n";
     const State& x = r.samples.back().x;
-    os << "  final: x " << x.x() << " m, y " << x.y() << " m, theta " << x.theta()
-       << " rad, gamma " << x.gamma() << " rad, u " << x.u() << " m/s\n";
+    os << "  final: x " << x.x() << " m, y " << x.y() << " m, theta " << x.theta() << " rad, gamma "
+       << x.gamma() << " rad, u " << x.u() << " m/s\n";
   }
   if (r.motor) {
     os << "  motors [" << sc.motor_preset << "]: peak current " << r.motor->peak_current
        << " A, peak voltage " << r.motor->peak_voltage << " V, peak electrical power "
-       << r.motor->peak_power << " W, " << r.motor->saturation_time
-       << " s in voltage saturation\n";
+       << r.motor->peak_power << " W, " << r.motor->saturation_time << " s in voltage saturation\n";
   }
   if (r.closed_loop) {
     const sim::ClosedLoopSummary& c = *r.closed_loop;
@@ -267,8 +274,8 @@ std::string FormatSummaryText(const scenario::Scenario& sc, const sim::Simulatio
   return os.str();
 }
 
-void WriteRun(const std::filesystem::path& dir, const scenario::Scenario& sc, const sim::SimulationResult& r,
-              const sim::IntegrationError* error) {
+void WriteRun(const std::filesystem::path& dir, const scenario::Scenario& sc,
+              const sim::SimulationResult& r, const sim::IntegrationError* error) {
   WriteFileAtomically(dir / "timeseries.csv", FormatCsv(r));
   WriteFileAtomically(dir / "scenario.toml", scenario::ToToml(sc));
   WriteFileAtomically(dir / "summary.json", SummaryJson(sc, r, error).dump(2) + "\n");

@@ -1,4 +1,3 @@
-#include "twip/common/text.hpp"
 #include "twip/linear/linearize.hpp"
 
 #include <Eigen/LU>
@@ -14,6 +13,8 @@
 #include <type_traits>
 #include <unsupported/Eigen/AutoDiff>
 #include <vector>
+
+#include "twip/common/text.hpp"
 
 namespace twip::linear {
 namespace {
@@ -107,7 +108,8 @@ Eigen::Matrix<double, K, 1> SolveNewton(F&& residual, Eigen::Matrix<double, K, 1
     if (rv.isZero(0)) break;
     const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(J);
     if (!lu.isInvertible())
-      throw std::invalid_argument(std::string(what) + ": singular Jacobian, no isolated equilibrium");
+      throw std::invalid_argument(std::string(what) +
+                                  ": singular Jacobian, no isolated equilibrium");
     const Eigen::Matrix<double, K, 1> step = lu.solve(rv);
     z -= step;
     // Quadratic convergence: once the step is at round-off the residual is too.
@@ -140,8 +142,8 @@ Eigen::VectorXd Report(const Eigen::VectorXd& r, std::span<const std::string_vie
   return r;
 }
 
-constexpr std::array<std::string_view, 6> kResidualNames{
-    "gamma_dot", "u_dot", "theta_ddot", "gamma_ddot", "i1_dot", "i2_dot"};
+constexpr std::array<std::string_view, 6> kResidualNames{"gamma_dot",  "u_dot",  "theta_ddot",
+                                                         "gamma_ddot", "i1_dot", "i2_dot"};
 
 template <int N>
 VoltageOperatingPoint FindVoltageEquilibrium(const Params& p, const drive::MotorParams& m,
@@ -181,8 +183,8 @@ VoltageOperatingPoint FindVoltageEquilibrium(const Params& p, const drive::Motor
   op.v = {z[1], z[2]};
   if (std::abs(op.v.V1) > m.V_max || std::abs(op.v.V2) > m.V_max)
     throw std::invalid_argument("FindEquilibrium: no equilibrium, it needs V1 = " + Num(op.v.V1) +
-                                " V, V2 = " + Num(op.v.V2) + " V, beyond the supply limit V_max = " +
-                                Num(m.V_max) + " V");
+                                " V, V2 = " + Num(op.v.V2) +
+                                " V, beyond the supply limit V_max = " + Num(m.V_max) + " V");
   CheckEquilibrium(p, m, variant, op.x, op.v);
   return op;
 }
@@ -264,8 +266,8 @@ TorqueOperatingPoint FindEquilibrium(const Params& p, Variant variant, double u0
   return op;
 }
 
-VoltageOperatingPoint FindEquilibrium(const Params& p, const drive::MotorParams& m,
-                                      Variant variant, double u0, double theta_dot0) {
+VoltageOperatingPoint FindEquilibrium(const Params& p, const drive::MotorParams& m, Variant variant,
+                                      double u0, double theta_dot0) {
   Require(Validate(p), "FindEquilibrium");
   Require(drive::Validate(m), "FindEquilibrium");
   CheckSpeeds(u0, theta_dot0);
@@ -285,9 +287,8 @@ Eigen::VectorXd CheckEquilibrium(const Params& p, const drive::MotorParams& m, V
                                  const Eigen::VectorXd& x, const drive::VoltageInput& v,
                                  double tol) {
   CheckDrivenSize(m, x, "CheckEquilibrium");
-  const Eigen::VectorXd r = m.L > 0
-                                ? VoltageResidual<drive::kDrivenStateSize>(p, m, variant, x, v)
-                                : VoltageResidual<kStateSize>(p, m, variant, x, v);
+  const Eigen::VectorXd r = m.L > 0 ? VoltageResidual<drive::kDrivenStateSize>(p, m, variant, x, v)
+                                    : VoltageResidual<kStateSize>(p, m, variant, x, v);
   return Report(r, kResidualNames, tol);
 }
 

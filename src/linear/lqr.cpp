@@ -5,8 +5,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
 
 #include "checks.hpp"
 #include "matrix_equations.hpp"
@@ -80,8 +80,10 @@ Problem ValidateRiccati(const char* who, const MatrixXd& A, const MatrixXd& B, c
     MatrixXd W(n + m, n + m);
     W << p.Q, p.N, p.N.transpose(), p.R;
     if (const auto [lo, hi] = EigenRange(W); lo < -1e-12 * hi) {
-      Fail(w + ": the joint weight [[Q, N], [N', R]] is not positive semidefinite (smallest "
-               "eigenvalue " + Num(lo) + ")");
+      Fail(w +
+           ": the joint weight [[Q, N], [N', R]] is not positive semidefinite (smallest "
+           "eigenvalue " +
+           Num(lo) + ")");
     }
   }
   return p;
@@ -138,8 +140,8 @@ void CheckStabilisable(const char* who, const MatrixXd& A, const MatrixXd& B, bo
 // Riccati residuals and gains, always in the original (A, B, Q, R, N) form.
 
 struct Evaluated {
-  MatrixXd K;    // gain for this X
-  MatrixXd Res;  // Riccati residual matrix
+  MatrixXd K;      // gain for this X
+  MatrixXd Res;    // Riccati residual matrix
   double rel = 0;  // normalised residual (see LqrResult::residual)
 };
 
@@ -210,10 +212,10 @@ Reduced Reduce(const Problem& p) {
 void CheckClosedLoop(const char* who, const Solution& s, bool discrete) {
   for (const Complex z : s.poles) {
     if (discrete ? !(std::abs(z) < 1) : !(z.real() < 0)) {
-      FailNoSolution(who, std::string("A - B K keeps a pole at ") + (discrete ? "z = " : "s = ") +
-                              Num(z) + (discrete ? " (a mode on the unit circle" :
-                                                   " (a mode on the imaginary axis") +
-                              " that Q - N R^-1 N' does not weight?)");
+      FailNoSolution(
+          who, std::string("A - B K keeps a pole at ") + (discrete ? "z = " : "s = ") + Num(z) +
+                   (discrete ? " (a mode on the unit circle" : " (a mode on the imaginary axis") +
+                   " that Q - N R^-1 N' does not weight?)");
     }
   }
 }
@@ -232,8 +234,9 @@ Solution Care(const char* who, const Problem& p) {
   for (int it = 0; it < 100 && !converged; ++it) {
     const Eigen::PartialPivLU<MatrixXd> lu(Z);
     if (!(lu.rcond() > 1e-14)) {
-      FailNoSolution(who, "the Hamiltonian matrix has eigenvalues on (or numerically at) the "
-                          "imaginary axis");
+      FailNoSolution(who,
+                     "the Hamiltonian matrix has eigenvalues on (or numerically at) the "
+                     "imaginary axis");
     }
     double c = 1;
     if (scaled) {
@@ -248,8 +251,9 @@ Solution Care(const char* who, const Problem& p) {
   }
   // Stagnation at round-off (a few 1e-13) is fine: the Newton steps below finish the job.
   if (!(change <= 1e-8)) {
-    FailNoSolution(who, "the sign-function iteration did not converge (Hamiltonian eigenvalues "
-                        "near the imaginary axis)");
+    FailNoSolution(who,
+                   "the sign-function iteration did not converge (Hamiltonian eigenvalues "
+                   "near the imaginary axis)");
   }
   // (sign(H) + I) [I; X] = 0: [W12; W22 + I] X = -[W11 + I; W21], least squares.
   MatrixXd M(2 * n, n), rhs(2 * n, n);
@@ -317,8 +321,8 @@ Solution Dare(const char* who, const Problem& p) {
     s.X = Refine(p, X0, true, s.e);
     ok = s.X.allFinite() && s.e.K.allFinite();
     if (ok) s.poles = linear::Eigenvalues(p.A - p.B * s.e.K);
-    ok = ok && std::all_of(s.poles.begin(), s.poles.end(),
-                           [](Complex z) { return std::abs(z) < 1; });
+    ok = ok &&
+         std::all_of(s.poles.begin(), s.poles.end(), [](Complex z) { return std::abs(z) < 1; });
   }
   if (!ok) {
     // SDA converges to the stabilising solution only when Q - N R^-1 N' detects every unstable
@@ -332,8 +336,9 @@ Solution Dare(const char* who, const Problem& p) {
     Xd = Refine(pd, Xd, true, ed);
     s.X = Hewer(p, ed.K);
     if (!s.X.allFinite()) {
-      FailNoSolution(who, "Hewer's iteration from a stabilising gain diverged (a mode on the unit "
-                          "circle that Q - N R^-1 N' does not weight?)");
+      FailNoSolution(who,
+                     "Hewer's iteration from a stabilising gain diverged (a mode on the unit "
+                     "circle that Q - N R^-1 N' does not weight?)");
     }
     s.X = Refine(p, s.X, true, s.e);
     s.poles = linear::Eigenvalues(p.A - p.B * s.e.K);
@@ -376,7 +381,8 @@ LqrResult Dlqr(const Eigen::MatrixXd& Ad, const Eigen::MatrixXd& Bd, const Eigen
 
 DiscreteSystem DiscretizeZoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double dt) {
   CheckSystem("DiscretizeZoh", A, B);
-  if (!(dt > 0) || !std::isfinite(dt)) Fail("DiscretizeZoh: dt must be finite and > 0, got " + Num(dt));
+  if (!(dt > 0) || !std::isfinite(dt))
+    Fail("DiscretizeZoh: dt must be finite and > 0, got " + Num(dt));
   const Index n = A.rows(), m = B.cols();
   MatrixXd M = MatrixXd::Zero(n + m, n + m);
   M.topLeftCorner(n, n) = A * dt;

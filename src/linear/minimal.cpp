@@ -41,7 +41,7 @@ StateSpace MinimalChannel(const StateSpace& sys, int input, int output, double r
   const Eigen::VectorXd b = d.cwiseInverse().asDiagonal() * sys.B.col(input);
   const Eigen::RowVectorXd c = sys.C.row(output) * d.asDiagonal();
 
-  const Eigen::MatrixXd Vc = KrylovBasis(A, b, rtol);               // controllable part
+  const Eigen::MatrixXd Vc = KrylovBasis(A, b, rtol);  // controllable part
   const Eigen::MatrixXd Ac = Vc.transpose() * A * Vc;
   const Eigen::VectorXd bc = Vc.transpose() * b;
   const Eigen::RowVectorXd cc = c * Vc;

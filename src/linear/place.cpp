@@ -16,10 +16,10 @@
 namespace twip::linear {
 namespace {
 
-using Eigen::Index;
-using Eigen::MatrixXd;
 using detail::Fail;
 using detail::Num;
+using Eigen::Index;
+using Eigen::MatrixXd;
 
 // Requested poles as real 1x1 / 2x2 blocks: (re, im) with im > 0 standing for re +- i im.
 std::vector<std::pair<double, double>> PoleBlocks(const std::vector<Complex>& poles) {
@@ -45,7 +45,8 @@ std::vector<std::pair<double, double>> PoleBlocks(const std::vector<Complex>& po
     lower.erase(partner);
     blocks.emplace_back(z.real(), z.imag());
   }
-  if (!lower.empty()) Fail("PlacePoles: complex pole " + Num(lower.front()) + " has no conjugate partner");
+  if (!lower.empty())
+    Fail("PlacePoles: complex pole " + Num(lower.front()) + " has no conjugate partner");
   std::sort(blocks.begin(), blocks.end());  // equal poles adjacent
   return blocks;
 }
@@ -141,7 +142,8 @@ Eigen::MatrixXd PlacePoles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   const double k0_scale = (A.norm() + scale) / B.norm();
   for (int attempt = 0; attempt < 32; ++attempt) {
     std::mt19937 gen(1000u + static_cast<unsigned>(attempt));
-    const MatrixXd K0 = attempt < 8 ? MatrixXd::Zero(m, n) : MatrixXd(k0_scale * RandomMatrix(m, n, gen));
+    const MatrixXd K0 =
+        attempt < 8 ? MatrixXd::Zero(m, n) : MatrixXd(k0_scale * RandomMatrix(m, n, gen));
     const MatrixXd G = RandomMatrix(m, n, gen);
     const MatrixXd X = detail::SolveSylvester(A - B * K0, L, B * G);
     if (X.allFinite()) {
@@ -149,7 +151,8 @@ Eigen::MatrixXd PlacePoles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
       const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
       if (cond < 1e12) {
         // K = K0 + G X^-1: X' (K - K0)' = G'.
-        const MatrixXd K = K0 + MatrixXd(X.transpose().partialPivLu().solve(G.transpose())).transpose();
+        const MatrixXd K =
+            K0 + MatrixXd(X.transpose().partialPivLu().solve(G.transpose())).transpose();
         const double miss = PoleMismatch(linear::Eigenvalues(A - B * K), poles) / scale;
         best_miss = std::min(best_miss, miss);
         if (miss <= 1e-6 && cond < best_cond) {

@@ -20,7 +20,8 @@ using detail::Fail;
 void CheckInput(const StateSpace& sys, int input) {
   sys.Validate();
   if (input < 0 || input >= sys.inputs()) {
-    Fail("input index " + std::to_string(input) + " out of range [0, " + std::to_string(sys.inputs()) + ")");
+    Fail("input index " + std::to_string(input) + " out of range [0, " +
+         std::to_string(sys.inputs()) + ")");
   }
 }
 
@@ -63,7 +64,8 @@ double Crossing(const std::vector<double>& t, const std::vector<double>& z, doub
 StepInfo Characteristics(const TimeResponse& r, int output, double yf) {
   if (output < 0 || output >= r.y.cols()) Fail("StepCharacteristics: output index out of range");
   const auto n = static_cast<std::size_t>(r.y.rows());
-  if (n < 2 || r.t.size() != n) Fail("StepCharacteristics: need at least 2 samples and one time per row");
+  if (n < 2 || r.t.size() != n)
+    Fail("StepCharacteristics: need at least 2 samples and one time per row");
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const StepInfo unsettled{kNaN, kNaN, kNaN, kNaN, false, kNaN, kNaN};
 
@@ -110,7 +112,8 @@ std::vector<double> LogSpace(double lo, double hi, int n) {
   const double a = std::log10(lo);
   const double b = std::log10(hi);
   std::vector<double> v(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = std::pow(10.0, a + (b - a) * i / (n - 1));
+  for (int i = 0; i < n; ++i)
+    v[static_cast<std::size_t>(i)] = std::pow(10.0, a + (b - a) * i / (n - 1));
   v.front() = lo;
   v.back() = hi;
   return v;
@@ -119,7 +122,8 @@ std::vector<double> LogSpace(double lo, double hi, int n) {
 Bode BodeResponse(const StateSpace& sys, int input, int output, std::span<const double> omega) {
   CheckInput(sys, input);
   if (output < 0 || output >= sys.outputs()) {
-    Fail("output index " + std::to_string(output) + " out of range [0, " + std::to_string(sys.outputs()) + ")");
+    Fail("output index " + std::to_string(output) + " out of range [0, " +
+         std::to_string(sys.outputs()) + ")");
   }
   const Eigen::VectorXcd b = sys.B.col(input).cast<Complex>();
   const Eigen::RowVectorXcd c = sys.C.row(output).cast<Complex>();
@@ -175,9 +179,12 @@ TimeResponse ImpulseResponse(const StateSpace& sys, int input, double t_end, dou
                    VectorXd::Zero(sys.outputs()), samples, dt);
 }
 
-TimeResponse InitialResponse(const StateSpace& sys, const Eigen::VectorXd& x0, double t_end, double dt) {
+TimeResponse InitialResponse(const StateSpace& sys, const Eigen::VectorXd& x0, double t_end,
+                             double dt) {
   sys.Validate();
-  if (x0.size() != sys.states()) Fail("InitialResponse: x0 has " + std::to_string(x0.size()) + " entries, expected " + std::to_string(sys.states()));
+  if (x0.size() != sys.states())
+    Fail("InitialResponse: x0 has " + std::to_string(x0.size()) + " entries, expected " +
+         std::to_string(sys.states()));
   if (!x0.allFinite()) Fail("InitialResponse: x0 must be finite");
   const int samples = SampleCount(t_end, dt);
   const Eigen::Index n = sys.states();

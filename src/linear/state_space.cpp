@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "twip/linear/transfer_function.hpp"
 #include "checks.hpp"
+#include "twip/linear/transfer_function.hpp"
 
 namespace twip::linear {
 namespace {
@@ -27,7 +27,8 @@ void CheckLabels(const std::vector<std::string>& labels, Index count, const char
   if (!unique) return;
   std::set<std::string_view> seen;
   for (const std::string& name : labels) {
-    if (!seen.insert(name).second) Fail(std::string("StateSpace: duplicate name '") + name + "' in " + what);
+    if (!seen.insert(name).second)
+      Fail(std::string("StateSpace: duplicate name '") + name + "' in " + what);
   }
 }
 
@@ -48,10 +49,12 @@ int FindName(const std::vector<std::string>& names, std::string_view name, const
 void CheckChannel(const StateSpace& sys, int input, int output) {
   sys.Validate();
   if (input < 0 || input >= sys.inputs()) {
-    Fail("input index " + std::to_string(input) + " out of range [0, " + std::to_string(sys.inputs()) + ")");
+    Fail("input index " + std::to_string(input) + " out of range [0, " +
+         std::to_string(sys.inputs()) + ")");
   }
   if (output < 0 || output >= sys.outputs()) {
-    Fail("output index " + std::to_string(output) + " out of range [0, " + std::to_string(sys.outputs()) + ")");
+    Fail("output index " + std::to_string(output) + " out of range [0, " +
+         std::to_string(sys.outputs()) + ")");
   }
 }
 
@@ -106,8 +109,12 @@ int StaircaseRank(MatrixXd A, MatrixXd B, double rtol) {
 void StateSpace::Validate() const {
   const Index n = A.rows();
   if (A.cols() != n) Fail("StateSpace: A is " + detail::SizeText(A) + ", must be square");
-  if (B.rows() != n) Fail("StateSpace: B is " + detail::SizeText(B) + ", needs " + std::to_string(n) + " rows (states)");
-  if (C.cols() != n) Fail("StateSpace: C is " + detail::SizeText(C) + ", needs " + std::to_string(n) + " columns (states)");
+  if (B.rows() != n)
+    Fail("StateSpace: B is " + detail::SizeText(B) + ", needs " + std::to_string(n) +
+         " rows (states)");
+  if (C.cols() != n)
+    Fail("StateSpace: C is " + detail::SizeText(C) + ", needs " + std::to_string(n) +
+         " columns (states)");
   if (D.rows() != C.rows() || D.cols() != B.cols()) {
     Fail("StateSpace: D is " + detail::SizeText(D) + ", needs " + std::to_string(C.rows()) + "x" +
          std::to_string(B.cols()) + " (outputs x inputs)");
@@ -137,10 +144,12 @@ StateSpace SubSystem(const StateSpace& sys, std::span<const int> inputs,
                      std::span<const int> outputs) {
   sys.Validate();
   for (int i : inputs) {
-    if (i < 0 || i >= sys.inputs()) Fail("SubSystem: input index " + std::to_string(i) + " out of range");
+    if (i < 0 || i >= sys.inputs())
+      Fail("SubSystem: input index " + std::to_string(i) + " out of range");
   }
   for (int o : outputs) {
-    if (o < 0 || o >= sys.outputs()) Fail("SubSystem: output index " + std::to_string(o) + " out of range");
+    if (o < 0 || o >= sys.outputs())
+      Fail("SubSystem: output index " + std::to_string(o) + " out of range");
   }
   const auto ni = static_cast<Index>(inputs.size());
   const auto no = static_cast<Index>(outputs.size());
@@ -216,7 +225,8 @@ std::vector<Complex> Eigenvalues(const Eigen::MatrixXd& M) {
   if (!M.allFinite()) Fail("Eigenvalues: matrix must be finite");
   if (M.rows() == 0) return {};
   Eigen::EigenSolver<MatrixXd> es(Similar(M, BalancingScale(M)), false);
-  if (es.info() != Eigen::Success) throw std::runtime_error("Eigenvalues: QR iteration did not converge");
+  if (es.info() != Eigen::Success)
+    throw std::runtime_error("Eigenvalues: QR iteration did not converge");
   std::vector<Complex> ev(es.eigenvalues().begin(), es.eigenvalues().end());
   std::sort(ev.begin(), ev.end(), ComplexLess);
   return ev;
@@ -268,7 +278,7 @@ ChannelZeros AnalyzeChannel(const StateSpace& sys, int input, int output, double
     b = bt.head(n - 1);
     gain *= rho;
     ++r;
-    d_is_zero = std::abs(d) <= zero_tol * b_norm;  // d: b's component along the old c
+    d_is_zero = std::abs(d) <= zero_tol * b_norm;                // d: b's component along the old c
     if (d_is_zero && c.norm() <= zero_tol * a_norm) return out;  // y^(r) = 0 on the manifold
   }
   out.relative_degree = r;
@@ -296,7 +306,8 @@ ChannelZeros AnalyzeChannel(const StateSpace& sys, int input, int output, double
   const VectorXd beta = qz.betas();
   // Drop the one infinite eigenvalue: the largest |alpha/beta| (beta = 0 counts as infinite).
   auto modulus = [&](Index i) {
-    return beta(i) == 0 ? std::numeric_limits<double>::infinity() : std::abs(alpha(i)) / std::abs(beta(i));
+    return beta(i) == 0 ? std::numeric_limits<double>::infinity()
+                        : std::abs(alpha(i)) / std::abs(beta(i));
   };
   Index infinite = 0;
   for (Index i = 1; i <= m; ++i) {

@@ -15,10 +15,10 @@ namespace {
 // Zeroes the coefficients of p = gain * prod (s - roots_i) that are round-off: at or below
 // zero_tol * max|coefficient| (the documented rule) AND at or below zero_tol * their own error
 // scale, |gain| (e_k + R e_(k-1)), with e_k the elementary symmetric functions of |roots_i| and
-// R the system's frequency scale, max |pole| (and |zero| for a numerator) (first-order change of the coefficient when
-// every root moves by up to R: an exact root at 0 comes out as ~eps R, not as ~eps).
-// The second condition keeps the genuinely small coefficients of polynomials with widely spread
-// roots (a fast pole next to slow ones), which the first alone would erase. The leading
+// R the system's frequency scale, max |pole| (and |zero| for a numerator) (first-order change of
+// the coefficient when every root moves by up to R: an exact root at 0 comes out as ~eps R, not as
+// ~eps). The second condition keeps the genuinely small coefficients of polynomials with widely
+// spread roots (a fast pole next to slow ones), which the first alone would erase. The leading
 // coefficient is exact (1, or the Markov parameter) and kept. Also turns -0.0 into 0.0.
 void Clean(Polynomial& p, std::span<const Complex> roots, double gain, double R, double zero_tol) {
   double largest = 0;
@@ -49,7 +49,8 @@ Polynomial Denominator(std::span<const Complex> poles, double R, double zero_tol
 }
 
 int NonzeroTerms(const Polynomial& p) {
-  return static_cast<int>(std::count_if(p.coeffs.begin(), p.coeffs.end(), [](double c) { return c != 0; }));
+  return static_cast<int>(
+      std::count_if(p.coeffs.begin(), p.coeffs.end(), [](double c) { return c != 0; }));
 }
 
 }  // namespace
@@ -75,7 +76,8 @@ Polynomial PolyFromRoots(std::span<const Complex> roots, double leading) {
   std::vector<Complex> p{1.0};
   std::vector<double> scale{1.0};
   for (const Complex& r : roots) {
-    if (!std::isfinite(r.real()) || !std::isfinite(r.imag())) Fail("PolyFromRoots: roots must be finite");
+    if (!std::isfinite(r.real()) || !std::isfinite(r.imag()))
+      Fail("PolyFromRoots: roots must be finite");
     p.push_back(0.0);
     scale.push_back(0.0);
     for (std::size_t k = p.size() - 1; k > 0; --k) {
@@ -88,7 +90,8 @@ Polynomial PolyFromRoots(std::span<const Complex> roots, double leading) {
   for (std::size_t k = 0; k < p.size(); ++k) {
     if (std::abs(p[k].imag()) > 1e-8 * scale[k]) {
       Fail("PolyFromRoots: roots are not closed under complex conjugation (coefficient of s^" +
-           std::to_string(p.size() - 1 - k) + " has imaginary part " + std::to_string(p[k].imag()) + ")");
+           std::to_string(p.size() - 1 - k) + " has imaginary part " + std::to_string(p[k].imag()) +
+           ")");
     }
     out.coeffs[k] = leading * p[k].real();
   }
@@ -99,11 +102,13 @@ std::vector<Complex> Roots(const Polynomial& p) {
   for (double c : p.coeffs) {
     if (!std::isfinite(c)) Fail("Roots: coefficients must be finite");
   }
-  const auto first = std::find_if(p.coeffs.begin(), p.coeffs.end(), [](double c) { return c != 0; });
+  const auto first =
+      std::find_if(p.coeffs.begin(), p.coeffs.end(), [](double c) { return c != 0; });
   if (first == p.coeffs.end()) Fail("Roots: the zero polynomial has no isolated roots");
-  const auto last = std::find_if(p.coeffs.rbegin(), p.coeffs.rend(), [](double c) { return c != 0; }).base();
+  const auto last =
+      std::find_if(p.coeffs.rbegin(), p.coeffs.rend(), [](double c) { return c != 0; }).base();
   const auto at_zero = static_cast<std::size_t>(p.coeffs.end() - last);  // exact roots at s = 0
-  const auto n = static_cast<Eigen::Index>(last - first) - 1;             // degree after deflation
+  const auto n = static_cast<Eigen::Index>(last - first) - 1;            // degree after deflation
   std::vector<Complex> r;
   if (n > 0) {
     // Companion matrix of the monic polynomial: first row -c_k/c_0, ones below the diagonal.
@@ -174,7 +179,8 @@ std::string FormatTransferFunction(const TransferFunction& tf, int digits) {
   };
   const std::string num = part(tf.num);
   if (tf.den.degree() == 0 && NonzeroTerms(tf.den) == 1 &&
-      *std::find_if(tf.den.coeffs.begin(), tf.den.coeffs.end(), [](double c) { return c != 0; }) == 1.0) {
+      *std::find_if(tf.den.coeffs.begin(), tf.den.coeffs.end(), [](double c) { return c != 0; }) ==
+          1.0) {
     return num;
   }
   return num + " / " + part(tf.den);

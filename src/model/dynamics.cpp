@@ -15,8 +15,8 @@ std::optional<Variant> ParseVariant(std::string_view name) {
   return std::nullopt;
 }
 
-ContactForces CalcContactForces(const Params& p, Variant variant, const State& x,
-                                const Input& in, std::span<const AppliedForce> loads) {
+ContactForces CalcContactForces(const Params& p, Variant variant, const State& x, const Input& in,
+                                std::span<const AppliedForce> loads) {
   GeneralizedForces q_ext;
   double load_fy = 0, load_fz = 0, load_roll = 0;  // sums over the loads, frame 1
   for (const AppliedForce& f : loads) {

@@ -12,8 +12,8 @@ constexpr std::array<ParamField, 14> kFields{{
     {"m_w", &Params::m_w, "kg", "mass of one wheel", false},
     {"I_xx", &Params::I_xx, "kg*m^2", "chassis inertia about X3ch (roll) through its CoM", false},
     {"I_yy", &Params::I_yy, "kg*m^2", "chassis inertia about Y3ch (pitch) through its CoM", false},
-    {"I_zz", &Params::I_zz, "kg*m^2", "chassis inertia about Z3ch (yaw when upright) through its CoM",
-     false},
+    {"I_zz", &Params::I_zz, "kg*m^2",
+     "chassis inertia about Z3ch (yaw when upright) through its CoM", false},
     {"I1w", &Params::I1w, "kg*m^2", "wheel spin inertia about the axle", false},
     {"I2w", &Params::I2w, "kg*m^2", "wheel diametral inertia", false},
     {"r_w", &Params::r_w, "m", "wheel radius", false},
@@ -30,9 +30,20 @@ constexpr std::array<ParamField, 14> kFields{{
 
 // Table 5 of Ghaffari et al. (2015), as printed. The paper gives no chassis extent; it only states
 // h + h' < r_w, so 0.25 m (between h = 0.2 and r_w = 0.3) is our assumption.
-constexpr Params kGhaffari2015{
-    .m_ch = 3.99, .m_w = 1.064, .I_xx = 0.068, .I_yy = 0.043, .I_zz = 0.044, .I1w = 0.009,
-    .I2w = 0.043, .r_w = 0.3, .l = 0.2, .h = 0.2, .g = 9.81, .chassis_extent = 0.25, .b_axle = 0, .J_rotor = 0};
+constexpr Params kGhaffari2015{.m_ch = 3.99,
+                               .m_w = 1.064,
+                               .I_xx = 0.068,
+                               .I_yy = 0.043,
+                               .I_zz = 0.044,
+                               .I1w = 0.009,
+                               .I2w = 0.043,
+                               .r_w = 0.3,
+                               .l = 0.2,
+                               .h = 0.2,
+                               .g = 9.81,
+                               .chassis_extent = 0.25,
+                               .b_axle = 0,
+                               .J_rotor = 0};
 
 // What the printed equations (14)/(29) assume: the factor (3 m_w + m_ch) in (14a) and the extra
 // m_w l^2 in (14b) both equal 2*I1w/r_w^2 = m_w, i.e. I1w = m_w r_w^2 / 2 (a uniform disc).
@@ -61,10 +72,19 @@ const std::array<Preset, 4> kPresets{{
     {"appendix-a",
      "TWIP motor model, appendix A, Table 1 (l = W/2, h = appendix l, J_rotor = n1^2 J_m); "
      "I2w = m r^2/4, I_zz = J_phi - 2 I2w, I_xx = 0.131 and chassis_extent = 2 h assumed",
-     Params{.m_ch = 2.0, .m_w = 0.2, .I_xx = 0.131, .I_yy = 0.1708021397,
-            .I_zz = 0.04150646975 - 2 * (0.2 * 0.125 * 0.125 / 4), .I1w = 0.0015625,
-            .I2w = 0.2 * 0.125 * 0.125 / 4, .r_w = 0.125, .l = 0.3061744919 / 2,
-            .h = 0.1177868819, .g = 9.81, .chassis_extent = 2 * 0.1177868819, .b_axle = 0,
+     Params{.m_ch = 2.0,
+            .m_w = 0.2,
+            .I_xx = 0.131,
+            .I_yy = 0.1708021397,
+            .I_zz = 0.04150646975 - 2 * (0.2 * 0.125 * 0.125 / 4),
+            .I1w = 0.0015625,
+            .I2w = 0.2 * 0.125 * 0.125 / 4,
+            .r_w = 0.125,
+            .l = 0.3061744919 / 2,
+            .h = 0.1177868819,
+            .g = 9.81,
+            .chassis_extent = 2 * 0.1177868819,
+            .b_axle = 0,
             .J_rotor = 30.0 * 30.0 * 1.08516786e-06}},
     // Yamamoto's LEGO robot: m = 0.03, R = 0.04, J_w = m R^2/2, M = 0.6, W = 0.14, D = 0.04,
     // H = 0.144, L = H/2, J_psi = M L^2/3, J_phi = M (W^2 + D^2)/12, J_m = 1e-5, n = 1,
@@ -75,11 +95,20 @@ const std::array<Preset, 4> kPresets{{
      "Y. Yamamoto, NXTway-GS Model-Based Design, 2008 (LEGO NXT); I2w = m R^2/4, "
      "I_zz = J_phi - 2 I2w, I_xx = M (H^2 + W^2)/12 assumed; f_w (wheel-floor friction) not "
      "modelled",
-     Params{.m_ch = 0.6, .m_w = 0.03, .I_xx = 0.6 * (0.144 * 0.144 + 0.14 * 0.14) / 12,
+     Params{.m_ch = 0.6,
+            .m_w = 0.03,
+            .I_xx = 0.6 * (0.144 * 0.144 + 0.14 * 0.14) / 12,
             .I_yy = 0.6 * 0.072 * 0.072 / 3,
             .I_zz = 0.6 * (0.14 * 0.14 + 0.04 * 0.04) / 12 - 2 * (0.03 * 0.04 * 0.04 / 4),
-            .I1w = 0.03 * 0.04 * 0.04 / 2, .I2w = 0.03 * 0.04 * 0.04 / 4, .r_w = 0.04, .l = 0.07,
-            .h = 0.072, .g = 9.81, .chassis_extent = 0.144, .b_axle = 0.0022, .J_rotor = 1e-5}},
+            .I1w = 0.03 * 0.04 * 0.04 / 2,
+            .I2w = 0.03 * 0.04 * 0.04 / 4,
+            .r_w = 0.04,
+            .l = 0.07,
+            .h = 0.072,
+            .g = 9.81,
+            .chassis_extent = 0.144,
+            .b_axle = 0.0022,
+            .J_rotor = 1e-5}},
 }};
 
 }  // namespace
@@ -114,8 +143,9 @@ std::vector<ParamError> Validate(const Params& p) {
   }
   // Wheel: principal moments (I1w, I2w, I2w).
   if (p.I1w > 2 * p.I2w) {
-    errors.push_back({"I1w", "violates the triangle inequality of the wheel's principal inertias "
-                             "(I1w must be <= 2*I2w)"});
+    errors.push_back({"I1w",
+                      "violates the triangle inequality of the wheel's principal inertias "
+                      "(I1w must be <= 2*I2w)"});
   }
   return errors;
 }

@@ -28,9 +28,12 @@ constexpr const char* kDashes[] = {"", "7,4", "2,3", "10,3,2,3", "4,2"};
 
 const char* KindName(FigureKind k) {
   switch (k) {
-    case FigureKind::kTime: return "time";
-    case FigureKind::kXY: return "xy";
-    case FigureKind::kLine: return "line";
+    case FigureKind::kTime:
+      return "time";
+    case FigureKind::kXY:
+      return "xy";
+    case FigureKind::kLine:
+      return "line";
   }
   return "line";
 }

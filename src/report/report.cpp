@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "twip/common/csv.hpp"
+#include "twip/common/text.hpp"
 #include "twip/io/output.hpp"
 #include "twip/report/figures.hpp"
 #include "twip/sim/simulate.hpp"
@@ -35,33 +37,6 @@ std::string ReadFile(const std::filesystem::path& path, bool required) {
   return os.str();
 }
 
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-// Splits one CSV line at commas (no quoting: twip's files have none).
-void SplitCells(std::string_view line, std::vector<std::string_view>& cells) {
-  cells.clear();
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    cells.push_back(
-        Trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-}
-
-bool ParseDouble(std::string_view s, double& v) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
 std::string_view DescriptionOf(std::string_view name) {
   for (const sim::Signal& s : sim::Signals(true))
     if (s.name == name) return s.description;
@@ -81,10 +56,17 @@ std::string ScriptSafe(const std::string& json) {
   out.reserve(json.size() + json.size() / 50);
   for (char c : json) {
     switch (c) {
-      case '<': out += "\\u003c"; break;
-      case '>': out += "\\u003e"; break;
-      case '&': out += "\\u0026"; break;
-      default: out += c;
+      case '<':
+        out += "\\u003c";
+        break;
+      case '>':
+        out += "\\u003e";
+        break;
+      case '&':
+        out += "\\u0026";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -108,26 +90,21 @@ std::vector<Column> ParseCsv(std::string_view text, const std::string& file) {
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = Trim(text.substr(pos, end - pos));
+    const std::string_view line = common::Trim(text.substr(pos, end - pos));
     pos = end + 1;
     ++line_no;
     const std::string where = file + ":" + std::to_string(line_no) + ": ";
     if (!header_done) {
       if (line.empty()) throw ReportError(where + "empty header line (expected t[s],x[m],...)");
-      SplitCells(line, cells);
+      common::SplitCsvCells(line, cells);
       std::set<std::string> seen;
       for (std::string_view cell : cells) {
+        const std::optional<common::CsvHeaderCell> h = common::ParseCsvHeaderCell(cell);
+        if (!h)
+          throw ReportError(where + "header cell '" + std::string(cell) + "': expected name[unit]");
         Column c;
-        const std::size_t open = cell.find('[');
-        if (open != std::string_view::npos) {
-          if (cell.back() != ']')
-            throw ReportError(where + "header cell '" + std::string(cell) +
-                              "': expected name[unit]");
-          c.name = std::string(Trim(cell.substr(0, open)));
-          c.unit = std::string(cell.substr(open + 1, cell.size() - open - 2));
-        } else {
-          c.name = std::string(cell);
-        }
+        c.name = std::string(h->name);
+        c.unit = std::string(h->unit);
         if (c.name.empty()) throw ReportError(where + "empty column name in the header");
         if (!seen.insert(c.name).second)
           throw ReportError(where + "column '" + c.name + "' appears twice in the header");
@@ -140,16 +117,16 @@ std::vector<Column> ParseCsv(std::string_view text, const std::string& file) {
       continue;
     }
     if (line.empty()) continue;
-    SplitCells(line, cells);
+    common::SplitCsvCells(line, cells);
     if (cells.size() != cols.size())
       throw ReportError(where + "expected " + std::to_string(cols.size()) +
                         " values (as in the header), found " + std::to_string(cells.size()));
     for (std::size_t i = 0; i < cells.size(); ++i) {
-      double v = 0;
-      if (!ParseDouble(cells[i], v))
+      const std::optional<double> v = common::ParseDouble(cells[i]);
+      if (!v)
         throw ReportError(where + "column " + std::to_string(i + 1) + " (" + cols[i].name + "): '" +
                           std::string(cells[i]) + "' is not a number");
-      cols[i].values.push_back(v);
+      cols[i].values.push_back(*v);
     }
     const double t = cols.front().values.back();
     if (!std::isfinite(t) || t < last_t)
@@ -296,12 +273,23 @@ std::string EscapeHtml(std::string_view s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;

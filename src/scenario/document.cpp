@@ -63,16 +63,26 @@ const Schema& TheSchema() {
 
 std::string TypeName(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "string";
-    case toml::node_type::integer: return "integer";
-    case toml::node_type::floating_point: return "float";
-    case toml::node_type::boolean: return "boolean";
-    case toml::node_type::table: return "table";
-    case toml::node_type::array: return "array";
-    case toml::node_type::date: return "date";
-    case toml::node_type::time: return "time";
-    case toml::node_type::date_time: return "date-time";
-    case toml::node_type::none: break;
+    case toml::node_type::string:
+      return "string";
+    case toml::node_type::integer:
+      return "integer";
+    case toml::node_type::floating_point:
+      return "float";
+    case toml::node_type::boolean:
+      return "boolean";
+    case toml::node_type::table:
+      return "table";
+    case toml::node_type::array:
+      return "array";
+    case toml::node_type::date:
+      return "date";
+    case toml::node_type::time:
+      return "time";
+    case toml::node_type::date_time:
+      return "date-time";
+    case toml::node_type::none:
+      break;
   }
   return "nothing";
 }
@@ -215,8 +225,7 @@ const toml::key* Section::FirstKeyWhere(const std::function<bool(std::string_vie
   if (!table_) return nullptr;
   for (auto&& [k, v] : *table_) {
     if (!pred(k.str())) continue;
-    const int line =
-        ctx_.IsOverride(Dotted(k.str())) ? 0 : static_cast<int>(v.source().begin.line);
+    const int line = ctx_.IsOverride(Dotted(k.str())) ? 0 : static_cast<int>(v.source().begin.line);
     if (!best || line < best_line) best = &k, best_line = line;
   }
   return best;
@@ -239,8 +248,9 @@ void ApplyOverride(toml::table& root, Context& ctx, const std::string& text) {
   };
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos) {
-    fail(Trim(text), "expected KEY=VALUE with KEY of the form table.key, e.g. "
-                     "model.variant=conventional");
+    fail(Trim(text),
+         "expected KEY=VALUE with KEY of the form table.key, e.g. "
+         "model.variant=conventional");
   }
   const std::string key(Trim(std::string_view(text).substr(0, eq)));
   const std::string value(Trim(std::string_view(text).substr(eq + 1)));
@@ -292,10 +302,10 @@ void CheckKeys(const toml::table& root, const Context& ctx) {
     const std::string name(k.str());
     if (KeysOf(name).empty()) {
       note({line, name, &v,
-            v.is_table() ? UnknownTableMessage(name)
-                         : "unknown top-level key '" + name + "'; keys belong in a table" +
-                               Suggest(name, TableNames()) + " (valid tables: " +
-                               Join(TableNames()) + ")"});
+            v.is_table()
+                ? UnknownTableMessage(name)
+                : "unknown top-level key '" + name + "'; keys belong in a table" +
+                      Suggest(name, TableNames()) + " (valid tables: " + Join(TableNames()) + ")"});
       continue;
     }
     const toml::table* table = v.as_table();

@@ -91,9 +91,7 @@ class Section {
   const Context& ctx() const { return ctx_; }
   const toml::table* table() const { return table_; }
   const std::string& name() const { return name_; }
-  const toml::node* Node(std::string_view key) const {
-    return table_ ? table_->get(key) : nullptr;
-  }
+  const toml::node* Node(std::string_view key) const { return table_ ? table_->get(key) : nullptr; }
   std::string Dotted(std::string_view key) const { return name_ + "." + std::string(key); }
   /// The line of `key` (0 for an override or an absent key).
   int Line(std::string_view key) const;
@@ -130,8 +128,7 @@ void CheckKeys(const toml::table& root, const Context& ctx);
 /// Reads the scenario of the document (overrides applied, keys checked) and validates it;
 /// `origin` is kept in the result for Locate.
 Scenario ReadScenario(const toml::table& root, const Context& ctx,
-                      const std::filesystem::path& base_dir,
-                      std::shared_ptr<const Origin> origin);
+                      const std::filesystem::path& base_dir, std::shared_ptr<const Origin> origin);
 
 /// The ScenarioError of `error` in the document `root` read as `s`.
 ScenarioError LocateIn(const toml::table& root, const Context& ctx, const Scenario& s,

@@ -32,8 +32,8 @@ std::vector<std::string_view> RelatedFields(std::string_view field) {
 ScenarioError LocateParam(const detail::Section& sec, const std::string& key, double value,
                           const std::string& preset, const std::string& message) {
   const auto is_set = [&](std::string_view f) { return sec.Node(f) != nullptr; };
-  const std::string from_preset = key + " = " + common::FormatShortest(value) +
-                                  " is the value of preset '" + preset + "'";
+  const std::string from_preset =
+      key + " = " + common::FormatShortest(value) + " is the value of preset '" + preset + "'";
   const detail::Context& ctx = sec.ctx();
   if (is_set(key)) {
     const bool has_values = message.find('(') != std::string::npos;
@@ -44,8 +44,9 @@ ScenarioError LocateParam(const detail::Section& sec, const std::string& key, do
   int culprit_line = -1;
   for (std::string_view f : RelatedFields(key)) {
     if (!is_set(f)) continue;
-    const int line = ctx.IsOverride(sec.Dotted(f)) ? std::numeric_limits<int>::max()
-                                                   : static_cast<int>(sec.Node(f)->source().begin.line);
+    const int line = ctx.IsOverride(sec.Dotted(f))
+                         ? std::numeric_limits<int>::max()
+                         : static_cast<int>(sec.Node(f)->source().begin.line);
     if (line > culprit_line) culprit = f, culprit_line = line;
   }
   if (!culprit.empty()) {
@@ -57,7 +58,8 @@ ScenarioError LocateParam(const detail::Section& sec, const std::string& key, do
 }
 
 template <class Field, class P>
-std::optional<double> ValueOf(std::span<const Field> fields, const P& params, std::string_view key) {
+std::optional<double> ValueOf(std::span<const Field> fields, const P& params,
+                              std::string_view key) {
   for (const Field& f : fields)
     if (f.name == key) return params.*f.member;
   return std::nullopt;

@@ -55,7 +55,8 @@ class SectionReader {
     const toml::node* n = Visit(f);
     if (!n) return;
     const auto* b = n->as_boolean();
-    if (!b) sec_.Fail(f.key, "wrong type: expected a boolean (true or false), found " + Describe(*n));
+    if (!b)
+      sec_.Fail(f.key, "wrong type: expected a boolean (true or false), found " + Describe(*n));
     x = b->get();
   }
   template <class E>
@@ -78,10 +79,13 @@ class SectionReader {
     if (!a) sec_.Fail(f.key, "wrong type: expected an array of numbers, found " + Describe(*n));
     std::vector<double> v;
     for (const toml::node& e : *a) {
-      if (const auto* i = e.as_integer()) v.push_back(static_cast<double>(i->get()));
-      else if (const auto* d = e.as_floating_point()) v.push_back(d->get());
-      else sec_.Fail(f.key, "entry " + std::to_string(v.size()) + ": expected a number, found " +
-                                Describe(e));
+      if (const auto* i = e.as_integer())
+        v.push_back(static_cast<double>(i->get()));
+      else if (const auto* d = e.as_floating_point())
+        v.push_back(d->get());
+      else
+        sec_.Fail(f.key, "entry " + std::to_string(v.size()) + ": expected a number, found " +
+                             Describe(e));
       if (!std::isfinite(v.back()))
         sec_.Fail(f.key, "entry " + std::to_string(v.size() - 1) + " is not finite");
     }
@@ -95,9 +99,12 @@ class SectionReader {
     std::vector<std::complex<double>> poles;
     for (const toml::node& e : *a) {
       std::optional<std::complex<double>> p;
-      if (const auto* i = e.as_integer()) p = static_cast<double>(i->get());
-      else if (const auto* d = e.as_floating_point()) p = d->get();
-      else if (const auto* str = e.as_string()) p = common::ParseComplex(str->get());
+      if (const auto* i = e.as_integer())
+        p = static_cast<double>(i->get());
+      else if (const auto* d = e.as_floating_point())
+        p = d->get();
+      else if (const auto* str = e.as_string())
+        p = common::ParseComplex(str->get());
       if (!p || !std::isfinite(p->real()) || !std::isfinite(p->imag()))
         sec_.Fail(f.key, "entry " + std::to_string(poles.size()) + ": cannot read " + Describe(e) +
                              " as a pole (a number or a string like \"-3+2j\")");
@@ -143,7 +150,8 @@ class SectionReader {
   std::vector<std::string_view>& visited() { return visited_; }
   /// Throws for the first key of the table that the configuration does not use.
   void CheckUnused() const {
-    const toml::key* k = sec_.FirstKeyWhere([&](std::string_view n) { return !Contains(visited_, n); });
+    const toml::key* k =
+        sec_.FirstKeyWhere([&](std::string_view n) { return !Contains(visited_, n); });
     if (!k) return;
     sec_.Fail(k->str(), "not used by " + std::string(discriminator_what_) + " '" +
                             std::string(discriminator_value_) + "' (its keys: " + Join(visited_) +
@@ -212,8 +220,8 @@ std::string ReadPresetName(const Section& sec, std::span<const std::string_view>
 void ReadRobot(const Section& sec, Scenario& s) {
   const std::vector<std::string_view> names = NamesOf(Presets());
   if (!sec.table()) {
-    sec.FailMissing("preset", "missing required table [robot] with preset = one of: " +
-                                  Join(names));
+    sec.FailMissing("preset",
+                    "missing required table [robot] with preset = one of: " + Join(names));
   }
   s.preset = ReadPresetName(sec, names);
   s.run.plant.robot = FindPreset(s.preset)->params;
@@ -256,9 +264,10 @@ void ReadInput(const Section& sec, const std::filesystem::path& base_dir, Scenar
     if (e.field == "input.quantity") sec.Fail("quantity", e.message);
   std::vector<std::string_view>& keys = r.visited();
   if (series) keys.insert(keys.begin() + 2, "file");
-  if (const toml::key* k = sec.FirstKeyWhere([&](std::string_view n) { return !Contains(keys, n); })) {
-    const InputQuantity other_q = in.quantity == InputQuantity::kTorque ? InputQuantity::kVoltage
-                                                                        : InputQuantity::kTorque;
+  if (const toml::key* k =
+          sec.FirstKeyWhere([&](std::string_view n) { return !Contains(keys, n); })) {
+    const InputQuantity other_q =
+        in.quantity == InputQuantity::kTorque ? InputQuantity::kVoltage : InputQuantity::kTorque;
     const InputChannelNames other = InputChannels(other_q);
     const std::string_view n = k->str();
     if (n.starts_with(other.ch1) || n.starts_with(other.ch2)) {
@@ -272,12 +281,13 @@ void ReadInput(const Section& sec, const std::filesystem::path& base_dir, Scenar
   // A key that the type requires is reported at the type's line.
   const auto require = [&](std::string_view key, const std::string& what) {
     if (!sec.Node(key)) {
-      sec.ctx().Fail(sec.Dotted(key), sec.Dotted("type"), sec.Node("type"),
-                     "missing: input type '" + type + "' needs " + std::string(key) + " (" + what +
-                         ")");
+      sec.ctx().Fail(
+          sec.Dotted(key), sec.Dotted("type"), sec.Node("type"),
+          "missing: input type '" + type + "' needs " + std::string(key) + " (" + what + ")");
     }
   };
-  if (in.signal.kind == sim::InputSignal::Kind::kStep) require("t_step", "the time of the step [s]");
+  if (in.signal.kind == sim::InputSignal::Kind::kStep)
+    require("t_step", "the time of the step [s]");
   if (!series) return;
   require("file", "a CSV with columns t," + std::string(ch.ch1) + "," + std::string(ch.ch2));
   const std::string file = *sec.String("file");
@@ -299,7 +309,8 @@ void ReadInput(const Section& sec, const std::filesystem::path& base_dir, Scenar
 // [reference] gives one of u and position, one of theta_dot and theta, and none of them with a
 // path of waypoints.
 void CheckReferenceKeys(const Section& sec) {
-  if (sec.Node("position") && sec.Node("u")) sec.Fail("position", "give either position or u, not both");
+  if (sec.Node("position") && sec.Node("u"))
+    sec.Fail("position", "give either position or u, not both");
   if (sec.Node("theta") && sec.Node("theta_dot"))
     sec.Fail("theta", "give either theta or theta_dot, not both");
   if (sec.Node("waypoints")) {
@@ -338,8 +349,7 @@ void ReadClosedLoop(const toml::table& root, const Context& ctx, Scenario& s) {
 }  // namespace
 
 Scenario ReadScenario(const toml::table& root, const Context& ctx,
-                      const std::filesystem::path& base_dir,
-                      std::shared_ptr<const Origin> origin) {
+                      const std::filesystem::path& base_dir, std::shared_ptr<const Origin> origin) {
   Scenario s;
   s.source = ctx.source();
   s.origin = std::move(origin);
@@ -375,8 +385,8 @@ Scenario ParseWithOrigin(std::shared_ptr<const std::string> text, std::string_vi
   toml::table root = detail::ParseText(*text, source_name);
   for (const std::string& o : overrides) detail::ApplyOverride(root, ctx, o);
   detail::CheckKeys(root, ctx);
-  auto origin = std::make_shared<Origin>(
-      Origin{std::move(text), std::string(source_name), {overrides.begin(), overrides.end()}, base_dir});
+  auto origin = std::make_shared<Origin>(Origin{
+      std::move(text), std::string(source_name), {overrides.begin(), overrides.end()}, base_dir});
   return detail::ReadScenario(root, ctx, base_dir, std::move(origin));
 }
 

@@ -32,10 +32,17 @@ std::string Allowed(const ListedField& f) {
       a += (k ? " \\| " : "") + std::string("`\"") + std::string(i.choices[k]) + "\"`";
   } else {
     switch (i.bound) {
-      case Bound::kAny: break;
-      case Bound::kFinite: a = f.type == "number" ? "finite" : ""; break;
-      case Bound::kPositive: a = "> 0"; break;
-      case Bound::kNonNegative: a = ">= 0"; break;
+      case Bound::kAny:
+        break;
+      case Bound::kFinite:
+        a = f.type == "number" ? "finite" : "";
+        break;
+      case Bound::kPositive:
+        a = "> 0";
+        break;
+      case Bound::kNonNegative:
+        a = ">= 0";
+        break;
       case Bound::kRange:
         a = std::string(i.lo_open ? "(" : "[") + Num(i.lo) + ", " + Num(i.hi) +
             (i.hi_open ? ")" : "]");
@@ -66,8 +73,8 @@ void Table(std::ostream& o, const std::vector<ListedField>& fields, std::string_
   for (const ListedField& f : fields) {
     if (f.section != section) continue;
     const std::string dflt = f.default_text.empty() ? "" : "`" + f.default_text + "`";
-    o << "| `" << f.info.key << "` | " << f.type << (f.info.angle ? " (or \"pi/5\")" : "")
-      << " | " << Cell(f.info.unit) << " | " << Cell(dflt) << " | " << Allowed(f) << " | "
+    o << "| `" << f.info.key << "` | " << f.type << (f.info.angle ? " (or \"pi/5\")" : "") << " | "
+      << Cell(f.info.unit) << " | " << Cell(dflt) << " | " << Allowed(f) << " | "
       << Cell(f.condition) << " | " << Cell(f.info.doc) << " |\n";
   }
 }
@@ -75,7 +82,8 @@ void Table(std::ostream& o, const std::vector<ListedField>& fields, std::string_
 template <class P>
 std::string Names(std::span<const P> presets) {
   std::string out;
-  for (const P& p : presets) out += std::string(out.empty() ? "" : ", ") + "`" + std::string(p.name) + "`";
+  for (const P& p : presets)
+    out += std::string(out.empty() ? "" : ", ") + "`" + std::string(p.name) + "`";
   return out;
 }
 
@@ -123,7 +131,8 @@ std::string ReferenceMarkdown() {
   o << "\n";
   for (const ParamField& f : ParamFields()) {
     o << "| `" << f.name << "` | " << f.unit << " | " << Cell(f.description) << " |";
-    for (const Preset& p : Presets()) o << " " << common::FormatShortest(p.params.*f.member) << " |";
+    for (const Preset& p : Presets())
+      o << " " << common::FormatShortest(p.params.*f.member) << " |";
     o << "\n";
   }
   o << "\n## [motor]\n\n"

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "twip/common/csv.hpp"
 #include "twip/common/text.hpp"
 #include "twip/scenario/scenario.hpp"
 
@@ -38,21 +39,12 @@ void LoadSeries(const std::filesystem::path& path, const std::string& display,
     const std::string_view text = Trim(raw);
     if (text.empty() || text.front() == '#') continue;
     std::vector<std::string_view> cells;
-    for (std::size_t start = 0;;) {
-      const std::size_t comma = text.find(',', start);
-      cells.push_back(Trim(text.substr(start, comma - start)));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
+    common::SplitCsvCells(text, cells);
     if (!header) {
       bool ok = cells.size() == 3;
       for (std::size_t i = 0; ok && i < 3; ++i) {
-        std::string_view name = cells[i];
-        if (const std::size_t b = name.find('['); b != std::string_view::npos) {
-          if (name.back() != ']') ok = false;
-          name = Trim(name.substr(0, b));
-        }
-        ok = ok && name == columns[i];
+        const std::optional<common::CsvHeaderCell> h = common::ParseCsvHeaderCell(cells[i]);
+        ok = h && h->name == columns[i];
       }
       if (!ok) {
         fail(line, "header must be '" + header_text + "' (units in brackets allowed, e.g. 't[s]," +

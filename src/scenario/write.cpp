@@ -15,7 +15,8 @@ using common::QuoteToml;
 
 // Kept identical to examples/ghaffari2015_table6.toml (a test compares them), so the default run
 // and the documented example cannot drift apart.
-constexpr std::string_view kDefaultScenario = R"toml(# Ghaffari, Shariati, Shamekhi (2015), Nonlinear Dynamics: the open-loop case of Table 6.
+constexpr std::string_view kDefaultScenario =
+    R"toml(# Ghaffari, Shariati, Shamekhi (2015), Nonlinear Dynamics: the open-loop case of Table 6.
 # No motor torque; the robot starts with its chassis horizontal, rolling forward and turning.
 # This file is also the built-in default scenario (twip::DefaultScenarioText()).
 
@@ -69,8 +70,10 @@ class TomlWriter {
   }
   void OptionalNumber(const FieldInfo& f, const std::optional<double>& x,
                       const std::optional<double>& effective) {
-    if (x) Line(f, FormatTomlFloat(*x), true);
-    else if (effective) Line(f, FormatTomlFloat(*effective), true);
+    if (x)
+      Line(f, FormatTomlFloat(*x), true);
+    else if (effective)
+      Line(f, FormatTomlFloat(*effective), true);
   }
   void Integer(const FieldInfo& f, const int& x) { Line(f, std::to_string(x), false); }
   void Integer(const FieldInfo& f, const std::uint64_t& x) { Line(f, std::to_string(x), false); }
@@ -88,7 +91,8 @@ class TomlWriter {
   }
   void Complexes(const FieldInfo& f, const std::vector<std::complex<double>>& x) {
     std::string t = "[";
-    for (std::size_t i = 0; i < x.size(); ++i) t += (i ? ", " : "") + QuoteToml(common::FormatComplex(x[i]));
+    for (std::size_t i = 0; i < x.size(); ++i)
+      t += (i ? ", " : "") + QuoteToml(common::FormatComplex(x[i]));
     Line(f, t + "]", false);
   }
   void Points(const FieldInfo& f, const std::vector<std::pair<double, double>>& x) {

@@ -185,8 +185,10 @@ inline void Steps(const std::array<const P*, G>& p, const LaneStepPlan& plan,
     for (int g = 0; g < G; ++g) {
       std::array<typename P::Vec, 2>& x = *xb[g];
       std::array<typename P::Vec, 2>& f = *fb[g];
-      if (land) StepFromSlope<kMode>(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], bad[g]);
-      else Step<kMode>(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
+      if (land)
+        StepFromSlope<kMode>(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], bad[g]);
+      else
+        Step<kMode>(*p[g], x[cur], f[cur], t_new - t, x[1 - cur], f[1 - cur], bad[g]);
       // Non-negative doubles order as their bits: |pitch| - bound wraps around to a set top bit
       // where |pitch| < bound, and NaN is above every bound (as !(|pitch| < bound)).
       const U pitch = std::bit_cast<U>(x[1 - cur][kGamma].v) & numerics::detail::kAbsMask;
@@ -318,10 +320,13 @@ template <class P8>
 const Kernels<P8>& ActiveKernels() {
   switch (Active()) {
 #ifdef TWIP_LANES_X86
-    case LaneIsa::kAvx512: return kAvx512<P8>;
-    case LaneIsa::kAvx2: return kAvx2<P8>;
+    case LaneIsa::kAvx512:
+      return kAvx512<P8>;
+    case LaneIsa::kAvx2:
+      return kAvx2<P8>;
 #endif
-    default: return kGeneric<P8>;
+    default:
+      return kGeneric<P8>;
   }
 }
 
@@ -358,9 +363,12 @@ void InterpolateLanes(
 
 std::string_view LaneIsaName(LaneIsa isa) {
   switch (isa) {
-    case LaneIsa::kGeneric: return "generic";
-    case LaneIsa::kAvx2: return "avx2";
-    case LaneIsa::kAvx512: return "avx512";
+    case LaneIsa::kGeneric:
+      return "generic";
+    case LaneIsa::kAvx2:
+      return "avx2";
+    case LaneIsa::kAvx512:
+      return "avx512";
   }
   return "generic";
 }
@@ -373,12 +381,16 @@ std::optional<LaneIsa> ParseLaneIsa(std::string_view name) {
 
 bool LaneIsaSupported(LaneIsa isa) {
   switch (isa) {
-    case LaneIsa::kGeneric: return true;
+    case LaneIsa::kGeneric:
+      return true;
 #ifdef TWIP_LANES_X86
-    case LaneIsa::kAvx2: return __builtin_cpu_supports("avx2");
-    case LaneIsa::kAvx512: return __builtin_cpu_supports("avx512f");
+    case LaneIsa::kAvx2:
+      return __builtin_cpu_supports("avx2");
+    case LaneIsa::kAvx512:
+      return __builtin_cpu_supports("avx512f");
 #endif
-    default: return false;
+    default:
+      return false;
   }
 }
 

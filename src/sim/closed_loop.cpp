@@ -27,7 +27,8 @@ TrackingMetric Track(std::string name, std::string unit, double floor,
     if (n == 0) first = e;
     sum2 += e * e;
     m.peak = std::max(m.peak, std::abs(e));
-    if (first != 0 && e * first < 0) m.overshoot = std::max(m.overshoot, std::abs(e) / std::abs(first) * 100);
+    if (first != 0 && e * first < 0)
+      m.overshoot = std::max(m.overshoot, std::abs(e) / std::abs(first) * 100);
     m.final = e;
     ++n;
   }
@@ -46,24 +47,31 @@ TrackingMetric Track(std::string name, std::string unit, double floor,
 
 }  // namespace
 
-std::vector<TrackingMetric> TrackingMetrics(const ClosedLoopSpec& cl, const std::vector<Sample>& s) {
+std::vector<TrackingMetric> TrackingMetrics(const ClosedLoopSpec& cl,
+                                            const std::vector<Sample>& s) {
   const control::ReferenceSpec& r = cl.reference;
   const auto ref = [](const Sample& x) -> const control::ReferenceValues& { return x.loop->ref; };
   std::vector<TrackingMetric> out;
-  out.push_back(Track("pitch", "rad", 1e-2, s, 0, [&](const Sample& x) { return x.x.gamma() - ref(x).gamma; }));
+  out.push_back(Track("pitch", "rad", 1e-2, s, 0,
+                      [&](const Sample& x) { return x.x.gamma() - ref(x).gamma; }));
   const double t0 = r.t_step;
   if (!r.waypoints.empty()) {
-    out.push_back(Track("cross_track", "m", 1e-2, s, t0, [&](const Sample& x) { return ref(x).cross_track; }));
-    out.push_back(Track("speed", "m/s", 2e-2, s, t0, [&](const Sample& x) { return x.x.u() - ref(x).u; }));
+    out.push_back(Track("cross_track", "m", 1e-2, s, t0,
+                        [&](const Sample& x) { return ref(x).cross_track; }));
+    out.push_back(
+        Track("speed", "m/s", 2e-2, s, t0, [&](const Sample& x) { return x.x.u() - ref(x).u; }));
     return out;
   }
   if (r.position) {
-    out.push_back(Track("position", "m", 1e-2, s, t0, [&](const Sample& x) { return x.loop->xi - ref(x).xi; }));
+    out.push_back(Track("position", "m", 1e-2, s, t0,
+                        [&](const Sample& x) { return x.loop->xi - ref(x).xi; }));
   } else {
-    out.push_back(Track("speed", "m/s", 2e-2, s, t0, [&](const Sample& x) { return x.x.u() - ref(x).u; }));
+    out.push_back(
+        Track("speed", "m/s", 2e-2, s, t0, [&](const Sample& x) { return x.x.u() - ref(x).u; }));
   }
   if (r.theta) {
-    out.push_back(Track("heading", "rad", 1e-2, s, t0, [&](const Sample& x) { return x.x.theta() - ref(x).theta; }));
+    out.push_back(Track("heading", "rad", 1e-2, s, t0,
+                        [&](const Sample& x) { return x.x.theta() - ref(x).theta; }));
   } else {
     out.push_back(Track("yaw_rate", "rad/s", 2e-2, s, t0,
                         [&](const Sample& x) { return x.x.theta_dot() - ref(x).theta_dot; }));
@@ -89,8 +97,8 @@ SimulationResult RunLoop(const RunSpec& spec, const drive::MotorParams* motor,
     const std::vector<double>& seg_grid = run.SegmentGrid(t_next);
     auto rhs = [&run](double tt, const V& x, V& dx) { run.plant().Rhs(tt, x, dx); };
     auto observer = [&run](double ts, const V& zs) { run.Record(ts, zs); };
-    run.EndSegment(numerics::SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid, observer,
-                               run.Events()));
+    run.EndSegment(numerics::SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid,
+                                         observer, run.Events()));
   }
   return run.Finish();
 }
@@ -116,7 +124,8 @@ std::unique_ptr<control::Controller> DesignLoopController(const RunSpec& spec) {
   const control::ControllerSpec& cs = spec.loop->controller;
   try {
     return control::MakeController(
-        cs, spec.plant.robot, cs.output == InputQuantity::kVoltage ? spec.plant.motor : std::nullopt);
+        cs, spec.plant.robot,
+        cs.output == InputQuantity::kVoltage ? spec.plant.motor : std::nullopt);
   } catch (const SpecError& e) {
     RethrowInController(e);
   }

@@ -14,12 +14,12 @@
 #include <type_traits>
 #include <vector>
 
+#include "loop_run.hpp"
 #include "twip/numerics/fpu.hpp"
 #include "twip/numerics/ode/events.hpp"
 #include "twip/numerics/ode/rk4.hpp"
 #include "twip/sim/batch.hpp"
 #include "twip/sim/closed_loop.hpp"
-#include "loop_run.hpp"
 
 namespace twip::sim {
 namespace {
@@ -31,7 +31,8 @@ using detail::LoopRun;
 // the events' own functions: the pitch limit, and a quarter turn if the chassis can touch the
 // floor (its clearance r_w + extent cos(gamma) is positive for |gamma| < pi/2).
 template <int M>
-double SafePitch(const EventSpec& ev, const Params& p, std::span<const numerics::OdeEvent<M>> events) {
+double SafePitch(const EventSpec& ev, const Params& p,
+                 std::span<const numerics::OdeEvent<M>> events) {
   for (const auto& e : events)  // a new terminal event needs its bound here
     if (e.name != "pitch_limit" && e.name != "floor_contact")
       throw std::logic_error("SafePitch: no pitch bound for the event '" + e.name + "'");
@@ -67,15 +68,15 @@ struct LaneWorkspace {
   static_assert(M == P8::kSize);
   using LaneVec = typename P8::Vec;
   P8 plant;
-  std::array<LaneVec, 2> xb, fb;                 // the step's start and end, swapped by index
-  numerics::HermiteInterpolant<LaneVec> step;    // all lanes
-  LaneVec xs;                                    // interpolated at a grid point
+  std::array<LaneVec, 2> xb, fb;               // the step's start and end, swapped by index
+  numerics::HermiteInterpolant<LaneVec> step;  // all lanes
+  LaneVec xs;                                  // interpolated at a grid point
   std::array<numerics::OdeResult<M>, sim::kLaneCount> res;  // each lane's segment
-  numerics::HermiteStep<M> lane;                 // one lane, for its events
-  int cur = 0;                                   // xb[cur], fb[cur]: the current point
-  bool loaded = false;                           // the lanes hold the runs' robots
-  std::array<int, sim::kLaneCount> twin_of;      // an idle lane: the live lane it copies
-  std::array<long, sim::kLaneCount> revision{};  // the LoopPlant::revision of each lane's robot
+  numerics::HermiteStep<M> lane;                            // one lane, for its events
+  int cur = 0;                                              // xb[cur], fb[cur]: the current point
+  bool loaded = false;                                      // the lanes hold the runs' robots
+  std::array<int, sim::kLaneCount> twin_of;                 // an idle lane: the live lane it copies
+  std::array<long, sim::kLaneCount> revision{};   // the LoopPlant::revision of each lane's robot
   std::array<bool, sim::kLaneCount> loads_set{};  // a lane whose loads are not all zero
   LaneWorkspace() { twin_of.fill(-1); }
 };
@@ -89,9 +90,9 @@ struct LaneWorkspace {
 // Where the steps end, how they are counted and what a non-finite one reports are the rules of
 // numerics/ode/rk4.hpp, which SolveOde's RK4 follows too.
 template <class P8>
-void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs,
-                 std::span<const int> live, std::span<const double> safe_pitch, double t0,
-                 double t1, std::span<const double> grid, LaneWorkspace<P8>& w) {
+void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs, std::span<const int> live,
+                 std::span<const double> safe_pitch, double t0, double t1,
+                 std::span<const double> grid, LaneWorkspace<P8>& w) {
   using Run = LoopRun<P8::kN>;
   constexpr int M = Run::M;
   using V = typename Run::V;
@@ -274,8 +275,8 @@ void LaneSegment(std::span<const std::unique_ptr<LoopRun<P8::kN>>> runs,
       lane.x0 = sim::GetLane(x0, i), lane.f0 = sim::GetLane(f0, i);
       lane.x1 = sim::GetLane(x1, i);
       auto observer = [&](double ts, const V& zs) { runs[i]->Record(ts, zs); };
-      numerics::StepSampler<M, decltype(observer)> sampler(
-          grid.subspan(next, last - next), observer, runs[i]->Events(), t, lane.x0);
+      numerics::StepSampler<M, decltype(observer)> sampler(grid.subspan(next, last - next),
+                                                           observer, runs[i]->Events(), t, lane.x0);
       if (land && sampler.NeedsInterior(t_new, lane.x1) && !slope_for(i)) continue;
       if (have_f1) lane.f1 = sim::GetLane(f1, i);  // else unused: no interior point in the step
       if (sampler.OnStep(t, t_new, lane.x1, lane, res[i])) stop(i, accepted_stats_of(i));
@@ -399,8 +400,10 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const RunSpec* c
     ThrowIfErrors(Validate(spec));
   }
   switch (*LanePlantOf(*specs[0])) {
-    case LanePlant::kTorque: return RunInLanes<TorquePlantLanes>(specs);
-    case LanePlant::kVoltage: return RunInLanes<DrivenPlantLanes<kStateSize>>(specs);
+    case LanePlant::kTorque:
+      return RunInLanes<TorquePlantLanes>(specs);
+    case LanePlant::kVoltage:
+      return RunInLanes<DrivenPlantLanes<kStateSize>>(specs);
     case LanePlant::kVoltageWithCurrents:
       return RunInLanes<DrivenPlantLanes<drive::kDrivenStateSize>>(specs);
   }

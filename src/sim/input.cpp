@@ -20,8 +20,8 @@ InputValues InputSignal::At(double t) const {
   if (t <= times.front()) return {series1.front(), series2.front()};
   if (t >= times.back()) return {series1.back(), series2.back()};
   // times[i] <= t < times[i + 1]; both exist because of the two clamps above.
-  const std::size_t i = static_cast<std::size_t>(
-      std::upper_bound(times.begin(), times.end(), t) - times.begin() - 1);
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin() - 1);
   if (hold) return {series1[i], series2[i]};
   const double w = (t - times[i]) / (times[i + 1] - times[i]);
   // (1-w)*a + w*b is exact at both ends, unlike a + w*(b-a).

@@ -1,5 +1,5 @@
 // One closed-loop run as an object (LoopRun): everything of the closed loop but the integration of
-// the plant between two instants. Internal to src/twip/sim: closed_loop.cpp drives one run with
+// the plant between two instants. Internal to src/sim: closed_loop.cpp drives one run with
 // SolveOde (SimulateClosedLoop), closed_loop_lanes.cpp drives up to 8 in SIMD lanes
 // (SimulateClosedLoopLanes); both are this one implementation of the loop.
 #pragma once
@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "run_common.hpp"
 #include "twip/estimation/estimation.hpp"
 #include "twip/sim/closed_loop.hpp"
 #include "twip/sim/driven_plant.hpp"
 #include "twip/sim/plant_loads.hpp"
-#include "run_common.hpp"
 #include "twip/sim/torque_plant.hpp"
 
 namespace twip::sim::detail {
@@ -62,17 +62,17 @@ struct LoopPlant {
   static constexpr int M = N + 1;
   Variant variant;
   const drive::MotorParams* motor = nullptr;  // voltage-driven plant, else torques
-  drive::MotorConstants mc;                  // *motor's constants (SetMotor keeps them)
-  Params p;                                  // current plant parameters (payload, slope)
-  ModelConstants k{p};                       // p's constant mass-matrix terms (SetParams keeps them)
-  double g_full = 9.81;                      // gravity before the slope split [m/s^2]
-  InputValues held;                          // command on the plant [N m or V]
+  drive::MotorConstants mc;                   // *motor's constants (SetMotor keeps them)
+  Params p;                                   // current plant parameters (payload, slope)
+  ModelConstants k{p};   // p's constant mass-matrix terms (SetParams keeps them)
+  double g_full = 9.81;  // gravity before the slope split [m/s^2]
+  InputValues held;      // command on the plant [N m or V]
   bool push_active = false;
   PushSpec push;
-  double push_height = 0;                    // push.height or the robot's h [m]
+  double push_height = 0;  // push.height or the robot's h [m]
   double slope = 0, slope_direction = 0;
 
-  long revision = 0;                         // counts SetParams (the lanes reload a changed robot)
+  long revision = 0;  // counts SetParams (the lanes reload a changed robot)
 
   void SetParams(const Params& q) {
     p = q;
@@ -123,7 +123,8 @@ struct LoopPlant {
     const State q = z.template head<kStateSize>();
     const GeneralizedForces qe = Generalized(q);
     if constexpr (N == kStateSize) {
-      if (!motor) return CalcTorquePlantTimeDerivatives(k, variant, Input{held.ch1, held.ch2}, qe, z, dz);
+      if (!motor)
+        return CalcTorquePlantTimeDerivatives(k, variant, Input{held.ch1, held.ch2}, qe, z, dz);
     }
     CalcDrivenPlantTimeDerivatives<double, double, N>(k, mc, variant, AppliedVoltages(), qe, z, dz);
   }
@@ -183,7 +184,8 @@ class LoopRun {
     plant_.g_full = robot.g;
     plant_.slope = dist_.slope;
     plant_.slope_direction = dist_.slope_direction;
-    if (dist_.push) plant_.push = *dist_.push, plant_.push_height = dist_.push->height.value_or(robot.h);
+    if (dist_.push)
+      plant_.push = *dist_.push, plant_.push_height = dist_.push->height.value_or(robot.h);
     limit_ = cs_.output == InputQuantity::kVoltage ? motor->V_max : cs_.torque_limit;
     tick_ = Periodic(1.0 / cs_.rate);
     imu_ = Periodic(estimation_.ImuPeriod());
@@ -249,7 +251,8 @@ class LoopRun {
     if (ode.status != numerics::OdeStatus::kCompleted) {
       status_ = ode.status;
       message_ = ode.message;
-      for (const auto& e : ode.events) res_.events.push_back(DescribeEvent(spec_.events, e.name, e.t));
+      for (const auto& e : ode.events)
+        res_.events.push_back(DescribeEvent(spec_.events, e.name, e.t));
       if (res_.samples.empty() || res_.samples.back().t < t_) Record(t_, z_);
       done_ = true;
       return;
@@ -271,7 +274,8 @@ class LoopRun {
     }
     for (const Sample& s : res_.samples) {
       summary_.peak_pitch = std::max(summary_.peak_pitch, std::abs(s.x.gamma()));
-      summary_.peak_torque = std::max({summary_.peak_torque, std::abs(s.input.tau1), std::abs(s.input.tau2)});
+      summary_.peak_torque =
+          std::max({summary_.peak_torque, std::abs(s.input.tau1), std::abs(s.input.tau2)});
       if (s.motor) {
         summary_.peak_voltage = std::max(summary_.peak_voltage, drive::PeakVoltage(*s.motor));
         summary_.peak_current = std::max(summary_.peak_current, drive::PeakCurrent(*s.motor));
@@ -280,15 +284,16 @@ class LoopRun {
     summary_.energy_drawn = z_[N];
     summary_.tracking = TrackingMetrics(cl_, res_.samples);
     res_.closed_loop = std::move(summary_);
-    res_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    res_.wall_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
     return std::move(res_);
   }
 
  private:
   struct Pending {
-    double t;            // when it takes effect [s]
-    InputValues value;   // after limits
-    bool saturated;      // the limits changed it
+    double t;           // when it takes effect [s]
+    InputValues value;  // after limits
+    bool saturated;     // the limits changed it
   };
 
   // Everything that happens at instant t, in the documented order.
@@ -300,9 +305,12 @@ class LoopRun {
           dist_.slope));
       payload_time_ = kInf;
     }
-    if (SameInstant(now, push_start_) || push_start_ < now) plant_.push_active = true, push_start_ = kInf;
-    if (SameInstant(now, push_end_) || push_end_ < now) plant_.push_active = false, push_end_ = kInf;
-    while (!pending_.empty() && (SameInstant(pending_.front().t, now) || pending_.front().t < now)) {
+    if (SameInstant(now, push_start_) || push_start_ < now)
+      plant_.push_active = true, push_start_ = kInf;
+    if (SameInstant(now, push_end_) || push_end_ < now)
+      plant_.push_active = false, push_end_ = kInf;
+    while (!pending_.empty() &&
+           (SameInstant(pending_.front().t, now) || pending_.front().t < now)) {
       plant_.held = pending_.front().value;
       held_saturated_ = pending_.front().saturated;
       pending_.pop_front();
@@ -344,10 +352,11 @@ class LoopRun {
     loop_.accel_pitch = m.accel_pitch;
     loop_.encoder1 = m.encoder1;
     loop_.encoder2 = m.encoder2;
-    next_instant_ = std::min({tick_.Next(), imu_.Next(), enc_.Next(), push_start_, push_end_, payload_time_,
-                              spec_.solver.duration});
+    next_instant_ = std::min({tick_.Next(), imu_.Next(), enc_.Next(), push_start_, push_end_,
+                              payload_time_, spec_.solver.duration});
     if (!pending_.empty()) next_instant_ = std::min(next_instant_, pending_.front().t);
-    if (!(next_instant_ > now)) next_instant_ = std::nextafter(now, kInf);  // guard; instants are processed at t
+    if (!(next_instant_ > now))
+      next_instant_ = std::nextafter(now, kInf);  // guard; instants are processed at t
   }
 
   const RunSpec& spec_;
@@ -360,7 +369,7 @@ class LoopRun {
   control::Reference reference_;
   estimation::Estimation estimation_;
   double limit_ = kInf;
-  Periodic tick_, imu_, enc_;  // schedules
+  Periodic tick_, imu_, enc_;    // schedules
   std::deque<Pending> pending_;  // delayed commands
   double push_start_ = kInf, push_end_ = kInf, payload_time_ = kInf;
   double next_instant_ = kInf;  // NextInstant(), set by each Instant

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "twip/sim/spec.hpp"
 #include "twip/numerics/ode.hpp"
 #include "twip/sim/simulate.hpp"
+#include "twip/sim/spec.hpp"
 
 namespace twip::sim::detail {
 
@@ -31,9 +31,7 @@ std::vector<numerics::OdeEvent<M>> TerminalEvents(const EventSpec& ev, const Par
   if (ev.pitch_limit) {
     const double lim = *ev.pitch_limit;
     events.push_back({"pitch_limit",
-                      [lim](double, const V& x) {
-                        return lim - std::abs(WrapAngle(x[kGamma]));
-                      },
+                      [lim](double, const V& x) { return lim - std::abs(WrapAngle(x[kGamma])); },
                       -1, true});
   }
   if (ev.floor_contact && p.chassis_extent > p.r_w) {

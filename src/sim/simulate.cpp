@@ -1,14 +1,14 @@
 #include "twip/sim/simulate.hpp"
 
-#include "twip/sim/closed_loop.hpp"
-#include "run_common.hpp"
-
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include "run_common.hpp"
+#include "twip/sim/closed_loop.hpp"
 
 namespace twip::sim {
 namespace {
@@ -61,8 +61,10 @@ const std::array<Signal, 39> kSignals{{
     {"gamma_wrapped", "rad", "pitch wrapped to (-pi, pi]",
      [](const Sample& s) { return WrapAngle(s.x.gamma()); }},
     // Voltage-driven runs only, after the mechanical columns.
-    {"V1", "V", "applied voltage, motor 1 (after clamping)", [](const Sample& s) { return MotorOf(s).V1; }},
-    {"V2", "V", "applied voltage, motor 2 (after clamping)", [](const Sample& s) { return MotorOf(s).V2; }},
+    {"V1", "V", "applied voltage, motor 1 (after clamping)",
+     [](const Sample& s) { return MotorOf(s).V1; }},
+    {"V2", "V", "applied voltage, motor 2 (after clamping)",
+     [](const Sample& s) { return MotorOf(s).V2; }},
     {"i1", "A", "armature current, motor 1", [](const Sample& s) { return MotorOf(s).i1; }},
     {"i2", "A", "armature current, motor 2", [](const Sample& s) { return MotorOf(s).i2; }},
     {"omega_m1", "rad/s", "motor 1 shaft speed n1 (phi1_dot - gamma_dot)",
@@ -76,9 +78,11 @@ constexpr std::size_t kMechanicalSignals = 32;
 
 // Closed-loop runs only, after the mechanical (and motor) columns.
 const std::array<Signal, 25> kLoopSignals{{
-    {"xi", "m", "travelled distance r_w (phi1 + phi2)/2", [](const Sample& s) { return LoopOf(s).xi; }},
+    {"xi", "m", "travelled distance r_w (phi1 + phi2)/2",
+     [](const Sample& s) { return LoopOf(s).xi; }},
     {"gamma_ref", "rad", "pitch reference", [](const Sample& s) { return LoopOf(s).ref.gamma; }},
-    {"xi_ref", "m", "travelled-distance reference", [](const Sample& s) { return LoopOf(s).ref.xi; }},
+    {"xi_ref", "m", "travelled-distance reference",
+     [](const Sample& s) { return LoopOf(s).ref.xi; }},
     {"u_ref", "m/s", "speed reference", [](const Sample& s) { return LoopOf(s).ref.u; }},
     {"theta_ref", "rad", "heading reference", [](const Sample& s) { return LoopOf(s).ref.theta; }},
     {"theta_dot_ref", "rad/s", "heading-rate reference",
@@ -87,15 +91,19 @@ const std::array<Signal, 25> kLoopSignals{{
      [](const Sample& s) { return LoopOf(s).ref.cross_track; }},
     {"x_est", "m", "estimated x", [](const Sample& s) { return LoopOf(s).estimate.x(); }},
     {"y_est", "m", "estimated y", [](const Sample& s) { return LoopOf(s).estimate.y(); }},
-    {"theta_est", "rad", "estimated heading", [](const Sample& s) { return LoopOf(s).estimate.theta(); }},
-    {"gamma_est", "rad", "estimated pitch", [](const Sample& s) { return LoopOf(s).estimate.gamma(); }},
+    {"theta_est", "rad", "estimated heading",
+     [](const Sample& s) { return LoopOf(s).estimate.theta(); }},
+    {"gamma_est", "rad", "estimated pitch",
+     [](const Sample& s) { return LoopOf(s).estimate.gamma(); }},
     {"u_est", "m/s", "estimated speed", [](const Sample& s) { return LoopOf(s).estimate.u(); }},
     {"theta_dot_est", "rad/s", "estimated heading rate",
      [](const Sample& s) { return LoopOf(s).estimate.theta_dot(); }},
     {"gamma_dot_est", "rad/s", "estimated pitch rate",
      [](const Sample& s) { return LoopOf(s).estimate.gamma_dot(); }},
-    {"cmd1", "N*m|V", "command to wheel 1 before limits", [](const Sample& s) { return LoopOf(s).command.ch1; }},
-    {"cmd2", "N*m|V", "command to wheel 2 before limits", [](const Sample& s) { return LoopOf(s).command.ch2; }},
+    {"cmd1", "N*m|V", "command to wheel 1 before limits",
+     [](const Sample& s) { return LoopOf(s).command.ch1; }},
+    {"cmd2", "N*m|V", "command to wheel 2 before limits",
+     [](const Sample& s) { return LoopOf(s).command.ch2; }},
     {"applied1", "N*m|V", "command held on wheel 1 after limits",
      [](const Sample& s) { return LoopOf(s).applied.ch1; }},
     {"applied2", "N*m|V", "command held on wheel 2 after limits",
@@ -112,7 +120,8 @@ const std::array<Signal, 25> kLoopSignals{{
      [](const Sample& s) { return s.x.gamma() - LoopOf(s).ref.gamma; }},
     {"theta_dot_err", "rad/s", "heading-rate error",
      [](const Sample& s) { return s.x.theta_dot() - LoopOf(s).ref.theta_dot; }},
-    {"E_drawn", "J", "actuator energy drawn so far", [](const Sample& s) { return LoopOf(s).energy_drawn; }},
+    {"E_drawn", "J", "actuator energy drawn so far",
+     [](const Sample& s) { return LoopOf(s).energy_drawn; }},
 }};
 
 // What the one integration loop (Run) needs of a plant: its state size N, the initial state, the
@@ -171,15 +180,17 @@ SimulationResult Run(const RunSpec& spec, const Plant& plant) {
 
   auto rhs = [&plant](double t, const V& x, V& dx) { plant.Rhs(t, x, dx); };
   const numerics::OdeOptions opt = detail::ToOdeOptions(sol);
-  const std::vector<numerics::OdeEvent<N>> events = detail::TerminalEvents<N>(spec.events, spec.plant.robot);
+  const std::vector<numerics::OdeEvent<N>> events =
+      detail::TerminalEvents<N>(spec.events, spec.plant.robot);
 
   SimulationResult res;
   const std::vector<double> grid = detail::OutputGrid(sol.duration, sol.output_step);
   res.samples.reserve(grid.size());
   auto observer = [&](double t, const V& x) { res.samples.push_back(plant.At(t, x)); };
   const std::vector<double> breaks = spec.input.signal.Breakpoints(0.0, sol.duration);
-  const numerics::OdeResult<N> ode = numerics::SolveOde<N>(rhs, 0.0, sol.duration, plant.Initial(), opt, grid,
-                                       observer, std::span<const numerics::OdeEvent<N>>(events), breaks);
+  const numerics::OdeResult<N> ode =
+      numerics::SolveOde<N>(rhs, 0.0, sol.duration, plant.Initial(), opt, grid, observer,
+                            std::span<const numerics::OdeEvent<N>>(events), breaks);
   res.status = ode.status;
   res.message = ode.message;
   res.stats = ode.stats;
@@ -279,8 +290,8 @@ void CheckSamples(const CheckSpec& checks, SimulationResult& res) {
   if (first_slip >= 0) {
     std::ostringstream os;
     os << "rolling without slip needs a friction coefficient up to " << res.max_mu_required
-       << ", above mu = " << checks.friction_coefficient << " (first at t = " << FormatTime(first_slip)
-       << "): the no-slip model is not valid there";
+       << ", above mu = " << checks.friction_coefficient
+       << " (first at t = " << FormatTime(first_slip) << "): the no-slip model is not valid there";
     res.warnings.push_back(os.str());
   }
   if (first_lift >= 0) {
@@ -298,7 +309,8 @@ std::span<const Signal> Signals(bool with_motor, bool with_loop) {
     std::array<std::vector<Signal>, 4> l;
     for (int k = 0; k < 4; ++k) {
       const bool motor = k & 1, loop = k & 2;
-      l[k].assign(kSignals.begin(), kSignals.begin() + (motor ? kSignals.size() : kMechanicalSignals));
+      l[k].assign(kSignals.begin(),
+                  kSignals.begin() + (motor ? kSignals.size() : kMechanicalSignals));
       if (loop) l[k].insert(l[k].end(), kLoopSignals.begin(), kLoopSignals.end());
     }
     return l;
@@ -324,8 +336,8 @@ Sample MakeDrivenSample(const Params& p, const drive::MotorParams& m, Variant va
                         const Eigen::Matrix<double, N, 1>& x, const drive::VoltageInput& v,
                         std::span<const AppliedForce> loads) {
   const drive::MotorOutputs out = drive::CalcMotorOutputs<N>(p, m, x, v);
-  Sample s = MakeSample(p, variant, t, State(x.template head<kStateSize>()), {out.tau1, out.tau2},
-                        loads);
+  Sample s =
+      MakeSample(p, variant, t, State(x.template head<kStateSize>()), {out.tau1, out.tau2}, loads);
   s.motor = out;
   return s;
 }

@@ -48,8 +48,10 @@ void CheckSolver(const SolverSpec& s, std::vector<FieldError>& e) {
 void CheckInput(const RunSpec& spec, std::vector<FieldError>& e) {
   const InputSignal& in = spec.input.signal;
   if (spec.input.quantity == InputQuantity::kVoltage && !spec.plant.motor) {
-    e.push_back({"input.quantity", "input quantity 'voltage' needs a [motor] table (preset = one "
-                                   "of: " + MotorPresetList() + ")"});
+    e.push_back({"input.quantity",
+                 "input quantity 'voltage' needs a [motor] table (preset = one "
+                 "of: " +
+                     MotorPresetList() + ")"});
   }
   if (in.kind != InputSignal::Kind::kSeries) return;
   bool ok = !in.times.empty() && in.series1.size() == in.times.size() &&
@@ -59,8 +61,9 @@ void CheckInput(const RunSpec& spec, std::vector<FieldError>& e) {
          std::isfinite(in.series2[i]) && (i == 0 || in.times[i] > in.times[i - 1]);
   }
   if (!ok) {
-    e.push_back({"input.file", "a series needs finite samples at strictly increasing times, as "
-                               "many values per channel as times"});
+    e.push_back({"input.file",
+                 "a series needs finite samples at strictly increasing times, as "
+                 "many values per channel as times"});
   }
 }
 
@@ -79,9 +82,9 @@ void CheckLoop(const RunSpec& spec, std::vector<FieldError>& e) {
   AppendPrefixed(e, common::ValidateFields(l.sensors), "sensors.");
   AppendPrefixed(e, common::ValidateFields(l.estimator), "estimator.");
   if (l.estimator.kind != estimation::EstimatorKind::kTrueState && !l.sensors.enabled) {
-    e.push_back({"estimator.type", "estimator '" +
-                                       std::string(estimation::EstimatorKindName(l.estimator.kind)) +
-                                       "' needs sensors: add a [sensors] table (or enabled = true)"});
+    e.push_back({"estimator.type",
+                 "estimator '" + std::string(estimation::EstimatorKindName(l.estimator.kind)) +
+                     "' needs sensors: add a [sensors] table (or enabled = true)"});
   }
   DisturbanceSpec d = l.disturbance;
   common::FieldValidator dv("disturbance.");

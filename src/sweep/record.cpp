@@ -7,9 +7,12 @@ namespace twip::sweep {
 
 std::string_view OutcomeName(Outcome o) {
   switch (o) {
-    case Outcome::kOk: return "ok";
-    case Outcome::kFell: return "fell";
-    case Outcome::kError: return "error";
+    case Outcome::kOk:
+      return "ok";
+    case Outcome::kFell:
+      return "fell";
+    case Outcome::kError:
+      return "error";
   }
   return "error";
 }

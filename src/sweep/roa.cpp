@@ -13,12 +13,12 @@
 #include <string>
 
 #include "parallel.hpp"
+#include "twip/common/random.hpp"
 #include "twip/common/text.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sim/batch.hpp"
 #include "twip/sim/closed_loop.hpp"
 #include "twip/sim/simulate.hpp"
-#include "twip/common/random.hpp"
 #include "twip/sweep/sampler.hpp"
 #include "twip/sweep/statistics.hpp"
 #include "twip/sweep/value.hpp"

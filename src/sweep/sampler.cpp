@@ -18,7 +18,8 @@ std::vector<double> Linspace(double lo, double hi, int n) {
 
 Value Draw(const Parameter& p, common::CounterStream& rng) {
   switch (*p.distribution) {
-    case Distribution::kUniform: return Value::Float(p.low + (p.high - p.low) * rng.Uniform01());
+    case Distribution::kUniform:
+      return Value::Float(p.low + (p.high - p.low) * rng.Uniform01());
     case Distribution::kNormal: {
       for (long attempt = 0; attempt < 100'000'000L; ++attempt) {
         const double v = p.mean + p.std * rng.Normal();
@@ -26,7 +27,8 @@ Value Draw(const Parameter& p, common::CounterStream& rng) {
       }
       throw std::runtime_error(p.key + ": no normal draw inside the truncation bounds");
     }
-    case Distribution::kIntegerUniform: return Value::Integer(rng.Integer(p.int_low, p.int_high));
+    case Distribution::kIntegerUniform:
+      return Value::Integer(rng.Integer(p.int_low, p.int_high));
     case Distribution::kChoice: {
       const auto last = static_cast<std::int64_t>(p.values.size()) - 1;
       return p.values[static_cast<std::size_t>(rng.Integer(0, last))];

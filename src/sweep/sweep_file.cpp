@@ -33,13 +33,20 @@ class Parser {
 
   static std::string Describe(const toml::node& n) {
     switch (n.type()) {
-      case toml::node_type::table: return "a table";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a float";
-      case toml::node_type::boolean: return "a boolean";
-      default: return "a date or time";
+      case toml::node_type::table:
+        return "a table";
+      case toml::node_type::array:
+        return "an array";
+      case toml::node_type::string:
+        return "a string";
+      case toml::node_type::integer:
+        return "an integer";
+      case toml::node_type::floating_point:
+        return "a float";
+      case toml::node_type::boolean:
+        return "a boolean";
+      default:
+        return "a date or time";
     }
   }
 
@@ -50,17 +57,20 @@ class Parser {
         std::string list;
         for (std::string_view s : valid) list += (list.empty() ? "" : ", ") + std::string(s);
         Fail(v, prefix + "." + std::string(k.str()),
-             "unknown key '" + std::string(k.str()) + "' in [" + prefix +
-                 "] (valid keys: " + list + ")");
+             "unknown key '" + std::string(k.str()) + "' in [" + prefix + "] (valid keys: " + list +
+                 ")");
       }
     }
   }
 
   double Number(const toml::node& n, const std::string& key) const {
     double v;
-    if (const auto* i = n.as_integer()) v = static_cast<double>(i->get());
-    else if (const auto* f = n.as_floating_point()) v = f->get();
-    else Fail(n, key, "wrong type: expected a number, found " + Describe(n));
+    if (const auto* i = n.as_integer())
+      v = static_cast<double>(i->get());
+    else if (const auto* f = n.as_floating_point())
+      v = f->get();
+    else
+      Fail(n, key, "wrong type: expected a number, found " + Describe(n));
     if (!std::isfinite(v)) Fail(n, key, "must be finite");
     return v;
   }
@@ -81,11 +91,16 @@ class Parser {
     if (a->empty()) Fail(n, key, "must not be empty");
     std::vector<Value> out;
     for (const toml::node& e : *a) {
-      if (const auto* i = e.as_integer()) out.push_back(Value::Integer(i->get()));
-      else if (const auto* f = e.as_floating_point()) out.push_back(Value::Float(f->get()));
-      else if (const auto* s = e.as_string()) out.push_back(Value::String(s->get()));
-      else if (const auto* b = e.as_boolean()) out.push_back(Value::Bool(b->get()));
-      else Fail(e, key, "wrong type: expected numbers, strings or booleans, found " + Describe(e));
+      if (const auto* i = e.as_integer())
+        out.push_back(Value::Integer(i->get()));
+      else if (const auto* f = e.as_floating_point())
+        out.push_back(Value::Float(f->get()));
+      else if (const auto* s = e.as_string())
+        out.push_back(Value::String(s->get()));
+      else if (const auto* b = e.as_boolean())
+        out.push_back(Value::Bool(b->get()));
+      else
+        Fail(e, key, "wrong type: expected numbers, strings or booleans, found " + Describe(e));
     }
     return out;
   }
@@ -205,9 +220,9 @@ Parameter ReadParameter(const Parser& ps, const toml::table& t, const std::strin
     p.distribution = Distribution::kChoice;
     p.values = ps.Values(need("values", "the values to choose from"), prefix + ".values");
   } else {
-    ps.Fail(dist_node, dkey,
-            "unknown distribution '" + dist +
-                "' (valid: uniform, normal, integer_uniform, choice)");
+    ps.Fail(
+        dist_node, dkey,
+        "unknown distribution '" + dist + "' (valid: uniform, normal, integer_uniform, choice)");
   }
   return p;
 }
@@ -230,8 +245,9 @@ SweepSpec ParseSweep(std::string_view text, const std::filesystem::path& source)
   spec.text = std::string(text);
   for (const auto& [k, v] : root) {
     if (k.str() != "sweep") {
-      ps.Fail(v, std::string(k.str()), "unknown table or key '" + std::string(k.str()) +
-                                           "' (a sweep file has one table, [sweep])");
+      ps.Fail(v, std::string(k.str()),
+              "unknown table or key '" + std::string(k.str()) +
+                  "' (a sweep file has one table, [sweep])");
     }
   }
   const toml::table* sw = root.get_as<toml::table>("sweep");
@@ -270,9 +286,12 @@ SweepSpec ParseSweep(std::string_view text, const std::filesystem::path& source)
   const toml::node* mode = sw->get("mode");
   if (!mode) ps.Fail(sweep_line, "sweep.mode", "missing key 'mode' (\"grid\" or \"monte_carlo\")");
   const std::string m = ps.String(*mode, "sweep.mode");
-  if (m == "grid") spec.mode = Mode::kGrid;
-  else if (m == "monte_carlo") spec.mode = Mode::kMonteCarlo;
-  else ps.Fail(*mode, "sweep.mode", "unknown mode '" + m + "' (valid: grid, monte_carlo)");
+  if (m == "grid")
+    spec.mode = Mode::kGrid;
+  else if (m == "monte_carlo")
+    spec.mode = Mode::kMonteCarlo;
+  else
+    ps.Fail(*mode, "sweep.mode", "unknown mode '" + m + "' (valid: grid, monte_carlo)");
 
   const toml::node* runs = sw->get("runs");
   const toml::node* seed = sw->get("seed");

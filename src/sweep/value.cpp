@@ -13,9 +13,12 @@ std::string TomlText(const Value& v) {
       if (std::isinf(v.f)) return v.f > 0 ? "inf" : "-inf";
       return common::FormatShortest(v.f);
     }
-    case Value::Kind::kInteger: return std::to_string(v.i);
-    case Value::Kind::kString: return common::QuoteToml(v.s);
-    case Value::Kind::kBool: return v.b ? "true" : "false";
+    case Value::Kind::kInteger:
+      return std::to_string(v.i);
+    case Value::Kind::kString:
+      return common::QuoteToml(v.s);
+    case Value::Kind::kBool:
+      return v.b ? "true" : "false";
   }
   return {};
 }

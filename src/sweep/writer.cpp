@@ -39,8 +39,13 @@ void SweepWriter::Write(const RunRecord& r) {
   in_lanes_ += r.in_lanes;
   steps_ += r.steps;
   switch (r.outcome) {
-    case Outcome::kOk: ++ok_; break;
-    case Outcome::kFell: ++fell_; fall_times_.push_back(r.fall_time); break;
+    case Outcome::kOk:
+      ++ok_;
+      break;
+    case Outcome::kFell:
+      ++fell_;
+      fall_times_.push_back(r.fall_time);
+      break;
     case Outcome::kError:
       ++error_;
       if (first_errors_.size() < 20) first_errors_.emplace_back(r.index, r.message);
@@ -48,8 +53,10 @@ void SweepWriter::Write(const RunRecord& r) {
   }
   for (std::size_t k = 0; k < r.metrics.size() && k < values_.size(); ++k) {
     if (!r.metrics[k]) continue;
-    if (std::isnan(*r.metrics[k])) ++nan_counts_[k];
-    else values_[k].push_back(*r.metrics[k]);
+    if (std::isnan(*r.metrics[k]))
+      ++nan_counts_[k];
+    else
+      values_[k].push_back(*r.metrics[k]);
   }
 }
 

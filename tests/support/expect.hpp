@@ -10,8 +10,8 @@
 #include <string_view>
 
 /// Expects `part` to occur in `text` (anything a std::string can be made of).
-#define EXPECT_CONTAINS(text, part)                                   \
-  EXPECT_NE(std::string(text).find(part), std::string::npos)          \
+#define EXPECT_CONTAINS(text, part)                          \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) \
       << "expected to find [" << (part) << "] in [" << (text) << "]"
 
 namespace twip::test {

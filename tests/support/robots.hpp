@@ -30,7 +30,7 @@ constexpr double m = 0.2, M = 2.0, r = 0.125, ell = 0.1177868819, W = 0.30617449
 constexpr double J_w = 0.0015625, J_psi = 0.1708021397, J_phi = 0.04150646975;
 constexpr double J_m = 1.08516786e-06, n1 = 30, K_t = 0.0569872414, K_e = 0.0569872414;
 constexpr double R = 0.8013959581, L = 0.001690708828, g = 9.81;
-constexpr double Jr = n1 * n1 * J_m;                           // n1^2 J_m
+constexpr double Jr = n1 * n1 * J_m;                            // n1^2 J_m
 constexpr double a11 = (2 * m + M) * r * r + 2 * J_w + 2 * Jr;  // (A33) theta''
 constexpr double a12 = M * r * ell - 2 * Jr;                    // (A33)/(A34) coupling
 constexpr double a22 = M * ell * ell + J_psi + 2 * Jr;          // (A34) psi''

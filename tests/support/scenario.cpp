@@ -20,8 +20,8 @@ scenario::Scenario ParseText(const std::string& text, std::vector<std::string> s
 scenario::ScenarioError ParseErrorOf(const std::string& text, std::vector<std::string> sets,
                                      std::string_view source,
                                      const std::filesystem::path& base_dir) {
-  return ErrorOf<scenario::ScenarioError>(
-             [&] { scenario::Parse(text, source, sets, base_dir); }, text)
+  return ErrorOf<scenario::ScenarioError>([&] { scenario::Parse(text, source, sets, base_dir); },
+                                          text)
       .value_or(scenario::ScenarioError("", -1, "", ""));
 }
 

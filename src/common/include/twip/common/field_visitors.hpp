@@ -83,10 +83,10 @@ std::vector<FieldError> ValidateFields(const S& s, std::string prefix = {}) {
 
 /// One field as the lister saw it.
 struct ListedField {
-  std::string section;    ///< "" outside VisitSections
+  std::string section;  ///< "" outside VisitSections
   FieldInfo info;
-  std::string type;       ///< "number", "integer", "boolean", "choice", "array of numbers", ...
-  std::string condition;  ///< when it applies ("type = lqr | dlqr"), "" always
+  std::string type;          ///< "number", "integer", "boolean", "choice", "array of numbers", ...
+  std::string condition;     ///< when it applies ("type = lqr | dlqr"), "" always
   std::string default_text;  ///< the default as a file would spell it, "" for none
 };
 

@@ -18,9 +18,9 @@
 //   v.Complexes(info, std::vector<std::complex<double>>&)    numbers or strings like "-3+2j"
 //   v.Points(info, std::vector<std::pair<double, double>>&)  [[x, y], ...]
 //   v.When(bool condition, std::string_view what, body)      fields that apply only in some
-//                                                 configurations ("type = lqr"): body() visits them;
-//                                                 a visitor that lists every field always calls it,
-//                                                 the others only when `condition` holds
+//                                                 configurations ("type = lqr"): body() visits
+//                                                 them; a visitor that lists every field always
+//                                                 calls it, the others only when `condition` holds
 //   v.Group(prefix, std::optional<T>&, visit)     an optional sub-struct whose keys share a prefix
 //                                                 ("push_"): present when any of its keys is
 //   v.Section(name, visit)                        (VisitSections only) one table of a document
@@ -48,9 +48,9 @@ enum class Bound {
 
 /// The description of one field: its key in files, unit, meaning and constraints.
 struct FieldInfo {
-  std::string_view key;         ///< the name in the file's table and in --set, e.g. "imu_rate"
-  std::string_view unit;        ///< SI unit ("s", "rad/s", "N*m"), "1" dimensionless, "" none
-  std::string_view doc;         ///< one line of meaning
+  std::string_view key;   ///< the name in the file's table and in --set, e.g. "imu_rate"
+  std::string_view unit;  ///< SI unit ("s", "rad/s", "N*m"), "1" dimensionless, "" none
+  std::string_view doc;   ///< one line of meaning
   Bound bound = Bound::kFinite;
   double lo = -std::numeric_limits<double>::infinity();  ///< kRange
   double hi = std::numeric_limits<double>::infinity();   ///< kRange
@@ -60,8 +60,8 @@ struct FieldInfo {
   /// +infinity is the field's "none" (no limit): the default, not written to files, never a
   /// violation of the bound.
   bool infinity_is_none = false;
-  bool angle = false;           ///< also accepts strings like "pi/5" (angles and their rates)
-  bool required = false;        ///< a file must give it (the spec's default is only for code)
+  bool angle = false;              ///< also accepts strings like "pi/5" (angles and their rates)
+  bool required = false;           ///< a file must give it (the spec's default is only for code)
   std::string_view required_text;  ///< what the missing message says the value is
   std::span<const std::string_view> choices;  ///< Choice: the names, in enum order
   std::string_view choice_what;  ///< Choice: what the names name, e.g. "controller type"

@@ -20,7 +20,9 @@ namespace twip::common {
 std::uint64_t SplitMix64(std::uint64_t& state);
 
 /// Uniform on [0, 1): the 53 high bits of `bits` times 2^-53.
-inline double UnitInterval(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+inline double UnitInterval(std::uint64_t bits) {
+  return static_cast<double>(bits >> 11) * 0x1.0p-53;
+}
 
 /// A sequential stream from one seed: std::mt19937_64 (its output is fixed by the standard).
 class SequentialStream {

@@ -84,8 +84,8 @@ struct CascadePidSpec {
 /// The scenario's [controller] table.
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::kLqr;
-  double rate = 200;   ///< controller sample rate [Hz]
-  double delay = 0;    ///< computation delay between sampling and applying a command [s]
+  double rate = 200;  ///< controller sample rate [Hz]
+  double delay = 0;   ///< computation delay between sampling and applying a command [s]
   /// What the controller commands: wheel torques, or motor voltages (needs [motor]).
   InputQuantity output = InputQuantity::kTorque;
   /// Per-wheel torque limit [N m] of a torque-commanding controller (inf: none). A voltage
@@ -125,38 +125,54 @@ inline constexpr std::string_view kIntegralActions[] = {"none", "position", "spe
 /// The sliding-mode gains (SlidingModeSpec).
 template <class V>
 void VisitFields(SlidingModeSpec& g, V& v) {
-  v.Choice({.key = "model", .doc = "the model the law is built on (conventional: without "
-                                   "-(Lambda_theta/X_theta) theta' u in (46))",
-            .choices = kVariantNames, .choice_what = "model variant"},
+  v.Choice({.key = "model",
+            .doc = "the model the law is built on (conventional: without "
+                   "-(Lambda_theta/X_theta) theta' u in (46))",
+            .choices = kVariantNames,
+            .choice_what = "model variant"},
            g.model);
   constexpr common::Bound kNonNeg = common::Bound::kNonNegative;
-  v.Number({.key = "c1", .unit = "1/s", .doc = "surface s1 = e3' + c1 e3 (longitudinal)",
-            .bound = kNonNeg}, g.c1);
-  v.Number({.key = "c2", .unit = "1/s", .doc = "surface s2 = e5' + c2 e5 (pitch), > 0",
-            .bound = kNonNeg}, g.c2);
-  v.Number({.key = "c3", .unit = "1/s", .doc = "surface s3 = e1' + c3 e1 (rotational)",
-            .bound = kNonNeg}, g.c3);
+  v.Number({.key = "c1",
+            .unit = "1/s",
+            .doc = "surface s1 = e3' + c1 e3 (longitudinal)",
+            .bound = kNonNeg},
+           g.c1);
+  v.Number({.key = "c2",
+            .unit = "1/s",
+            .doc = "surface s2 = e5' + c2 e5 (pitch), > 0",
+            .bound = kNonNeg},
+           g.c2);
+  v.Number({.key = "c3",
+            .unit = "1/s",
+            .doc = "surface s3 = e1' + c3 e1 (rotational)",
+            .bound = kNonNeg},
+           g.c3);
   v.Number({.key = "k1", .unit = "m/s^2", .doc = "s1 approach: switching gain", .bound = kNonNeg},
            g.k1);
   v.Number({.key = "k2", .unit = "1/s", .doc = "s1 approach: proportional gain", .bound = kNonNeg},
            g.k2);
-  v.Number({.key = "k3", .unit = "rad/s^2", .doc = "s2 approach: switching gain",
-            .bound = kNonNeg}, g.k3);
+  v.Number({.key = "k3", .unit = "rad/s^2", .doc = "s2 approach: switching gain", .bound = kNonNeg},
+           g.k3);
   v.Number({.key = "k4", .unit = "1/s", .doc = "s2 approach: proportional gain", .bound = kNonNeg},
            g.k4);
-  v.Number({.key = "k5", .unit = "rad/s^2", .doc = "s3 approach: switching gain",
-            .bound = kNonNeg}, g.k5);
+  v.Number({.key = "k5", .unit = "rad/s^2", .doc = "s3 approach: switching gain", .bound = kNonNeg},
+           g.k5);
   v.Number({.key = "k6", .unit = "1/s", .doc = "s3 approach: proportional gain", .bound = kNonNeg},
            g.k6);
-  v.Number({.key = "boundary_layer", .unit = "surface units",
-            .doc = "phi of sat(s / phi); 0 gives the discontinuous sgn()", .bound = kNonNeg},
+  v.Number({.key = "boundary_layer",
+            .unit = "surface units",
+            .doc = "phi of sat(s / phi); 0 gives the discontinuous sgn()",
+            .bound = kNonNeg},
            g.boundary_layer);
-  v.Number({.key = "speed_kp", .unit = "rad/(m/s)",
+  v.Number({.key = "speed_kp",
+            .unit = "rad/(m/s)",
             .doc = "outer speed loop: gamma_d = gamma_ref + speed_kp (u_ref - u); 0 = off",
             .bound = kNonNeg},
            g.speed_kp);
-  v.Number({.key = "max_pitch_ref", .unit = "rad", .doc = "limit of the speed loop's pitch "
-                                                          "reference",
+  v.Number({.key = "max_pitch_ref",
+            .unit = "rad",
+            .doc = "limit of the speed loop's pitch "
+                   "reference",
             .bound = kNonNeg},
            g.max_pitch_ref);
 }
@@ -165,77 +181,121 @@ void VisitFields(SlidingModeSpec& g, V& v) {
 template <class V>
 void VisitFields(CascadePidSpec& g, V& v) {
   constexpr common::Bound kNonNeg = common::Bound::kNonNegative;
-  v.Number({.key = "balance_kp", .unit = "cmd/rad", .doc = "pitch loop, proportional (> 0)",
-            .bound = kNonNeg}, g.balance_kp);
-  v.Number({.key = "balance_ki", .unit = "cmd/(rad s)", .doc = "pitch loop, integral",
-            .bound = kNonNeg}, g.balance_ki);
-  v.Number({.key = "balance_kd", .unit = "cmd/(rad/s)", .doc = "pitch loop, derivative (> 0)",
-            .bound = kNonNeg}, g.balance_kd);
-  v.Number({.key = "velocity_kp", .unit = "rad/(m/s)", .doc = "speed loop: pitch reference per "
-                                                              "speed error",
-            .bound = kNonNeg}, g.velocity_kp);
-  v.Number({.key = "velocity_ki", .unit = "rad/m", .doc = "speed loop, integral",
-            .bound = kNonNeg}, g.velocity_ki);
-  v.Number({.key = "position_kp", .unit = "1/s", .doc = "position loop: speed reference per "
-                                                        "position error",
-            .bound = kNonNeg}, g.position_kp);
-  v.Number({.key = "steering_kp", .unit = "cmd/(rad/s)", .doc = "yaw-rate loop, proportional",
-            .bound = kNonNeg}, g.steering_kp);
-  v.Number({.key = "steering_ki", .unit = "cmd/rad", .doc = "yaw-rate loop, integral",
-            .bound = kNonNeg}, g.steering_ki);
-  v.Number({.key = "heading_kp", .unit = "1/s", .doc = "heading loop: yaw-rate reference per "
-                                                       "heading error",
-            .bound = kNonNeg}, g.heading_kp);
-  v.Number({.key = "max_pitch_ref", .unit = "rad", .doc = "limit of the velocity loop's output",
-            .bound = kNonNeg}, g.max_pitch_ref);
+  v.Number({.key = "balance_kp",
+            .unit = "cmd/rad",
+            .doc = "pitch loop, proportional (> 0)",
+            .bound = kNonNeg},
+           g.balance_kp);
+  v.Number(
+      {.key = "balance_ki", .unit = "cmd/(rad s)", .doc = "pitch loop, integral", .bound = kNonNeg},
+      g.balance_ki);
+  v.Number({.key = "balance_kd",
+            .unit = "cmd/(rad/s)",
+            .doc = "pitch loop, derivative (> 0)",
+            .bound = kNonNeg},
+           g.balance_kd);
+  v.Number({.key = "velocity_kp",
+            .unit = "rad/(m/s)",
+            .doc = "speed loop: pitch reference per "
+                   "speed error",
+            .bound = kNonNeg},
+           g.velocity_kp);
+  v.Number({.key = "velocity_ki", .unit = "rad/m", .doc = "speed loop, integral", .bound = kNonNeg},
+           g.velocity_ki);
+  v.Number({.key = "position_kp",
+            .unit = "1/s",
+            .doc = "position loop: speed reference per "
+                   "position error",
+            .bound = kNonNeg},
+           g.position_kp);
+  v.Number({.key = "steering_kp",
+            .unit = "cmd/(rad/s)",
+            .doc = "yaw-rate loop, proportional",
+            .bound = kNonNeg},
+           g.steering_kp);
+  v.Number(
+      {.key = "steering_ki", .unit = "cmd/rad", .doc = "yaw-rate loop, integral", .bound = kNonNeg},
+      g.steering_ki);
+  v.Number({.key = "heading_kp",
+            .unit = "1/s",
+            .doc = "heading loop: yaw-rate reference per "
+                   "heading error",
+            .bound = kNonNeg},
+           g.heading_kp);
+  v.Number({.key = "max_pitch_ref",
+            .unit = "rad",
+            .doc = "limit of the velocity loop's output",
+            .bound = kNonNeg},
+           g.max_pitch_ref);
 }
 
 /// [controller]: the common keys, then the keys of its type.
 template <class V>
 void VisitFields(ControllerSpec& c, V& v) {
-  v.Choice({.key = "type", .doc = "the feedback law", .required = true,
+  v.Choice({.key = "type",
+            .doc = "the feedback law",
+            .required = true,
             .required_text = "missing: the controller type (smc, lqr, dlqr, place or pid)",
-            .choices = fields::kControllerKinds, .choice_what = "controller type",
+            .choices = fields::kControllerKinds,
+            .choice_what = "controller type",
             .discriminator = true},
            c.kind);
-  v.Number({.key = "rate", .unit = "Hz", .doc = "controller sample rate",
+  v.Number({.key = "rate",
+            .unit = "Hz",
+            .doc = "controller sample rate",
             .bound = common::Bound::kPositive},
            c.rate);
-  v.Number({.key = "delay", .unit = "s", .doc = "computation delay between sampling and applying "
-                                                "a command",
-            .bound = common::Bound::kRange, .lo = 0, .hi = 10,
+  v.Number({.key = "delay",
+            .unit = "s",
+            .doc = "computation delay between sampling and applying "
+                   "a command",
+            .bound = common::Bound::kRange,
+            .lo = 0,
+            .hi = 10,
             .range_text = "must be at most 10 s (got {})"},
            c.delay);
-  v.Choice({.key = "output", .doc = "wheel torques, or motor voltages (needs [motor])",
-            .choices = kInputQuantityNames, .choice_what = "controller output"},
+  v.Choice({.key = "output",
+            .doc = "wheel torques, or motor voltages (needs [motor])",
+            .choices = kInputQuantityNames,
+            .choice_what = "controller output"},
            c.output);
-  v.Number({.key = "torque_limit", .unit = "N*m", .doc = "per-wheel torque limit of a torque "
-                                                         "command (default: none)",
-            .bound = common::Bound::kPositive, .infinity_is_none = true, .default_text = "none"},
+  v.Number({.key = "torque_limit",
+            .unit = "N*m",
+            .doc = "per-wheel torque limit of a torque "
+                   "command (default: none)",
+            .bound = common::Bound::kPositive,
+            .infinity_is_none = true,
+            .default_text = "none"},
            c.torque_limit);
   using K = ControllerKind;
   v.When(c.kind == K::kSlidingMode, "type = smc", [&] { VisitFields(c.smc, v); });
   LinearFeedbackSpec& l = c.linear;
   v.When(c.kind == K::kLqr || c.kind == K::kDiscreteLqr, "type = lqr | dlqr", [&] {
-    v.Numbers({.key = "q", .unit = "SI", .doc = "diagonal state weight on [xi, theta, gamma, u, "
-                                                "theta', gamma'] (+ the integral)",
+    v.Numbers({.key = "q",
+               .unit = "SI",
+               .doc = "diagonal state weight on [xi, theta, gamma, u, "
+                      "theta', gamma'] (+ the integral)",
                .default_text = "[1, 1, 10, 1, 0.1, 0.1], and 1 on the integral"},
               l.q, EffectiveQ(l));
     v.Numbers({.key = "r", .unit = "SI", .doc = "diagonal input weight on the two commands"}, l.r,
               l.r);
   });
   v.When(c.kind == K::kPolePlacement, "type = place", [&] {
-    v.Complexes({.key = "poles", .unit = "1/s", .doc = "the closed-loop poles, numbers or "
-                                                       "strings like \"-3+2j\"",
+    v.Complexes({.key = "poles",
+                 .unit = "1/s",
+                 .doc = "the closed-loop poles, numbers or "
+                        "strings like \"-3+2j\"",
                  .required = true,
                  .required_text = "missing: pole placement needs the closed-loop poles [1/s]"},
                 l.poles);
   });
   v.When(c.kind == K::kLqr || c.kind == K::kDiscreteLqr || c.kind == K::kPolePlacement,
          "type = lqr | dlqr | place", [&] {
-           v.Choice({.key = "integral", .doc = "integral action on the travelled distance or "
-                                               "the speed",
-                     .choices = fields::kIntegralActions, .choice_what = "integral action"},
+           v.Choice({.key = "integral",
+                     .doc = "integral action on the travelled distance or "
+                            "the speed",
+                     .choices = fields::kIntegralActions,
+                     .choice_what = "integral action"},
                     l.integral);
          });
   v.When(c.kind == K::kCascadePid, "type = pid", [&] { VisitFields(c.pid, v); });

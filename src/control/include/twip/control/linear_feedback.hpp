@@ -18,7 +18,8 @@ struct DesignModel {
   Eigen::MatrixXd A;  ///< 6 x 6
   Eigen::MatrixXd B;  ///< 6 x 2
 };
-DesignModel UprightDesignModel(const Params& p, const std::optional<drive::MotorParams>& voltage_motor);
+DesignModel UprightDesignModel(const Params& p,
+                               const std::optional<drive::MotorParams>& voltage_motor);
 
 /// u = -K (z - z_ref) with z_ref from the references. Pole placement takes the poles of the
 /// longitudinal part (xi, gamma, u, gamma_dot, and the integral) first and the heading's two last,

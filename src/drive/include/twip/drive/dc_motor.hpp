@@ -9,8 +9,6 @@
 // plant, so the mechanics stay in one place (twip::CalcAccelerations).
 #pragma once
 
-#include "twip/common/fields.hpp"
-
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -23,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "twip/common/fields.hpp"
 #include "twip/model/dynamics.hpp"
 #include "twip/model/params.hpp"
 #include "twip/model/state.hpp"
@@ -41,8 +40,8 @@ enum class BackEmfSide {
   kWheelSide,
 };
 
-std::string_view BackEmfSideName(BackEmfSide side);                   ///< "motor_shaft" / "wheel_side"
-std::optional<BackEmfSide> ParseBackEmfSide(std::string_view name);   ///< inverse of BackEmfSideName
+std::string_view BackEmfSideName(BackEmfSide side);  ///< "motor_shaft" / "wheel_side"
+std::optional<BackEmfSide> ParseBackEmfSide(std::string_view name);  ///< inverse of BackEmfSideName
 
 /// Parameters of one DC motor with its gear; both motors are identical. SI units.
 struct MotorParams {
@@ -86,7 +85,8 @@ void VisitFields(MotorParams& m, V& v) {
              m.*f.member);
   v.Choice({.key = "back_emf_side",
             .doc = "which side of the gear the back-EMF constant K_e is on",
-            .choices = kBackEmfSideNames, .choice_what = "back-EMF side"},
+            .choices = kBackEmfSideNames,
+            .choice_what = "back-EMF side"},
            m.back_emf_side);
 }
 
@@ -97,8 +97,9 @@ struct MotorPreset {
   MotorParams params;
 };
 
-std::span<const MotorPreset> MotorPresets();               ///< all built-in motor presets
-const MotorPreset* FindMotorPreset(std::string_view name);  ///< the preset with this name, or nullptr
+std::span<const MotorPreset> MotorPresets();  ///< all built-in motor presets
+const MotorPreset* FindMotorPreset(
+    std::string_view name);  ///< the preset with this name, or nullptr
 
 // ---- the voltage-driven plant ----
 
@@ -117,7 +118,9 @@ inline constexpr std::array<std::string_view, kDrivenStateSize> kDrivenStateUnit
 
 /// Dimension of the driven state for these motors: 11 with inductance (currents are states), 9
 /// without (currents algebraic).
-inline int DrivenStateSize(const MotorParams& m) { return m.L > 0 ? int{kDrivenStateSize} : int{kStateSize}; }
+inline int DrivenStateSize(const MotorParams& m) {
+  return m.L > 0 ? int{kDrivenStateSize} : int{kStateSize};
+}
 
 /// Motor terminal voltages [V]: V1 on motor 1 (left, wheel 1), V2 on motor 2 (right, wheel 2),
 /// each positive when it drives its wheel forward relative to the chassis.
@@ -147,7 +150,8 @@ S Clamp(const S& v, double limit) {
 
 template <int N>
 void CheckStateSize(const MotorParams& m) {
-  static_assert(N == kStateSize || N == kDrivenStateSize, "the driven state has 9 or 11 components");
+  static_assert(N == kStateSize || N == kDrivenStateSize,
+                "the driven state has 9 or 11 components");
   if ((N == kDrivenStateSize) != (m.L > 0))
     throw std::invalid_argument(m.L > 0 ? "driven plant: L > 0 needs the 11-component state"
                                         : "driven plant: L = 0 needs the 9-component state");
@@ -165,8 +169,8 @@ struct MotorConstantsT {
   K torque_per_amp;  ///< wheel torque per armature current, n1 K_t [N m/A]
 
   /// Every member, for code that copies them one by one (the lanes of a batch).
-  static constexpr std::array kMembers{&MotorConstantsT::L, &MotorConstantsT::R, &MotorConstantsT::k_e,
-                                       &MotorConstantsT::torque_per_amp};
+  static constexpr std::array kMembers{&MotorConstantsT::L, &MotorConstantsT::R,
+                                       &MotorConstantsT::k_e, &MotorConstantsT::torque_per_amp};
 
   MotorConstantsT() = default;
   explicit MotorConstantsT(const MotorParams& m)
@@ -190,7 +194,8 @@ VoltageInputT<S> ApplyVoltageLimit(const MotorParams& m, const VoltageInputT<S>&
 template <class S, class K, int N>
 ArmatureT<S> CalcArmature(const ModelConstantsT<K>& k, const MotorConstantsT<K>& m,
                           const Eigen::Matrix<S, N, 1>& x, const VoltageInputT<S>& v_applied) {
-  static_assert(N == kStateSize || N == kDrivenStateSize, "the driven state has 9 or 11 components");
+  static_assert(N == kStateSize || N == kDrivenStateSize,
+                "the driven state has 9 or 11 components");
   const StateT<S> q = x.template head<kStateSize>();
   const WheelRatesT<S> w = CalcWheelRates(k, q);
   ArmatureT<S> a;
@@ -232,11 +237,13 @@ InputT<S> CalcMotorTorques(const MotorParams& m, const ArmatureT<S>& a) {
 /// twip::WriteTimeDerivatives driven by the motor torques, and for N = 11 the current rates
 /// di_i/dt = (V_i - R i_i - emf_i) / L [A/s].
 template <class S, class K, int N, class Out>
-void WriteDrivenTimeDerivatives(const ModelConstantsT<K>& k, const MotorConstantsT<K>& m, Variant variant,
-                                const Eigen::Matrix<S, N, 1>& x, const ArmatureT<S>& a,
-                                const GeneralizedForcesT<S>& q_ext, Out&& xd) {
+void WriteDrivenTimeDerivatives(const ModelConstantsT<K>& k, const MotorConstantsT<K>& m,
+                                Variant variant, const Eigen::Matrix<S, N, 1>& x,
+                                const ArmatureT<S>& a, const GeneralizedForcesT<S>& q_ext,
+                                Out&& xd) {
   const StateT<S> q = x.template head<kStateSize>();
-  WriteTimeDerivatives(k, variant, q, CalcMotorTorques(m, a), q_ext, xd.template head<kStateSize>());
+  WriteTimeDerivatives(k, variant, q, CalcMotorTorques(m, a), q_ext,
+                       xd.template head<kStateSize>());
   if constexpr (N == kDrivenStateSize) {
     xd[kI1] = (a.v.V1 - m.R * a.i1 - a.emf1) / m.L;
     xd[kI2] = (a.v.V2 - m.R * a.i2 - a.emf2) / m.L;
@@ -285,8 +292,12 @@ struct MotorOutputs {
 };
 
 /// The larger magnitude of the two voltages [V] and of the two currents [A].
-inline double PeakVoltage(const MotorOutputs& o) { return std::max(std::abs(o.V1), std::abs(o.V2)); }
-inline double PeakCurrent(const MotorOutputs& o) { return std::max(std::abs(o.i1), std::abs(o.i2)); }
+inline double PeakVoltage(const MotorOutputs& o) {
+  return std::max(std::abs(o.V1), std::abs(o.V2));
+}
+inline double PeakCurrent(const MotorOutputs& o) {
+  return std::max(std::abs(o.i1), std::abs(o.i2));
+}
 
 /// Motor outputs at driven state x (N = DrivenStateSize(m)) under voltages v [V].
 template <int N>

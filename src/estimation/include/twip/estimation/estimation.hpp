@@ -2,10 +2,9 @@
 // object the closed loop feeds with the true state at the sensors' sample times.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <memory>
-
-#include <cstdint>
 #include <optional>
 #include <string_view>
 
@@ -56,11 +55,15 @@ inline constexpr std::string_view kHeadingRateSources[] = {"encoders", "gyro"};
 /// [sensors]
 template <class V>
 void VisitFields(SensorSpec& s, V& v) {
-  v.Bool({.key = "enabled", .doc = "simulate the sensors (the table's presence enables them)",
+  v.Bool({.key = "enabled",
+          .doc = "simulate the sensors (the table's presence enables them)",
           .default_text = "true in a [sensors] table"},
          s.enabled);
-  v.Integer({.key = "seed", .unit = "1", .doc = "seeds every noise source",
-             .bound = common::Bound::kNonNegative, .range_text = "must be an integer >= 0"},
+  v.Integer({.key = "seed",
+             .unit = "1",
+             .doc = "seeds every noise source",
+             .bound = common::Bound::kNonNegative,
+             .range_text = "must be an integer >= 0"},
             s.seed);
   VisitFields(s.imu, v);
   VisitFields(s.encoders, v);
@@ -69,39 +72,55 @@ void VisitFields(SensorSpec& s, V& v) {
 /// [estimator]
 template <class V>
 void VisitFields(EstimatorSpec& e, V& v) {
-  v.Choice({.key = "type", .doc = "what the controller sees: the true state, or a filter of the "
-                                  "sensors (needs [sensors])",
-            .choices = fields::kEstimatorKinds, .choice_what = "estimator type"},
+  v.Choice({.key = "type",
+            .doc = "what the controller sees: the true state, or a filter of the "
+                   "sensors (needs [sensors])",
+            .choices = fields::kEstimatorKinds,
+            .choice_what = "estimator type"},
            e.kind);
-  v.Number({.key = "time_constant", .unit = "s", .doc = "complementary filter time constant",
+  v.Number({.key = "time_constant",
+            .unit = "s",
+            .doc = "complementary filter time constant",
             .bound = common::Bound::kPositive},
            e.params.time_constant);
-  v.Choice({.key = "heading_rate", .doc = "heading rate from the encoders or from the gyro",
-            .choices = fields::kHeadingRateSources, .choice_what = "heading-rate source"},
+  v.Choice({.key = "heading_rate",
+            .doc = "heading rate from the encoders or from the gyro",
+            .choices = fields::kHeadingRateSources,
+            .choice_what = "heading-rate source"},
            e.params.heading_rate);
-  v.Integer({.key = "rate_window", .unit = "1", .doc = "encoder periods the wheel rates are "
-                                                       "differenced over",
-             .bound = common::Bound::kRange, .lo = 1, .hi = 1000,
+  v.Integer({.key = "rate_window",
+             .unit = "1",
+             .doc = "encoder periods the wheel rates are "
+                    "differenced over",
+             .bound = common::Bound::kRange,
+             .lo = 1,
+             .hi = 1000,
              .range_text = "must be an integer in [1, 1000] (encoder periods)"},
             e.params.rate_window);
-  v.Number({.key = "accel_pitch_std", .unit = "rad", .doc = "Kalman: std of the accelerometer "
-                                                            "pitch",
+  v.Number({.key = "accel_pitch_std",
+            .unit = "rad",
+            .doc = "Kalman: std of the accelerometer "
+                   "pitch",
             .bound = common::Bound::kPositive},
            e.accel_pitch_std);
-  v.Number({.key = "initial_bias_std", .unit = "rad/s", .doc = "Kalman: prior std of the gyro "
-                                                               "bias",
+  v.Number({.key = "initial_bias_std",
+            .unit = "rad/s",
+            .doc = "Kalman: prior std of the gyro "
+                   "bias",
             .bound = common::Bound::kPositive},
            e.initial_bias_std);
-  v.Number({.key = "accel_inflation", .unit = "1", .doc = "Kalman: inflation gain of the "
-                                                          "measurement noise under acceleration",
+  v.Number({.key = "accel_inflation",
+            .unit = "1",
+            .doc = "Kalman: inflation gain of the "
+                   "measurement noise under acceleration",
             .bound = common::Bound::kNonNegative},
            e.accel_inflation);
 }
 
 /// The last raw readings, for the record.
 struct Measurements {
-  double gyro_y = 0;       ///< gyro about the chassis y axis [rad/s]
-  double accel_pitch = 0;  ///< atan2(-f_x, f_z) of the accelerometer [rad]
+  double gyro_y = 0;                  ///< gyro about the chassis y axis [rad/s]
+  double accel_pitch = 0;             ///< atan2(-f_x, f_z) of the accelerometer [rad]
   double encoder1 = 0, encoder2 = 0;  ///< quantised phi_i - gamma [rad]
 };
 

@@ -17,8 +17,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "twip/common/random.hpp"
 #include "twip/common/fields.hpp"
+#include "twip/common/random.hpp"
 #include "twip/model/dynamics.hpp"
 #include "twip/model/params.hpp"
 #include "twip/model/state.hpp"
@@ -73,14 +73,20 @@ struct ImuParams {
 /// number for the three axes there; code may set the axes apart.
 template <class V>
 void VisitFields(ImuParams& p, V& v) {
-  v.Number({.key = "imu_rate", .unit = "Hz", .doc = "IMU sample rate",
+  v.Number({.key = "imu_rate",
+            .unit = "Hz",
+            .doc = "IMU sample rate",
             .bound = common::Bound::kPositive},
            p.rate);
-  v.Number({.key = "imu_height", .unit = "m", .doc = "IMU position on the chassis axis above the "
-                                                     "axle"},
+  v.Number({.key = "imu_height",
+            .unit = "m",
+            .doc = "IMU position on the chassis axis above the "
+                   "axle"},
            p.height);
-  v.Number({.key = "gyro_noise", .unit = "rad/s", .doc = "std of the white gyro noise, per "
-                                                         "sample and axis",
+  v.Number({.key = "gyro_noise",
+            .unit = "rad/s",
+            .doc = "std of the white gyro noise, per "
+                   "sample and axis",
             .bound = common::Bound::kNonNegative},
            p.gyro_noise);
   // The first non-finite axis, so that a validator sees it.
@@ -92,16 +98,21 @@ void VisitFields(ImuParams& p, V& v) {
   double gyro_bias = one(p.gyro_bias), accel_bias = one(p.accel_bias);
   v.Number({.key = "gyro_bias", .unit = "rad/s", .doc = "initial gyro bias, each body axis"},
            gyro_bias);
-  v.Number({.key = "gyro_bias_drift", .unit = "rad/s/sqrt(s)",
+  v.Number({.key = "gyro_bias_drift",
+            .unit = "rad/s/sqrt(s)",
             .doc = "density of the gyro bias random walk, per axis",
             .bound = common::Bound::kNonNegative},
            p.gyro_bias_drift);
-  v.Number({.key = "accel_noise", .unit = "m/s^2", .doc = "std of the white accelerometer noise, "
-                                                          "per sample and axis",
+  v.Number({.key = "accel_noise",
+            .unit = "m/s^2",
+            .doc = "std of the white accelerometer noise, "
+                   "per sample and axis",
             .bound = common::Bound::kNonNegative},
            p.accel_noise);
-  v.Number({.key = "accel_bias", .unit = "m/s^2", .doc = "constant accelerometer bias, each body "
-                                                         "axis"},
+  v.Number({.key = "accel_bias",
+            .unit = "m/s^2",
+            .doc = "constant accelerometer bias, each body "
+                   "axis"},
            accel_bias);
   if constexpr (common::kWritesFields<V>) {
     p.gyro_bias.setConstant(gyro_bias);
@@ -157,11 +168,17 @@ struct EncoderParams {
 /// The encoders' fields as a scenario's [sensors] names them.
 template <class V>
 void VisitFields(EncoderParams& p, V& v) {
-  v.Number({.key = "encoder_rate", .unit = "Hz", .doc = "encoder sample rate",
+  v.Number({.key = "encoder_rate",
+            .unit = "Hz",
+            .doc = "encoder sample rate",
             .bound = common::Bound::kPositive},
            p.rate);
-  v.Integer({.key = "encoder_counts", .unit = "1", .doc = "counts per wheel revolution",
-             .bound = common::Bound::kRange, .lo = 1, .hi = 1 << 30,
+  v.Integer({.key = "encoder_counts",
+             .unit = "1",
+             .doc = "counts per wheel revolution",
+             .bound = common::Bound::kRange,
+             .lo = 1,
+             .hi = 1 << 30,
              .range_text = "must be a positive integer (counts per wheel revolution)"},
             p.counts_per_rev);
 }

@@ -22,8 +22,10 @@ nlohmann::json StateSpaceJson(const linear::StateSpace& sys);
 
 /// Each channel's transfer function as the appendix prints it (minimal realisation of the
 /// channel, monic denominator, 4 significant digits), with its poles, zeros and DC gain.
-std::string FormatTransferFunctions(const linear::StateSpace& sys, std::span<const Channel> channels);
-nlohmann::json TransferFunctionsJson(const linear::StateSpace& sys, std::span<const Channel> channels);
+std::string FormatTransferFunctions(const linear::StateSpace& sys,
+                                    std::span<const Channel> channels);
+nlohmann::json TransferFunctionsJson(const linear::StateSpace& sys,
+                                     std::span<const Channel> channels);
 
 /// CSV: omega[rad/s], then per channel "|G|[dB]" and "arg G[deg]" columns.
 std::string FormatBodeCsv(const linear::StateSpace& sys, std::span<const Channel> channels,
@@ -31,7 +33,7 @@ std::string FormatBodeCsv(const linear::StateSpace& sys, std::span<const Channel
 
 /// CSV: t[s], then per channel the output's unit-step response (one step per input, others 0),
 /// or with `impulse` its unit-impulse response.
-std::string FormatStepCsv(const linear::StateSpace& sys, std::span<const Channel> channels, double t_end,
-                          double dt, bool impulse = false);
+std::string FormatStepCsv(const linear::StateSpace& sys, std::span<const Channel> channels,
+                          double t_end, double dt, bool impulse = false);
 
 }  // namespace twip::io

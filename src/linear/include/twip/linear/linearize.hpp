@@ -49,7 +49,7 @@ struct TorqueOperatingPoint {
 
 /// An operating point of the voltage-driven plant.
 struct VoltageOperatingPoint {
-  Eigen::VectorXd x;     ///< driven state, DrivenStateSize(m) components [SI]
+  Eigen::VectorXd x;      ///< driven state, DrivenStateSize(m) components [SI]
   drive::VoltageInput v;  ///< terminal voltages [V]
 };
 
@@ -68,8 +68,8 @@ TorqueOperatingPoint FindEquilibrium(const Params& p, Variant variant, double u0
 /// The same for the voltage-driven plant: solves for the pitch, the voltages V1, V2 [V] and (if
 /// L > 0) the steady currents i1, i2 [A]. Also throws std::invalid_argument when the voltages
 /// needed exceed the supply limit V_max.
-VoltageOperatingPoint FindEquilibrium(const Params& p, const drive::MotorParams& m,
-                                      Variant variant, double u0 = 0, double theta_dot0 = 0);
+VoltageOperatingPoint FindEquilibrium(const Params& p, const drive::MotorParams& m, Variant variant,
+                                      double u0 = 0, double theta_dot0 = 0);
 
 /// Residual of the equilibrium conditions at a user-given point of the torque-driven plant:
 /// (gamma_dot [rad/s], u_dot [m/s^2], theta_ddot [rad/s^2], gamma_ddot [rad/s^2]), all zero at a

@@ -20,7 +20,7 @@ struct Bode {
   std::vector<double> omega;         ///< [rad/s]
   std::vector<double> magnitude;     ///< |G(j omega)| [output unit / input unit]
   std::vector<double> magnitude_db;  ///< 20 log10 |G| [dB]
-  std::vector<double> phase_deg;     ///< arg G, unwrapped (continuous), starting in (-180, 180] [deg]
+  std::vector<double> phase_deg;  ///< arg G, unwrapped (continuous), starting in (-180, 180] [deg]
 };
 
 /// G(j omega) of input -> output at each omega [rad/s] (any order; the phase is unwrapped along
@@ -35,8 +35,8 @@ struct TimeResponse {
   Eigen::MatrixXd x;      ///< rows: times; cols: states
 };
 
-/// Unit step on `input` (others zero), x(0) = 0, exact zero-order-hold discretisation (matrix exponential of the augmented
-/// matrix [[A,B],[0,0]]*dt), samples at k*dt up to t_end.
+/// Unit step on `input` (others zero), x(0) = 0, exact zero-order-hold discretisation (matrix
+/// exponential of the augmented matrix [[A,B],[0,0]]*dt), samples at k*dt up to t_end.
 ///
 /// The samples are exact for a step (the input is constant): the only errors are those of the
 /// matrix exponential and of the recursion, O(k eps). y includes the feedthrough, y(0) = D e_input.
@@ -46,9 +46,11 @@ TimeResponse StepResponse(const StateSpace& sys, int input, double t_end, double
 /// not representable and is left out (y = C x).
 TimeResponse ImpulseResponse(const StateSpace& sys, int input, double t_end, double dt);
 /// Free response from x(0) = x0 (all inputs zero).
-TimeResponse InitialResponse(const StateSpace& sys, const Eigen::VectorXd& x0, double t_end, double dt);
+TimeResponse InitialResponse(const StateSpace& sys, const Eigen::VectorXd& x0, double t_end,
+                             double dt);
 
-/// Step-response characteristics of one output: final value (if it settles), rise time 10-90 %, settling time (2 %), overshoot %.
+/// Step-response characteristics of one output: final value (if it settles), rise time 10-90 %,
+/// settling time (2 %), overshoot %.
 ///
 /// Percentages are of the step's amplitude, final_value - y(0). Rise, settling and peak times
 /// are linearly interpolated between samples; the peak itself is the extreme sample, so the
@@ -59,8 +61,9 @@ struct StepInfo {
   double settling_time;      ///< from then on within 2 % of the amplitude of final_value [s]
   double overshoot_percent;  ///< max(0, peak beyond final_value) [%]
   bool settles;              ///< false: the four numbers above (and the two below) are NaN
-  double peak_time = 0;             ///< time of the extreme sample in the step's direction [s]
-  double undershoot_percent = 0;    ///< max(0, excursion opposite to the step), e.g. non-minimum phase [%]
+  double peak_time = 0;      ///< time of the extreme sample in the step's direction [s]
+  double undershoot_percent =
+      0;  ///< max(0, excursion opposite to the step), e.g. non-minimum phase [%]
 };
 
 /// From a sampled step response. The final value is the last sample, and the response counts as

@@ -24,15 +24,17 @@ enum class Variant {
 
 /// The names of Variant, in enum order.
 inline constexpr std::string_view kVariantNames[] = {"modified", "conventional"};
-std::string_view VariantName(Variant v);                      ///< "modified" / "conventional"
-std::optional<Variant> ParseVariant(std::string_view name);   ///< inverse of VariantName
+std::string_view VariantName(Variant v);                     ///< "modified" / "conventional"
+std::optional<Variant> ParseVariant(std::string_view name);  ///< inverse of VariantName
 
 /// [model] of a scenario: the variant.
 template <class V>
 void VisitFields(Variant& variant, V& v) {
-  v.Choice({.key = "variant", .doc = "equations: the paper's MM (complete) or CM (without "
-                                     "m_ch h theta' u sin(gamma))",
-            .choices = kVariantNames, .choice_what = "variant"},
+  v.Choice({.key = "variant",
+            .doc = "equations: the paper's MM (complete) or CM (without "
+                   "m_ch h theta' u sin(gamma))",
+            .choices = kVariantNames,
+            .choice_what = "variant"},
            variant);
 }
 
@@ -75,11 +77,11 @@ struct ModelConstantsT {
 
   /// Every member, for code that copies them one by one (the lanes of a batch, sim/batch.hpp).
   static constexpr std::array kMembers{
-      &ModelConstantsT::r_w,  &ModelConstantsT::inv_r_w, &ModelConstantsT::l,
-      &ModelConstantsT::b_axle, &ModelConstantsT::mh,    &ModelConstantsT::mhg,
-      &ModelConstantsT::m_u,  &ModelConstantsT::j_g,     &ModelConstantsT::b_rotor,
-      &ModelConstantsT::d_xz, &ModelConstantsT::j_t0,    &ModelConstantsT::j_xh,
-      &ModelConstantsT::I_zz, &ModelConstantsT::l_over_r};
+      &ModelConstantsT::r_w,    &ModelConstantsT::inv_r_w, &ModelConstantsT::l,
+      &ModelConstantsT::b_axle, &ModelConstantsT::mh,      &ModelConstantsT::mhg,
+      &ModelConstantsT::m_u,    &ModelConstantsT::j_g,     &ModelConstantsT::b_rotor,
+      &ModelConstantsT::d_xz,   &ModelConstantsT::j_t0,    &ModelConstantsT::j_xh,
+      &ModelConstantsT::I_zz,   &ModelConstantsT::l_over_r};
 
   ModelConstantsT() = default;
   // One division (1/r_w), so that building it on the fly for one evaluation stays cheap.
@@ -94,8 +96,8 @@ struct ModelConstantsT {
         j_g(p.I_yy + p.m_ch * p.h * p.h + 2 * p.J_rotor),
         b_rotor(2 * p.J_rotor * inv_r_w),
         d_xz(p.I_xx + p.m_ch * p.h * p.h - p.I_zz),
-        j_t0(2 * (p.I2w + p.m_w * p.l * p.l +
-                  (p.I1w + p.J_rotor) * p.l * p.l * (inv_r_w * inv_r_w))),
+        j_t0(2 *
+             (p.I2w + p.m_w * p.l * p.l + (p.I1w + p.J_rotor) * p.l * p.l * (inv_r_w * inv_r_w))),
         j_xh(p.I_xx + p.m_ch * p.h * p.h),
         I_zz(p.I_zz),
         l_over_r(p.l * inv_r_w) {}

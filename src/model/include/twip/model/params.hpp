@@ -17,17 +17,18 @@ namespace twip {
 /// heading theta, Y1 along the axle to wheel 1 ("left"), Z1 up. The chassis frame 3ch is frame 1
 /// pitched by gamma about Y1 and moved by h along Z3ch to the chassis centre of mass.
 struct Params {
-  double m_ch = 0;   ///< chassis mass [kg]
-  double m_w = 0;    ///< mass of one wheel [kg]
-  double I_xx = 0;   ///< chassis principal inertia about X3ch (roll axis) through its CoM [kg m^2]
-  double I_yy = 0;   ///< chassis principal inertia about Y3ch (pitch axis, parallel to the axle) [kg m^2]
-  double I_zz = 0;   ///< chassis principal inertia about Z3ch (axle-to-CoM axis) [kg m^2]
-  double I1w = 0;    ///< wheel spin inertia about its axle (paper's I_1w, axis X4w) [kg m^2]
-  double I2w = 0;    ///< wheel diametral inertia about a wheel diameter (paper's I_2w) [kg m^2]
-  double r_w = 0;    ///< wheel radius [m]
-  double l = 0;      ///< half the distance between the wheel mid-planes [m]
-  double h = 0;      ///< distance from the axle midpoint to the chassis CoM [m]
-  double g = 9.81;   ///< gravitational acceleration [m/s^2]
+  double m_ch = 0;  ///< chassis mass [kg]
+  double m_w = 0;   ///< mass of one wheel [kg]
+  double I_xx = 0;  ///< chassis principal inertia about X3ch (roll axis) through its CoM [kg m^2]
+  double I_yy =
+      0;  ///< chassis principal inertia about Y3ch (pitch axis, parallel to the axle) [kg m^2]
+  double I_zz = 0;  ///< chassis principal inertia about Z3ch (axle-to-CoM axis) [kg m^2]
+  double I1w = 0;   ///< wheel spin inertia about its axle (paper's I_1w, axis X4w) [kg m^2]
+  double I2w = 0;   ///< wheel diametral inertia about a wheel diameter (paper's I_2w) [kg m^2]
+  double r_w = 0;   ///< wheel radius [m]
+  double l = 0;     ///< half the distance between the wheel mid-planes [m]
+  double h = 0;     ///< distance from the axle midpoint to the chassis CoM [m]
+  double g = 9.81;  ///< gravitational acceleration [m/s^2]
   /// Distance from the axle to the farthest point of the chassis along Z3ch, the paper's h + h'
   /// [m]. The chassis touches the floor when r_w + chassis_extent*cos(gamma) <= 0.
   double chassis_extent = 0;

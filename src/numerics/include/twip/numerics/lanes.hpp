@@ -48,8 +48,8 @@ struct LaneTypes<8> {
 // vector needs AVX-512DQ, and without it GCC makes one scalar comparison per lane.
 inline std::uint64_t OrLanes(LaneTypes<2>::U m) { return m[0] | m[1]; }
 inline std::uint64_t OrLanes(LaneTypes<4>::U m) {
-  return OrLanes(LaneTypes<2>::U(__builtin_shufflevector(m, m, 0, 1) |
-                                 __builtin_shufflevector(m, m, 2, 3)));
+  return OrLanes(
+      LaneTypes<2>::U(__builtin_shufflevector(m, m, 0, 1) | __builtin_shufflevector(m, m, 2, 3)));
 }
 inline std::uint64_t OrLanes(LaneTypes<8>::U m) {
   return OrLanes(LaneTypes<4>::U(__builtin_shufflevector(m, m, 0, 1, 2, 3) |
@@ -78,10 +78,22 @@ struct Lanes {
   friend Lanes operator*(Lanes a, Lanes b) { return Lanes(a.v * b.v); }
   friend Lanes operator/(Lanes a, Lanes b) { return Lanes(a.v / b.v); }
   friend Lanes operator-(Lanes a) { return Lanes(-a.v); }
-  Lanes& operator+=(Lanes b) { v += b.v; return *this; }
-  Lanes& operator-=(Lanes b) { v -= b.v; return *this; }
-  Lanes& operator*=(Lanes b) { v *= b.v; return *this; }
-  Lanes& operator/=(Lanes b) { v /= b.v; return *this; }
+  Lanes& operator+=(Lanes b) {
+    v += b.v;
+    return *this;
+  }
+  Lanes& operator-=(Lanes b) {
+    v -= b.v;
+    return *this;
+  }
+  Lanes& operator*=(Lanes b) {
+    v *= b.v;
+    return *this;
+  }
+  Lanes& operator/=(Lanes b) {
+    v /= b.v;
+    return *this;
+  }
 };
 
 /// Whether every lane is zero (the scalar test `x == 0` of code that skips a term).

@@ -13,8 +13,8 @@ namespace twip::report {
 /// The outline of a set of grid cells in the (gamma, gamma_dot) plane: for each pitch rate row
 /// (ascending) with a selected cell, the largest selected pitch, then back along the smallest,
 /// closed; rows without one break the line (NaN). x: pitch [rad], y: pitch rate [rad/s].
-FigureSeries RoaOutline(const sweep::RoaResult& r, bool (*selected)(const sweep::RoaCell&), std::string label,
-                        int colour, int dash = 0);
+FigureSeries RoaOutline(const sweep::RoaResult& r, bool (*selected)(const sweep::RoaCell&),
+                        std::string label, int colour, int dash = 0);
 
 /// The page of a map; `command` is shown as how it was made.
 Page RoaPage(const sweep::RoaResult& r, const sweep::RoaOptions& o, const std::string& source,

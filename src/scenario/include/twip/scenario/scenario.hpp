@@ -41,7 +41,7 @@ struct Scenario {
   std::string motor_preset;  ///< [motor] preset name; empty without [motor]
   /// [input] file of a series, resolved and made absolute (empty for other input kinds).
   std::filesystem::path input_file;
-  sim::RunSpec run;          ///< what to simulate, validated
+  sim::RunSpec run;                      ///< what to simulate, validated
   std::shared_ptr<const Origin> origin;  ///< for Locate; empty for a scenario built in code
 };
 

@@ -60,8 +60,8 @@ struct LaneLoadsT {
 /// variant.
 template <class L>
 struct TorquePlantLanesT {
-  static constexpr int kN = kStateSize;            ///< the mechanical state's size
-  static constexpr int kSize = kTorquePlantSize;   ///< the plant state's size
+  static constexpr int kN = kStateSize;           ///< the mechanical state's size
+  static constexpr int kSize = kTorquePlantSize;  ///< the plant state's size
   using Vec = TorquePlantVec<L>;
   template <class L2>
   using Rebind = TorquePlantLanesT<L2>;  ///< the same plant on other lanes
@@ -168,12 +168,12 @@ void Rk4StepPlantLanes(const DrivenPlantLanes<drive::kDrivenStateSize>& plant,
 /// A run of steps of a lane segment (the closed loop's lane driver): step k ends where
 /// numerics::NextRk4StepEnd(t0, k, h, t1) says, as in SolveOde's RK4.
 struct LaneStepPlan {
-  double t0 = 0, h = 0, t1 = 0;  ///< the segment [s]
-  long k = 0;                     ///< the first step to take
-  double t = 0;                   ///< its start (t_k, exactly as the caller has it) [s]
-  double watch_t = 0;             ///< hand back the step that reaches this time [s]
+  double t0 = 0, h = 0, t1 = 0;          ///< the segment [s]
+  long k = 0;                            ///< the first step to take
+  double t = 0;                          ///< its start (t_k, exactly as the caller has it) [s]
+  double watch_t = 0;                    ///< hand back the step that reaches this time [s]
   std::array<bool, kLaneCount> watch{};  ///< lanes whose pitch and finiteness are watched
-  LaneScalar pitch_bound = 0.0;   ///< hand back a step that ends with !(|pitch| < bound) [rad]
+  LaneScalar pitch_bound = 0.0;  ///< hand back a step that ends with !(|pitch| < bound) [rad]
 };
 
 /// What Rk4StepsPlantLanes did: `quiet_steps` steps that needed no look (their sizes

@@ -68,7 +68,8 @@ std::vector<SimulationResult> SimulateClosedLoopLanes(std::span<const RunSpec* c
 /// its own); result k is set for them and empty for the others. If the batch throws (a
 /// controller that cannot be designed for one robot), all are empty: run them on their own to
 /// see which fails.
-std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(std::span<const RunSpec* const> specs);
+std::vector<std::optional<SimulationResult>> SimulateGroupInLanes(
+    std::span<const RunSpec* const> specs);
 
 /// Plant parameters on a slope: the floor-normal gravity g cos(slope) (the along-floor part acts
 /// as the loads of CalcSlopeLoads).

@@ -20,9 +20,11 @@ using DrivenPlantVec = Eigen::Matrix<S, N + 1, 1>;
 /// motors draw, V1 i1 + V2 i2 [W], for the last. v_applied: the voltages within the supply limit
 /// (drive::ApplyVoltageLimit) [V].
 template <class S, class K, int N>
-inline void CalcDrivenPlantTimeDerivatives(const ModelConstantsT<K>& k, const drive::MotorConstantsT<K>& m,
-                                           Variant variant, const drive::VoltageInputT<S>& v_applied,
-                                           const GeneralizedForcesT<S>& q_ext, const DrivenPlantVec<S, N>& z,
+inline void CalcDrivenPlantTimeDerivatives(const ModelConstantsT<K>& k,
+                                           const drive::MotorConstantsT<K>& m, Variant variant,
+                                           const drive::VoltageInputT<S>& v_applied,
+                                           const GeneralizedForcesT<S>& q_ext,
+                                           const DrivenPlantVec<S, N>& z,
                                            DrivenPlantVec<S, N>& dz) {
   const Eigen::Matrix<S, N, 1> x = z.template head<N>();
   const drive::ArmatureT<S> a = drive::CalcArmature(k, m, x, v_applied);

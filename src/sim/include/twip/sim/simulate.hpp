@@ -24,15 +24,15 @@ namespace twip::sim {
 /// What a closed loop adds to a sample: the controller's view and action, held since its last
 /// tick (zero-order hold), and the last sensor readings.
 struct LoopSample {
-  control::ReferenceValues ref;  ///< references of the last tick
-  State estimate;                ///< the controller's state estimate at its last tick
-  InputValues command;           ///< last command before limits [N m or V]
-  InputValues applied;           ///< the command held on the plant, after limits [N m or V]
-  double xi = 0;                 ///< true travelled distance r_w (phi1 + phi2)/2 [m]
-  double gyro_pitch_rate = 0;    ///< last gyro reading about the chassis y axis [rad/s]
-  double accel_pitch = 0;        ///< pitch from the last accelerometer reading [rad]
+  control::ReferenceValues ref;       ///< references of the last tick
+  State estimate;                     ///< the controller's state estimate at its last tick
+  InputValues command;                ///< last command before limits [N m or V]
+  InputValues applied;                ///< the command held on the plant, after limits [N m or V]
+  double xi = 0;                      ///< true travelled distance r_w (phi1 + phi2)/2 [m]
+  double gyro_pitch_rate = 0;         ///< last gyro reading about the chassis y axis [rad/s]
+  double accel_pitch = 0;             ///< pitch from the last accelerometer reading [rad]
   double encoder1 = 0, encoder2 = 0;  ///< last quantised encoder angles phi_i - gamma [rad]
-  double energy_drawn = 0;       ///< integral of the actuator power so far [J]
+  double energy_drawn = 0;            ///< integral of the actuator power so far [J]
 };
 
 /// Everything recorded at one output time.
@@ -85,9 +85,9 @@ struct SimulationEvent {
 
 /// The motors over a voltage-driven run (peaks over the recorded samples).
 struct MotorSummary {
-  double peak_current = 0;     ///< max over samples and motors of |i| [A]
-  double peak_voltage = 0;     ///< max of |applied V| (after clamping) [V]
-  double peak_power = 0;       ///< max over samples of |P_el| = |V1 i1 + V2 i2| [W]
+  double peak_current = 0;  ///< max over samples and motors of |i| [A]
+  double peak_voltage = 0;  ///< max of |applied V| (after clamping) [V]
+  double peak_power = 0;    ///< max over samples of |P_el| = |V1 i1 + V2 i2| [W]
   /// Time in [0, final time] during which a command exceeds V_max, so at least one motor gets
   /// the clamped voltage [s]; exact, from the input signal (InputSignal::TimeBeyond).
   double saturation_time = 0;
@@ -95,11 +95,11 @@ struct MotorSummary {
 
 /// Error statistics of one tracked quantity over a closed-loop run (error = value - reference).
 struct TrackingMetric {
-  std::string name;   ///< "pitch", "speed", "position", "heading", "yaw_rate", "cross_track"
+  std::string name;  ///< "pitch", "speed", "position", "heading", "yaw_rate", "cross_track"
   std::string unit;
-  double rms = 0;     ///< root mean square over the samples from the reference's start
-  double peak = 0;    ///< max |error| over the same samples
-  double final = 0;   ///< error at the last sample
+  double rms = 0;    ///< root mean square over the samples from the reference's start
+  double peak = 0;   ///< max |error| over the same samples
+  double final = 0;  ///< error at the last sample
   /// Last time the error was outside its band max(2% of peak, floor) [s]; 0 if never, NaN if
   /// still outside at the end. Floors (above sensor noise and bias): pitch 1e-2 rad, speed
   /// 2e-2 m/s, position 1e-2 m, heading 1e-2 rad, yaw rate 2e-2 rad/s, cross-track 1e-2 m.
@@ -111,14 +111,14 @@ struct TrackingMetric {
 
 /// The figures of merit of a closed-loop run.
 struct ClosedLoopSummary {
-  std::string controller;           ///< kind name
-  bool fell = false;                ///< the run ended on a pitch-limit or floor-contact event
-  double fall_time = 0;             ///< [s] when it fell
-  double peak_pitch = 0;            ///< max |gamma| [rad]
+  std::string controller;  ///< kind name
+  bool fell = false;       ///< the run ended on a pitch-limit or floor-contact event
+  double fall_time = 0;    ///< [s] when it fell
+  double peak_pitch = 0;   ///< max |gamma| [rad]
   std::vector<TrackingMetric> tracking;
-  double peak_torque = 0;           ///< max |wheel torque| over the samples [N m]
-  double peak_voltage = 0;          ///< voltage-driven: max |applied voltage| [V]
-  double peak_current = 0;          ///< voltage-driven: max |armature current| [A]
+  double peak_torque = 0;   ///< max |wheel torque| over the samples [N m]
+  double peak_voltage = 0;  ///< voltage-driven: max |applied voltage| [V]
+  double peak_current = 0;  ///< voltage-driven: max |armature current| [A]
   /// Time during which the held command exceeded its limit (torque_limit or V_max) on at least
   /// one wheel [s]; exact for the zero-order hold.
   double saturation_time = 0;
@@ -126,30 +126,31 @@ struct ClosedLoopSummary {
   /// for torque commands, the electrical V1 i1 + V2 i2 for voltage commands; integrated as a
   /// state of the ODE.
   double energy_drawn = 0;
-  long ticks = 0;                   ///< controller ticks computed
+  long ticks = 0;                                  ///< controller ticks computed
   std::vector<std::complex<double>> design_poles;  ///< linear designs: closed-loop poles
-  Eigen::MatrixXd gain;             ///< linear designs: the state-feedback gain
+  Eigen::MatrixXd gain;                            ///< linear designs: the state-feedback gain
 };
 
 struct SimulationResult {
   std::vector<Sample> samples;  ///< on the output grid, up to the end or the terminal event
   numerics::OdeStatus status = numerics::OdeStatus::kCompleted;
-  std::string message;                   ///< the solver's message when it failed
-  std::vector<SimulationEvent> events;   ///< the terminal event, if the run ended on one
-  std::vector<std::string> warnings;     ///< no-slip friction, wheel lift-off
+  std::string message;                  ///< the solver's message when it failed
+  std::vector<SimulationEvent> events;  ///< the terminal event, if the run ended on one
+  std::vector<std::string> warnings;    ///< no-slip friction, wheel lift-off
   numerics::OdeStats stats;
   /// Mechanical energy change: max over the samples of |E(t) - E(0)| / |E(0)| (if E(0) = 0:
   /// divided by the largest |E(t)| of the run instead), E = kinetic +
   /// potential (CalcEnergy; the motors' magnetic energy is not in it). A conservation error only
   /// for unforced runs with b_axle = 0; torques, motors and friction change E physically.
   double max_energy_drift = 0;
-  double max_mu_required = 0;    ///< max over samples and wheels of |F_horizontal| / N
-  double min_normal_force = 0;   ///< min over samples and wheels [N]
-  double wall_time = 0;          ///< [s]
+  double max_mu_required = 0;         ///< max over samples and wheels of |F_horizontal| / N
+  double min_normal_force = 0;        ///< min over samples and wheels [N]
+  double wall_time = 0;               ///< [s]
   std::optional<MotorSummary> motor;  ///< voltage-driven runs only
   std::optional<ClosedLoopSummary> closed_loop;  ///< closed-loop runs only
   bool ok() const {
-    return status == numerics::OdeStatus::kCompleted || status == numerics::OdeStatus::kTerminalEvent;
+    return status == numerics::OdeStatus::kCompleted ||
+           status == numerics::OdeStatus::kTerminalEvent;
   }
 };
 
@@ -164,11 +165,11 @@ SimulationResult Simulate(const RunSpec& spec);
 /// Global integration error, estimated against a reference run of the same scenario with a
 /// tighter method: DOPRI5 at rtol/1000 and atol/1000, or RK4 at a quarter of the step.
 struct IntegrationError {
-  std::string reference;        ///< how the reference was run
-  double max_position = 0;      ///< max over common samples of |(x, y) - reference| [m]
-  double max_angle = 0;         ///< max of |theta|, |gamma| differences [rad]
-  double max_speed = 0;         ///< max of |u| difference [m/s]
-  double max_rate = 0;          ///< max of |theta_dot|, |gamma_dot| differences [rad/s]
+  std::string reference;    ///< how the reference was run
+  double max_position = 0;  ///< max over common samples of |(x, y) - reference| [m]
+  double max_angle = 0;     ///< max of |theta|, |gamma| differences [rad]
+  double max_speed = 0;     ///< max of |u| difference [m/s]
+  double max_rate = 0;      ///< max of |theta_dot|, |gamma_dot| differences [rad/s]
 };
 IntegrationError EstimateIntegrationError(const RunSpec& spec, const SimulationResult& run);
 

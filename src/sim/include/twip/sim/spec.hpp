@@ -48,12 +48,13 @@ struct PlantSpec {
 struct SolverSpec {
   double duration = 10;       ///< simulated time [s], > 0
   double output_step = 0.01;  ///< time between recorded samples [s], in (0, duration]
-  numerics::Method method = numerics::Method::kDormandPrince54;  ///< "rk4" (fixed step) or "dopri5" (adaptive)
+  numerics::Method method =
+      numerics::Method::kDormandPrince54;  ///< "rk4" (fixed step) or "dopri5" (adaptive)
   /// RK4: the fixed step, in (0, output_step] [s]. DOPRI5: the initial step, 0 = automatic [s].
   /// Unset: min(1e-3, output_step).
   std::optional<double> step;
-  double rtol = 1e-10;  ///< DOPRI5 relative tolerance of the local error, > 0
-  double atol = 1e-12;  ///< DOPRI5 absolute tolerance of the local error, > 0
+  double rtol = 1e-10;             ///< DOPRI5 relative tolerance of the local error, > 0
+  double atol = 1e-12;             ///< DOPRI5 absolute tolerance of the local error, > 0
   std::optional<double> max_step;  ///< DOPRI5 largest step [s], > 0; unset: output_step
 
   double Step() const { return step.value_or(std::min(1e-3, output_step)); }
@@ -79,10 +80,10 @@ struct CheckSpec {
 
 /// A force on the chassis over [t, t + duration), in frame 1 (it turns with the robot).
 struct PushSpec {
-  double t = 1;            ///< start [s], >= 0
-  double duration = 0.1;   ///< [s], > 0
-  double force_x = 0;      ///< forward [N]
-  double force_y = 0;      ///< to the left [N]
+  double t = 1;           ///< start [s], >= 0
+  double duration = 0.1;  ///< [s], > 0
+  double force_x = 0;     ///< forward [N]
+  double force_y = 0;     ///< to the left [N]
   /// Point of the chassis axis above the axle where it acts [m]; unset: the robot's h.
   std::optional<double> height;
 };
@@ -90,8 +91,8 @@ struct PushSpec {
 /// A point mass put on the chassis axis at time t (the chassis' mass, centre of mass and inertia
 /// change; the state is continuous). The controller keeps its nominal design.
 struct PayloadSpec {
-  double t = 1;        ///< [s], >= 0
-  double mass = 0;     ///< [kg] (negative: removed)
+  double t = 1;                  ///< [s], >= 0
+  double mass = 0;               ///< [kg] (negative: removed)
   std::optional<double> height;  ///< on the chassis axis above the axle [m]; unset: the robot's h
 };
 
@@ -149,42 +150,65 @@ inline constexpr double kMaxSamples = 1e8;
 /// [simulation]
 template <class V>
 void VisitFields(SolverSpec& s, V& v) {
-  v.Number({.key = "duration", .unit = "s", .doc = "simulated time", .bound = common::Bound::kPositive,
-            .required = true, .required_text = "missing required key: simulated time [s]"},
+  v.Number({.key = "duration",
+            .unit = "s",
+            .doc = "simulated time",
+            .bound = common::Bound::kPositive,
+            .required = true,
+            .required_text = "missing required key: simulated time [s]"},
            s.duration);
-  v.Number({.key = "output_step", .unit = "s", .doc = "time between recorded samples",
-            .bound = common::Bound::kPositive, .required = true,
+  v.Number({.key = "output_step",
+            .unit = "s",
+            .doc = "time between recorded samples",
+            .bound = common::Bound::kPositive,
+            .required = true,
             .required_text = "missing required key: time between output samples [s]"},
            s.output_step);
-  v.Choice({.key = "integrator", .doc = "rk4: classic Runge-Kutta, fixed step; dopri5: "
-                                        "Dormand-Prince 5(4), adaptive",
-            .choices = fields::kMethods, .choice_what = "integrator"},
+  v.Choice({.key = "integrator",
+            .doc = "rk4: classic Runge-Kutta, fixed step; dopri5: "
+                   "Dormand-Prince 5(4), adaptive",
+            .choices = fields::kMethods,
+            .choice_what = "integrator"},
            s.method);
-  v.OptionalNumber({.key = "step", .unit = "s",
+  v.OptionalNumber({.key = "step",
+                    .unit = "s",
                     .doc = "rk4: the fixed step; dopri5: the initial step (0: automatic); "
                            "default min(1e-3, output_step)",
                     .default_text = "min(1e-3, output_step)"},
                    s.step, s.Step());
-  v.Number({.key = "rtol", .unit = "1", .doc = "dopri5: relative tolerance of the local error",
+  v.Number({.key = "rtol",
+            .unit = "1",
+            .doc = "dopri5: relative tolerance of the local error",
             .bound = common::Bound::kPositive},
            s.rtol);
-  v.Number({.key = "atol", .unit = "state units", .doc = "dopri5: absolute tolerance of the "
-                                                         "local error",
+  v.Number({.key = "atol",
+            .unit = "state units",
+            .doc = "dopri5: absolute tolerance of the "
+                   "local error",
             .bound = common::Bound::kPositive},
            s.atol);
-  v.OptionalNumber({.key = "max_step", .unit = "s", .doc = "dopri5: largest step; default "
-                                                           "output_step",
-                    .bound = common::Bound::kPositive, .default_text = "output_step"},
+  v.OptionalNumber({.key = "max_step",
+                    .unit = "s",
+                    .doc = "dopri5: largest step; default "
+                           "output_step",
+                    .bound = common::Bound::kPositive,
+                    .default_text = "output_step"},
                    s.max_step, s.MaxStep());
 }
 
 /// [events]
 template <class V>
 void VisitFields(EventSpec& e, V& v) {
-  v.OptionalNumber({.key = "pitch_limit", .unit = "rad", .doc = "end the run when |pitch| "
-                                                                "exceeds this (default: none)",
-                    .bound = common::Bound::kRange, .lo = 0, .hi = 3.141592653589793,
-                    .lo_open = true, .range_text = "must be in (0, pi] rad, got {}", .angle = true,
+  v.OptionalNumber({.key = "pitch_limit",
+                    .unit = "rad",
+                    .doc = "end the run when |pitch| "
+                           "exceeds this (default: none)",
+                    .bound = common::Bound::kRange,
+                    .lo = 0,
+                    .hi = 3.141592653589793,
+                    .lo_open = true,
+                    .range_text = "must be in (0, pi] rad, got {}",
+                    .angle = true,
                     .default_text = "none"},
                    e.pitch_limit, std::nullopt);
   v.Bool({.key = "floor_contact", .doc = "end the run when the chassis touches the floor"},
@@ -194,7 +218,8 @@ void VisitFields(EventSpec& e, V& v) {
 /// [checks]
 template <class V>
 void VisitFields(CheckSpec& c, V& v) {
-  v.Number({.key = "friction_coefficient", .unit = "1",
+  v.Number({.key = "friction_coefficient",
+            .unit = "1",
             .doc = "warn when rolling without slip needs a larger friction coefficient",
             .bound = common::Bound::kPositive},
            c.friction_coefficient);
@@ -205,39 +230,61 @@ void VisitFields(CheckSpec& c, V& v) {
 template <class V>
 void VisitFields(DisturbanceSpec& d, const Params& robot, V& v) {
   v.Group("push_", d.push, [&](PushSpec& p) {
-    v.Number({.key = "push_time", .unit = "s", .doc = "start of the push",
-              .bound = common::Bound::kNonNegative, .required = true,
+    v.Number({.key = "push_time",
+              .unit = "s",
+              .doc = "start of the push",
+              .bound = common::Bound::kNonNegative,
+              .required = true,
               .required_text = "missing: a push needs its start time [s]"},
              p.t);
-    v.Number({.key = "push_duration", .unit = "s", .doc = "how long it pushes",
+    v.Number({.key = "push_duration",
+              .unit = "s",
+              .doc = "how long it pushes",
               .bound = common::Bound::kPositive},
              p.duration);
     v.Number({.key = "push_force_x", .unit = "N", .doc = "force forward (frame 1)"}, p.force_x);
     v.Number({.key = "push_force_y", .unit = "N", .doc = "force to the left (frame 1)"}, p.force_y);
-    v.OptionalNumber({.key = "push_height", .unit = "m", .doc = "where it acts, on the chassis "
-                                                                "axis above the axle; default h",
+    v.OptionalNumber({.key = "push_height",
+                      .unit = "m",
+                      .doc = "where it acts, on the chassis "
+                             "axis above the axle; default h",
                       .default_text = "the robot's h"},
                      p.height, p.height.value_or(robot.h));
   });
   v.Group("payload_", d.payload, [&](PayloadSpec& p) {
-    v.Number({.key = "payload_time", .unit = "s", .doc = "when the mass is put on",
+    v.Number({.key = "payload_time",
+              .unit = "s",
+              .doc = "when the mass is put on",
               .bound = common::Bound::kNonNegative},
              p.t);
-    v.Number({.key = "payload_mass", .unit = "kg", .doc = "the point mass (negative: removed)",
-              .required = true, .required_text = "missing: the payload's mass [kg]"},
+    v.Number({.key = "payload_mass",
+              .unit = "kg",
+              .doc = "the point mass (negative: removed)",
+              .required = true,
+              .required_text = "missing: the payload's mass [kg]"},
              p.mass);
-    v.OptionalNumber({.key = "payload_height", .unit = "m", .doc = "where it sits, on the chassis "
-                                                                   "axis above the axle; default h",
+    v.OptionalNumber({.key = "payload_height",
+                      .unit = "m",
+                      .doc = "where it sits, on the chassis "
+                             "axis above the axle; default h",
                       .default_text = "the robot's h"},
                      p.height, p.height.value_or(robot.h));
   });
-  v.Number({.key = "slope", .unit = "rad", .doc = "floor inclination",
-            .bound = common::Bound::kRange, .lo = -1.5707963267948966, .hi = 1.5707963267948966,
-            .lo_open = true, .hi_open = true, .range_text = "must be in (-pi/2, pi/2) rad",
+  v.Number({.key = "slope",
+            .unit = "rad",
+            .doc = "floor inclination",
+            .bound = common::Bound::kRange,
+            .lo = -1.5707963267948966,
+            .hi = 1.5707963267948966,
+            .lo_open = true,
+            .hi_open = true,
+            .range_text = "must be in (-pi/2, pi/2) rad",
             .angle = true},
            d.slope);
-  v.Number({.key = "slope_direction", .unit = "rad", .doc = "azimuth of the uphill direction "
-                                                            "from X0",
+  v.Number({.key = "slope_direction",
+            .unit = "rad",
+            .doc = "azimuth of the uphill direction "
+                   "from X0",
             .angle = true},
            d.slope_direction);
 }
@@ -255,12 +302,17 @@ void VisitSections(RunSpec& spec, V& v);
 template <class V>
 void VisitFields(InputSpec& in, V& v) {
   InputSignal& s = in.signal;
-  v.Choice({.key = "type", .doc = "constant, a step at t_step, or a CSV time series",
-            .choices = fields::kInputTypes, .choice_what = "input type", .discriminator = true},
+  v.Choice({.key = "type",
+            .doc = "constant, a step at t_step, or a CSV time series",
+            .choices = fields::kInputTypes,
+            .choice_what = "input type",
+            .discriminator = true},
            s.kind);
-  v.Choice({.key = "quantity", .doc = "what the channels are: wheel torques [N m] or motor "
-                                      "voltages [V] (needs [motor])",
-            .choices = kInputQuantityNames, .choice_what = "input quantity",
+  v.Choice({.key = "quantity",
+            .doc = "what the channels are: wheel torques [N m] or motor "
+                   "voltages [V] (needs [motor])",
+            .choices = kInputQuantityNames,
+            .choice_what = "input quantity",
             .discriminator = true},
            in.quantity);
   for (InputQuantity q : {InputQuantity::kTorque, InputQuantity::kVoltage}) {
@@ -268,30 +320,38 @@ void VisitFields(InputSpec& in, V& v) {
     const std::string_view unit = torque ? "N*m" : "V";
     v.When(in.quantity == q, torque ? "quantity = torque" : "quantity = voltage", [&] {
       v.When(s.kind == InputSignal::Kind::kStep, "type = step", [&] {
-        v.Number({.key = "t_step", .unit = "s", .doc = "time of the step",
+        v.Number({.key = "t_step",
+                  .unit = "s",
+                  .doc = "time of the step",
                   .bound = common::Bound::kNonNegative},
                  s.t_step);
-        v.Number({.key = torque ? "tau1_before" : "V1_before", .unit = unit,
+        v.Number({.key = torque ? "tau1_before" : "V1_before",
+                  .unit = unit,
                   .doc = "channel 1 (wheel 1, left) before the step"},
                  s.before1);
-        v.Number({.key = torque ? "tau2_before" : "V2_before", .unit = unit,
+        v.Number({.key = torque ? "tau2_before" : "V2_before",
+                  .unit = unit,
                   .doc = "channel 2 (wheel 2, right) before the step"},
                  s.before2);
       });
       v.When(s.kind != InputSignal::Kind::kSeries, "type = constant | step", [&] {
-        v.Number({.key = torque ? "tau1" : "V1", .unit = unit,
+        v.Number({.key = torque ? "tau1" : "V1",
+                  .unit = unit,
                   .doc = "channel 1 (wheel 1, left); from t_step on for a step"},
                  s.value1);
-        v.Number({.key = torque ? "tau2" : "V2", .unit = unit,
+        v.Number({.key = torque ? "tau2" : "V2",
+                  .unit = unit,
                   .doc = "channel 2 (wheel 2, right); from t_step on for a step"},
                  s.value2);
       });
     });
   }
   v.When(s.kind == InputSignal::Kind::kSeries, "type = series", [&] {
-    v.Choice({.key = "interpolation", .doc = "between series samples: linear, or hold each "
-                                             "sample until the next",
-              .choices = fields::kInterpolations, .choice_what = "interpolation"},
+    v.Choice({.key = "interpolation",
+              .doc = "between series samples: linear, or hold each "
+                     "sample until the next",
+              .choices = fields::kInterpolations,
+              .choice_what = "interpolation"},
              s.hold);
   });
 }

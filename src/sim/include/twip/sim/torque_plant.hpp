@@ -25,7 +25,8 @@ inline void CalcTorquePlantTimeDerivatives(const ModelConstantsT<K>& k, Variant 
   const StateT<S> q = z.template head<kStateSize>();
   const WheelRatesT<S> w = CalcWheelRates(k, q);
   WriteTimeDerivatives(k, variant, q, tau, q_ext, dz.template head<kStateSize>());
-  dz[kStateSize] = tau.tau1 * (w.phi1_dot - q.gamma_dot()) + tau.tau2 * (w.phi2_dot - q.gamma_dot());
+  dz[kStateSize] =
+      tau.tau1 * (w.phi1_dot - q.gamma_dot()) + tau.tau2 * (w.phi2_dot - q.gamma_dot());
 }
 
 }  // namespace twip::sim

@@ -19,8 +19,8 @@ struct RunRecord {
   Outcome outcome = Outcome::kError;
   double fall_time = 0;                        ///< when it fell [s]
   std::vector<std::optional<double>> metrics;  ///< the plan's columns; absent for error runs
-  std::string message;     ///< error runs: why
-  std::string row;         ///< the CSV line, ending in '\n'
+  std::string message;                         ///< error runs: why
+  std::string row;                             ///< the CSV line, ending in '\n'
   /// Simulated in the SIMD lanes of a batch (sim::SimulateClosedLoopLanes).
   bool in_lanes = false;
   std::int64_t steps = 0;  ///< integrator steps the run took (not in the CSV)

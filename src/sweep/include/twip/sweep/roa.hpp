@@ -9,9 +9,9 @@
 // recoverable segment that contains gamma = 0.
 //
 // With uncertainty (KEY = STD pairs): M parameter samples, sample m drawing KEY_j ~ nominal_j +
-// STD_j N(0, 1) from common::CounterStream(seed, m, j) (the nominal is the scenario's resolved value). Every
-// cell is run for every sample (the same M samples in all cells), giving the fraction that
-// recovers; the zero-rate edge is bisected for each sample too.
+// STD_j N(0, 1) from common::CounterStream(seed, m, j) (the nominal is the scenario's resolved
+// value). Every cell is run for every sample (the same M samples in all cells), giving the fraction
+// that recovers; the zero-rate edge is bisected for each sample too.
 #pragma once
 
 #include <atomic>
@@ -26,15 +26,15 @@
 namespace twip::sweep {
 
 struct RoaOptions {
-  double gamma_max = 1.5;   ///< [rad]
-  double rate_max = 6.0;    ///< [rad/s]
-  int n = 41;               ///< grid points per axis, >= 2
+  double gamma_max = 1.5;                                   ///< [rad]
+  double rate_max = 6.0;                                    ///< [rad/s]
+  int n = 41;                                               ///< grid points per axis, >= 2
   std::vector<std::pair<std::string, double>> uncertainty;  ///< scenario key, standard deviation
-  int samples = 20;         ///< Monte Carlo parameter samples (with uncertainty)
+  int samples = 20;  ///< Monte Carlo parameter samples (with uncertainty)
   std::uint64_t seed = 1;
-  double tolerance = 1e-3;  ///< bisection tolerance on the pitch [rad]
-  double final_pitch = 0.1; ///< recovered: |gamma(end)| at most this [rad]
-  int threads = 0;          ///< 0: every core
+  double tolerance = 1e-3;                  ///< bisection tolerance on the pitch [rad]
+  double final_pitch = 0.1;                 ///< recovered: |gamma(end)| at most this [rad]
+  int threads = 0;                          ///< 0: every core
   const std::atomic<bool>* stop = nullptr;  ///< set to stop early (the result is then partial)
 };
 
@@ -46,17 +46,17 @@ struct RoaCell {
 };
 
 struct RoaEdge {
-  double recovered = 0;   ///< largest |pitch| verified to recover (0 if 0 itself fails)
-  double failed = 0;      ///< smallest |pitch| found to fail beyond it (NaN: none up to gamma_max)
+  double recovered = 0;  ///< largest |pitch| verified to recover (0 if 0 itself fails)
+  double failed = 0;     ///< smallest |pitch| found to fail beyond it (NaN: none up to gamma_max)
 };
 
 struct RoaResult {
-  std::vector<RoaCell> cells;       ///< gamma slowest, gamma_dot fastest
-  RoaEdge positive, negative;       ///< nominal edges at zero rate, both as magnitudes
+  std::vector<RoaCell> cells;  ///< gamma slowest, gamma_dot fastest
+  RoaEdge positive, negative;  ///< nominal edges at zero rate, both as magnitudes
   std::vector<std::pair<std::string, double>> nominal;  ///< uncertain keys' nominal values
-  std::vector<RoaEdge> sample_positive;  ///< per uncertainty sample
-  std::int64_t runs = 0;            ///< closed-loop runs done
-  double wall_time = 0;             ///< [s]
+  std::vector<RoaEdge> sample_positive;                 ///< per uncertainty sample
+  std::int64_t runs = 0;                                ///< closed-loop runs done
+  double wall_time = 0;                                 ///< [s]
   bool interrupted = false;
 };
 

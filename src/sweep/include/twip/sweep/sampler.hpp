@@ -1,8 +1,8 @@
 // The sample of each run of a sweep: grid points and Monte Carlo draws.
 //
 // Determinism: the values of run i depend only on (seed, i): parameter j of run i draws from its
-// own counter-based stream common::CounterStream(seed, i, j) (twip/common/random.hpp), never from shared
-// state, so any thread or rank computes the same sample. Grid runs enumerate the Cartesian
+// own counter-based stream common::CounterStream(seed, i, j) (twip/common/random.hpp), never from
+// shared state, so any thread or rank computes the same sample. Grid runs enumerate the Cartesian
 // product with the first parameter slowest and the last fastest (nested loops in the file's
 // order).
 #pragma once

@@ -48,10 +48,10 @@ struct SweepSpec {
   std::string text;                ///< its contents
   std::filesystem::path scenario;  ///< the base scenario, resolved against the sweep file's folder
   int scenario_line = 0;
-  std::vector<std::string> set;    ///< [sweep] set: fixed overrides, "table.key=VALUE"
+  std::vector<std::string> set;  ///< [sweep] set: fixed overrides, "table.key=VALUE"
   int set_line = 0;
   Mode mode = Mode::kGrid;
-  std::int64_t runs = 0;           ///< monte_carlo: [sweep] runs; grid: the product of the sizes
+  std::int64_t runs = 0;  ///< monte_carlo: [sweep] runs; grid: the product of the sizes
   std::uint64_t seed = 1;
   std::vector<Parameter> parameters;
   std::vector<std::string> metrics;  ///< [sweep.metrics] include; empty: every metric

@@ -29,8 +29,7 @@ void HermiteValue(double t0, double t1, const X& x0, const X& f0, const X& x1, c
   const double th = (t - t0) / h;
   // (1-th) x0 + th x1 + th (th-1) [(1-2th)(x1-x0) + (th-1) h f0 + th h f1]
   out = (1.0 - th) * x0 + th * x1 +
-        (th * (th - 1.0)) *
-            ((1.0 - 2.0 * th) * (x1 - x0) + ((th - 1.0) * h) * f0 + (th * h) * f1);
+        (th * (th - 1.0)) * ((1.0 - 2.0 * th) * (x1 - x0) + ((th - 1.0) * h) * f0 + (th * h) * f1);
 }
 
 /// HermiteValue of a step whose ends it holds (times [s]).

@@ -71,10 +71,10 @@ class DormandPrince54 {
     constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
     constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
                      a54 = -212.0 / 729;
-    constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247,
-                     a64 = 49.0 / 176, a65 = -5103.0 / 18656;
-    constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192,
-                     a75 = -2187.0 / 6784, a76 = 11.0 / 84;
+    constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                     a65 = -5103.0 / 18656;
+    constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784,
+                     a76 = 11.0 / 84;
     // 5th minus 4th order weights.
     constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
                      e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
@@ -148,8 +148,7 @@ class DormandPrince54 {
     }
     const double th = (t - t_prev_) / h_prev_;
     const double th1 = 1.0 - th;
-    out = dense_[0] +
-          th * (dense_[1] + th1 * (dense_[2] + th * (dense_[3] + th1 * dense_[4])));
+    out = dense_[0] + th * (dense_[1] + th1 * (dense_[2] + th * (dense_[3] + th1 * dense_[4])));
   }
 
   double t() const { return t_; }                   ///< current time [s]
@@ -166,7 +165,7 @@ class DormandPrince54 {
   double t_ = 0, t_prev_ = 0, h_prev_ = 0, t_trial_ = 0, h_trial_ = 0;
   Vec<N> x_ = Vec<N>::Zero(), x_new_ = Vec<N>::Zero(), x_prev_ = Vec<N>::Zero(), xs_;
   Vec<N> k1_ = Vec<N>::Zero(), k2_, k3_, k4_, k5_, k6_, k7_ = Vec<N>::Zero();
-  mutable Vec<N> dense_[5];          // of the last accepted step, when dense_valid_
+  mutable Vec<N> dense_[5];  // of the last accepted step, when dense_valid_
   mutable bool dense_valid_ = false;
 };
 

@@ -194,10 +194,10 @@ void SolveDopri54(F& f, double t0, double t1, const Vec<N>& x0, const OdeOptions
     if (stats.steps_accepted + stats.steps_rejected >= options.max_steps)
       return End(result, OdeStatus::kTooManySteps, "max_steps reached" + AtTime(t));
     if (h < options.min_step)
-      return last_nonfinite ? End(result, OdeStatus::kNonFinite,
-                                  "non-finite state or f, step below min_step" + AtTime(t))
-                            : End(result, OdeStatus::kStepTooSmall,
-                                  "step size below min_step" + AtTime(t));
+      return last_nonfinite
+                 ? End(result, OdeStatus::kNonFinite,
+                       "non-finite state or f, step below min_step" + AtTime(t))
+                 : End(result, OdeStatus::kStepTooSmall, "step size below min_step" + AtTime(t));
     const double stop = bp.NextStop();
     const bool land = t + 1.01 * h >= stop;  // as dopri5: no sliver step before the stop
     const double t_new = land ? stop : t + h;
@@ -292,8 +292,7 @@ OdeResult<N> SolveOde(F&& f, double t0, double t1, const Vec<N>& x0, const OdeOp
     EndAtNonFiniteStart(result, t0, x0, NonFiniteStart::kState);
     return result;
   }
-  StepSampler<N, std::remove_reference_t<Observer>> sampler(output_times, observer, events, t0,
-                                                            x0);
+  StepSampler<N, std::remove_reference_t<Observer>> sampler(output_times, observer, events, t0, x0);
   if (t1 == t0) return result;
   detail::Breakpoints bp(breakpoints, t0, t1);
   if (options.method == Method::kRk4)

@@ -73,7 +73,7 @@ struct OdeEvent {
   std::string name;
   /// The event fires when g changes sign over an accepted step; g's unit is the caller's.
   std::function<double(double t, const Vec<N>& x)> g;
-  int direction = 0;  ///< 0: any crossing, +1: only - to +, -1: only + to -
+  int direction = 0;     ///< 0: any crossing, +1: only - to +, -1: only + to -
   bool terminal = true;  ///< true: the solve stops at the event; false: it is recorded only
 };
 
@@ -97,11 +97,16 @@ enum class OdeStatus {
 /// Lower-case name of a status, for messages and files.
 inline std::string_view OdeStatusName(OdeStatus s) {
   switch (s) {
-    case OdeStatus::kCompleted: return "completed";
-    case OdeStatus::kTerminalEvent: return "terminal_event";
-    case OdeStatus::kStepTooSmall: return "step_too_small";
-    case OdeStatus::kTooManySteps: return "too_many_steps";
-    case OdeStatus::kNonFinite: return "non_finite";
+    case OdeStatus::kCompleted:
+      return "completed";
+    case OdeStatus::kTerminalEvent:
+      return "terminal_event";
+    case OdeStatus::kStepTooSmall:
+      return "step_too_small";
+    case OdeStatus::kTooManySteps:
+      return "too_many_steps";
+    case OdeStatus::kNonFinite:
+      return "non_finite";
   }
   return "unknown";
 }
