@@ -70,7 +70,7 @@ twip_test(test_minimal minimal_test.cpp)
 twip_test(test_estimation sensors_test.cpp estimators_test.cpp)
 
 # src/sim
-twip_test(test_simulate simulate_test.cpp input_signal_test.cpp)
+twip_test(test_simulate simulate_test.cpp input_signal_test.cpp spec_test.cpp)
 twip_test(test_closed_loop closed_loop_test.cpp)
 twip_test(test_batch batch_test.cpp)
 # Lanes<8> values in baseline code (the reference side of the comparison): GCC notes that their
