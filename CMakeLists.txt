@@ -15,6 +15,8 @@ endif()
 option(TWIP_CORE_ONLY "Build only the numerical core (needs Eigen alone)" OFF)
 option(TWIP_BUILD_APPS "Build the report, the paper reproductions and the command line" ON)
 option(TWIP_BUILD_TESTS "Build the test suite (needs the applications)" ON)
+# The Python package (python/, pybind11): built when pybind11 is found, with the applications.
+set(TWIP_BUILD_PYTHON AUTO CACHE STRING "Build the Python package: ON, OFF or AUTO (if pybind11 is found)")
 if(TWIP_CORE_ONLY)
   set(TWIP_BUILD_APPS OFF)
 endif()
@@ -30,6 +32,12 @@ if(NOT TWIP_CORE_ONLY)
 endif()
 if(TWIP_BUILD_APPS)
   find_package(CLI11 REQUIRED)
+  # Debian's interpreter when there is one, not the first python3 on the PATH: the Python package
+  # is built for it (python3-numpy and python3-pybind11 belong to it). -DPython3_EXECUTABLE=...
+  # chooses another (setup.py passes the interpreter that runs pip).
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter")
+  endif()
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
 endif()
 
@@ -42,6 +50,25 @@ add_compile_options(-Wno-missing-field-initializers)
 # AVX-512 (which have FMA), must round exactly as the scalar code does. No effect on the x86-64
 # baseline, which has no FMA.
 add_compile_options(-ffp-contract=off)
+
+if(TWIP_BUILD_APPS AND NOT TWIP_BUILD_PYTHON STREQUAL "OFF")
+  # pybind11 on CMake's FindPython (Python3, found above); its headers and module suffix.
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(TWIP_BUILD_PYTHON STREQUAL "ON")
+    find_package(pybind11 2.10 CONFIG REQUIRED)
+  else()
+    find_package(pybind11 2.10 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND AND Python3_Development.Module_FOUND)
+    set(TWIP_PYTHON ON)
+  endif()
+endif()
+if(TWIP_PYTHON)
+  # The layers' static libraries go into the extension module, a shared object. No semantic
+  # interposition: a call inside the library may still be inlined, as in the executables.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 include(cmake/TwipLayer.cmake)
 add_subdirectory(src)
@@ -60,6 +87,10 @@ if(TWIP_BUILD_APPS)
   add_subdirectory(apps)
   # Benchmarks (Google Benchmark), built on request: cmake --build build --target twip_bench
   add_subdirectory(bench EXCLUDE_FROM_ALL)
+endif()
+
+if(TWIP_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(TWIP_BUILD_TESTS)

@@ -10,6 +10,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   pkg-config librsvg2-dev libcairo2-dev
   python3 python3-sympy python3-numpy python3-matplotlib
+  python3-dev pybind11-dev python3-tomli-w python3-pandas
+  python3-pytest python3-hypothesis python3-nbconvert python3-nbformat python3-ipykernel
+  python3-pip python3-setuptools python3-wheel python3-venv
   libopenmpi-dev openmpi-bin
   nodejs chromium
 )

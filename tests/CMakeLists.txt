@@ -71,7 +71,7 @@ twip_test(test_estimation sensors_test.cpp estimators_test.cpp)
 
 # src/sim
 twip_test(test_simulate simulate_test.cpp input_signal_test.cpp spec_test.cpp)
-twip_test(test_closed_loop closed_loop_test.cpp)
+twip_test(test_closed_loop closed_loop_test.cpp tick_stepper_test.cpp)
 twip_test(test_batch batch_test.cpp)
 # Lanes<8> values in baseline code (the reference side of the comparison): GCC notes that their
 # calling convention would differ from AVX-512 code; they never cross into it (all inline).
@@ -135,4 +135,25 @@ find_program(CLANG_FORMAT clang-format)
 find_package(Git QUIET)
 if(CLANG_FORMAT AND GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
   add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})
+endif()
+
+# The Python package (python/tests, pytest from Debian's /usr/bin/python3 or the interpreter it
+# was built for): one CTest test per test file, against build/python and this build's CLI. The
+# notebooks are executed by python.test_notebooks.
+if(TARGET _twip)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/tests/test_*.py)
+  foreach(file ${python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TWIP_CLI=$<TARGET_FILE:twip>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  # `pip install .` of the checkout into a virtual environment, offline, building the module in
+  # this build folder; then the package imported and run from elsewhere.
+  add_test(NAME python.pip_install
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_pip_test.sh ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_out)
+  set_tests_properties(python.pip_install PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()

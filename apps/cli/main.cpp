@@ -126,26 +126,18 @@ int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool 
 }
 
 int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet, bool report) {
-  Scenario mm = Load(a);
-  Scenario cm = mm;
-  mm.run.plant.variant = twip::Variant::kModified;
-  cm.run.plant.variant = twip::Variant::kConventional;
-  const twip::sim::SimulationResult rm = twip::scenario::Simulate(mm);
-  const twip::sim::SimulationResult rc = twip::scenario::Simulate(cm);
-  const twip::analysis::RunComparison c = twip::analysis::CompareRuns(rm, rc);
-  const auto dir = OutDir(out, mm);
-  twip::io::WriteRun(dir / "modified", mm, rm);
-  twip::io::WriteRun(dir / "conventional", cm, rc);
-  twip::io::WriteFileAtomically(dir / "comparison.json",
-                                twip::io::ComparisonJson(c).dump(2) + "\n");
+  const twip::io::Comparison c = twip::io::Compare(Load(a));
+  const auto dir = OutDir(out, c.modified);
+  twip::io::WriteComparison(dir, c);
   if (report)
     twip::report::WriteReport({dir / "modified", dir / "conventional"}, dir / "report.html", {});
   if (!quiet) {
-    std::cout << twip::io::FormatSummaryText(mm, rm) << twip::io::FormatSummaryText(cm, rc)
-              << FormatComparison(c) << "  written to " << dir.string() << "/"
+    std::cout << twip::io::FormatSummaryText(c.modified, c.modified_run)
+              << twip::io::FormatSummaryText(c.conventional, c.conventional_run)
+              << FormatComparison(c.comparison) << "  written to " << dir.string() << "/"
               << (report ? " (with report.html)" : "") << "\n";
   }
-  return rm.ok() && rc.ok() ? 0 : kExitFailed;
+  return c.modified_run.ok() && c.conventional_run.ok() ? 0 : kExitFailed;
 }
 
 int RunPresets(const std::string& name) {
@@ -289,12 +281,10 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
           v0 = {v.ch1, v.ch2};
         }
         linear::CheckEquilibrium(p, *motor, variant, x0, v0);
+        sys = linear::LinearizeVoltagePlant(p, *motor, variant, x0, v0);
       } else {
-        const auto op = linear::FindEquilibrium(p, *motor, variant, u0, td0);
-        x0 = op.x;
-        v0 = op.v;
+        sys = linear::LinearizeAtSteadyMotion(p, &*motor, variant, u0, td0);
       }
-      sys = linear::LinearizeVoltagePlant(p, *motor, variant, x0, v0);
     } else {
       State x0;
       Input u{};
@@ -305,12 +295,10 @@ twip::linear::StateSpace BuildLinearModel(const LinearArgs& a) {
           u = {v.ch1, v.ch2};
         }
         linear::CheckEquilibrium(p, variant, x0, u);
+        sys = linear::LinearizeTorquePlant(p, variant, x0, u);
       } else {
-        const auto op = linear::FindEquilibrium(p, variant, u0, td0);
-        x0 = op.x;
-        u = op.u;
+        sys = linear::LinearizeAtSteadyMotion(p, nullptr, variant, u0, td0);
       }
-      sys = linear::LinearizeTorquePlant(p, variant, x0, u);
     }
     return sys;
   } catch (const std::invalid_argument& e) {

@@ -150,9 +150,7 @@ int RunRoaCommand(const SweepCommands& c) {
   const sweep::RoaResult r =
       sweep::ComputeRoa(text.str(), path.string(), path.parent_path(), c.roa_sets, o);
   const bool unc = !o.uncertainty.empty();
-  io::WriteFileAtomically(dir / "roa.csv", sweep::RoaCsv(r, unc));
   const nlohmann::json j = sweep::RoaJson(r, o, path.string());
-  io::WriteFileAtomically(dir / "roa.json", j.dump(2) + "\n");
   char grid[96];
   std::snprintf(grid, sizeof grid, " --gamma-max %g --rate-max %g --n %d", o.gamma_max, o.rate_max,
                 o.n);
@@ -160,8 +158,7 @@ int RunRoaCommand(const SweepCommands& c) {
   for (const std::string& s : c.roa_sets) command += " --set " + s;
   for (const std::string& u : c.roa_uncertainty) command += " --uncertainty " + u;
   if (!c.roa_uncertainty.empty()) command += " --samples " + std::to_string(o.samples);
-  io::WriteFileAtomically(dir / "report.html", report::BuildBlocksPageHtml(
-                                                   report::RoaPage(r, o, path.string(), command)));
+  report::WriteRoa(dir, r, o, path.string(), command);
   if (!c.quiet) {
     const auto edge = [](const sweep::RoaEdge& e) {
       char buf[96];

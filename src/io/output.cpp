@@ -56,16 +56,13 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 
 std::string FormatCsv(const sim::SimulationResult& result) {
   std::string out;
-  const bool with_motor = !result.samples.empty() && result.samples.front().motor.has_value();
-  const auto signals = sim::Signals(with_motor, result.closed_loop.has_value());
+  const auto signals = sim::Signals(result);
   out.reserve((result.samples.size() + 1) * signals.size() * 20);
   for (std::size_t i = 0; i < signals.size(); ++i) {
     if (i) out += ',';
     out += signals[i].name;
     out += '[';
-    // Closed-loop command columns carry the output's unit.
-    out +=
-        signals[i].unit == "N*m|V" ? std::string_view(with_motor ? "V" : "N*m") : signals[i].unit;
+    out += sim::SignalUnit(signals[i], result);
     out += ']';
   }
   out += '\n';
@@ -279,6 +276,22 @@ void WriteRun(const std::filesystem::path& dir, const scenario::Scenario& sc,
   WriteFileAtomically(dir / "timeseries.csv", FormatCsv(r));
   WriteFileAtomically(dir / "scenario.toml", scenario::ToToml(sc));
   WriteFileAtomically(dir / "summary.json", SummaryJson(sc, r, error).dump(2) + "\n");
+}
+
+Comparison Compare(const scenario::Scenario& sc) {
+  Comparison c{sc, sc, {}, {}, {}};
+  c.modified.run.plant.variant = Variant::kModified;
+  c.conventional.run.plant.variant = Variant::kConventional;
+  c.modified_run = scenario::Simulate(c.modified);
+  c.conventional_run = scenario::Simulate(c.conventional);
+  c.comparison = analysis::CompareRuns(c.modified_run, c.conventional_run);
+  return c;
+}
+
+void WriteComparison(const std::filesystem::path& dir, const Comparison& c) {
+  WriteRun(dir / "modified", c.modified, c.modified_run);
+  WriteRun(dir / "conventional", c.conventional, c.conventional_run);
+  WriteFileAtomically(dir / "comparison.json", ComparisonJson(c.comparison).dump(2) + "\n");
 }
 
 }  // namespace twip::io

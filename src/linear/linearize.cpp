@@ -292,4 +292,19 @@ Eigen::VectorXd CheckEquilibrium(const Params& p, const drive::MotorParams& m, V
   return Report(r, kResidualNames, tol);
 }
 
+StateSpace LinearizeAtSteadyMotion(const Params& p, const drive::MotorParams* motor,
+                                   Variant variant, double u0, double theta_dot0,
+                                   Eigen::VectorXd* x0, std::array<double, 2>* input0) {
+  if (motor) {
+    const VoltageOperatingPoint op = FindEquilibrium(p, *motor, variant, u0, theta_dot0);
+    if (x0) *x0 = op.x;
+    if (input0) *input0 = {op.v.V1, op.v.V2};
+    return LinearizeVoltagePlant(p, *motor, variant, op.x, op.v);
+  }
+  const TorqueOperatingPoint op = FindEquilibrium(p, variant, u0, theta_dot0);
+  if (x0) *x0 = op.x;
+  if (input0) *input0 = {op.u.tau1, op.u.tau2};
+  return LinearizeTorquePlant(p, variant, op.x, op.u);
+}
+
 }  // namespace twip::linear

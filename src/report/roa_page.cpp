@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 
+#include "twip/io/output.hpp"
 #include "twip/sweep/sweep.hpp"
 
 namespace twip::report {
@@ -139,6 +140,14 @@ Page RoaPage(const sweep::RoaResult& r, const sweep::RoaOptions& o, const std::s
   e.blocks.push_back(std::move(b));
   page.experiments.push_back(std::move(e));
   return page;
+}
+
+void WriteRoa(const std::filesystem::path& dir, const sweep::RoaResult& r,
+              const sweep::RoaOptions& o, const std::string& source, const std::string& command) {
+  const bool uncertainty = !o.uncertainty.empty();
+  io::WriteFileAtomically(dir / "roa.csv", sweep::RoaCsv(r, uncertainty));
+  io::WriteFileAtomically(dir / "roa.json", sweep::RoaJson(r, o, source).dump(2) + "\n");
+  io::WriteFileAtomically(dir / "report.html", BuildBlocksPageHtml(RoaPage(r, o, source, command)));
 }
 
 }  // namespace twip::report

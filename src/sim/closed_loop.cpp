@@ -90,16 +90,7 @@ template <int N>
 SimulationResult RunLoop(const RunSpec& spec, const drive::MotorParams* motor,
                          control::Controller& controller, estimation::Estimator* estimator) {
   LoopRun<N> run(spec, motor, controller, estimator);
-  using V = typename LoopRun<N>::V;
-  constexpr int M = LoopRun<N>::M;
-  while (!run.Done()) {
-    const double t_next = run.NextInstant();
-    const std::vector<double>& seg_grid = run.SegmentGrid(t_next);
-    auto rhs = [&run](double tt, const V& x, V& dx) { run.plant().Rhs(tt, x, dx); };
-    auto observer = [&run](double ts, const V& zs) { run.Record(ts, zs); };
-    run.EndSegment(numerics::SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid,
-                                         observer, run.Events()));
-  }
+  while (!run.Done()) detail::IntegrateSegment(run);
   return run.Finish();
 }
 

@@ -262,6 +262,27 @@ class LoopRun {
     done_ = !(t_ < spec_.solver.duration && !SameInstant(t_, spec_.solver.duration));
   }
 
+  /// Replaces the command of the tick at t() (a command decided after the instant, by a caller
+  /// that steps the loop tick by tick): limits, delay and the loop's view as for the controller's
+  /// own. Only right after a tick, before the next segment.
+  void SetTickCommand(const InputValues& command) {
+    const InputValues applied = Clamp(command, limit_);
+    controller_->Applied(command, applied);
+    loop_.command = command;
+    loop_.applied = applied;
+    const bool saturated = applied.ch1 != command.ch1 || applied.ch2 != command.ch2;
+    if (cs_.delay > 0) {
+      pending_.back().value = applied;  // the tick's own entry: the last one pushed
+      pending_.back().saturated = saturated;
+    } else {
+      plant_.held = applied;
+      held_saturated_ = saturated;
+    }
+  }
+  /// The time of the last controller tick [s] (-inf before the first).
+  double LastTick() const { return last_tick_; }
+  const LoopSample& View() const { return loop_; }
+
   /// The result with its figures of merit.
   SimulationResult Finish() {
     res_.status = status_;
@@ -344,6 +365,7 @@ class LoopRun {
         plant_.held = applied;
         held_saturated_ = saturated;
       }
+      last_tick_ = now;
       ++summary_.ticks;
       tick_.Advance();
     }
@@ -373,6 +395,7 @@ class LoopRun {
   std::deque<Pending> pending_;  // delayed commands
   double push_start_ = kInf, push_end_ = kInf, payload_time_ = kInf;
   double next_instant_ = kInf;  // NextInstant(), set by each Instant
+  double last_tick_ = -kInf;    // LastTick()
   numerics::OdeOptions opt_;
   std::vector<numerics::OdeEvent<M>> events_;
   SimulationResult res_;
@@ -388,5 +411,19 @@ class LoopRun {
   std::string message_;
   bool done_ = false;  // Done(): stopped, or t() at the end (set where t() changes)
 };
+
+// One segment of a run integrated on its own: SolveOde from t() to the next instant, sampling
+// the output grid and watching the events (SimulateClosedLoop, and the tick stepper).
+template <int N>
+void IntegrateSegment(LoopRun<N>& run) {
+  using V = typename LoopRun<N>::V;
+  constexpr int M = LoopRun<N>::M;
+  const double t_next = run.NextInstant();
+  const std::vector<double>& seg_grid = run.SegmentGrid(t_next);
+  auto rhs = [&run](double tt, const V& x, V& dx) { run.plant().Rhs(tt, x, dx); };
+  auto observer = [&run](double ts, const V& zs) { run.Record(ts, zs); };
+  run.EndSegment(numerics::SolveOde<M>(rhs, run.t(), t_next, run.z(), run.options(), seg_grid,
+                                       observer, run.Events()));
+}
 
 }  // namespace twip::sim::detail

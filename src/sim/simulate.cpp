@@ -318,6 +318,21 @@ std::span<const Signal> Signals(bool with_motor, bool with_loop) {
   return lists[(with_motor ? 1 : 0) + (with_loop ? 2 : 0)];
 }
 
+namespace {
+bool HasMotorOutputs(const SimulationResult& run) {
+  return !run.samples.empty() && run.samples.front().motor.has_value();
+}
+}  // namespace
+
+std::span<const Signal> Signals(const SimulationResult& run) {
+  return Signals(HasMotorOutputs(run), run.closed_loop.has_value());
+}
+
+std::string_view SignalUnit(const Signal& s, const SimulationResult& run) {
+  if (s.unit != "N*m|V") return s.unit;
+  return HasMotorOutputs(run) ? "V" : "N*m";
+}
+
 Sample MakeSample(const Params& p, Variant variant, double t, const State& x, const Input& in,
                   std::span<const AppliedForce> loads) {
   Sample s;

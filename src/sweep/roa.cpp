@@ -47,8 +47,11 @@ double NominalValue(const scenario::Scenario& sc, const std::string& key) {
 class Runner {
  public:
   Runner(std::string_view text, const std::string& source, const std::filesystem::path& base_dir,
-         std::span<const std::string> overrides, double final_pitch)
-      : template_(text, source, overrides, base_dir), final_pitch_(final_pitch) {}
+         std::span<const std::string> overrides, double final_pitch,
+         std::atomic<std::int64_t>* progress)
+      : template_(text, source, overrides, base_dir),
+        final_pitch_(final_pitch),
+        progress_(progress) {}
 
   int Run(double gamma, double rate, const std::vector<std::string>& extra) const {
     const Job job{gamma, rate, &extra};
@@ -70,6 +73,7 @@ class Runner {
       o.push_back("initial.gamma=" + TomlText(Value::Float(jobs[j].gamma)));
       o.push_back("initial.gamma_dot=" + TomlText(Value::Float(jobs[j].rate)));
       runs_.fetch_add(1);
+      if (progress_) progress_->fetch_add(1);
       try {
         scs[j] = template_.With(o);
         ptrs[j] = &scs[j]->run;
@@ -101,6 +105,7 @@ class Runner {
 
   scenario::Template template_;  // the scenario text, parsed once with the fixed overrides
   double final_pitch_;
+  std::atomic<std::int64_t>* progress_;  // RoaOptions::runs_done
   mutable std::atomic<std::int64_t> runs_{0};
 };
 
@@ -158,7 +163,7 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source,
       throw std::invalid_argument("--uncertainty " + key + ": STD must be > 0");
     res.nominal.emplace_back(key, NominalValue(base, key));
   }
-  const Runner runner(text, source, base_dir, overrides, o.final_pitch);
+  const Runner runner(text, source, base_dir, overrides, o.final_pitch, o.runs_done);
 
   // Sample m's overrides (m = -1: nominal).
   const auto sample_overrides = [&](int m) {

@@ -42,4 +42,19 @@ std::string FormatSummaryText(const scenario::Scenario& sc, const sim::Simulatio
 void WriteRun(const std::filesystem::path& dir, const scenario::Scenario& sc,
               const sim::SimulationResult& result, const sim::IntegrationError* error = nullptr);
 
+/// A scenario run as the paper's modified model (MM) and as its conventional model (CM).
+struct Comparison {
+  scenario::Scenario modified, conventional;  ///< the scenario with model.variant set
+  sim::SimulationResult modified_run, conventional_run;
+  analysis::RunComparison comparison;  ///< MM as path_a against CM as path_b
+};
+
+/// Runs both variants of `sc` (scenario::Simulate) and compares them (analysis::CompareRuns).
+/// Throws scenario::ScenarioError as scenario::Simulate.
+Comparison Compare(const scenario::Scenario& sc);
+
+/// The folder of a comparison: modified/ and conventional/ (WriteRun) and comparison.json
+/// (ComparisonJson).
+void WriteComparison(const std::filesystem::path& dir, const Comparison& c);
+
 }  // namespace twip::io

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 
 #include "twip/drive/dc_motor.hpp"
 #include "twip/linear/state_space.hpp"
@@ -70,6 +71,15 @@ TorqueOperatingPoint FindEquilibrium(const Params& p, Variant variant, double u0
 /// needed exceed the supply limit V_max.
 VoltageOperatingPoint FindEquilibrium(const Params& p, const drive::MotorParams& m, Variant variant,
                                       double u0 = 0, double theta_dot0 = 0);
+
+/// The plant linearised at the steady motion (u0 [m/s], theta_dot0 [rad/s]) of FindEquilibrium:
+/// LinearizeVoltagePlant when `motor` is given, else LinearizeTorquePlant, at the operating point
+/// that FindEquilibrium returns for that plant (which is also returned through `x0` [SI] and
+/// `input0` [V or N m] when they are not null). Throws std::invalid_argument as those do.
+StateSpace LinearizeAtSteadyMotion(const Params& p, const drive::MotorParams* motor,
+                                   Variant variant, double u0 = 0, double theta_dot0 = 0,
+                                   Eigen::VectorXd* x0 = nullptr,
+                                   std::array<double, 2>* input0 = nullptr);
 
 /// Residual of the equilibrium conditions at a user-given point of the torque-driven plant:
 /// (gamma_dot [rad/s], u_dot [m/s^2], theta_ddot [rad/s^2], gamma_ddot [rad/s^2]), all zero at a

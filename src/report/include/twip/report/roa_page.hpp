@@ -3,6 +3,7 @@
 // cells recovered for every sample and for half of them; page model of page.hpp.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include "twip/report/page.hpp"
@@ -19,5 +20,11 @@ FigureSeries RoaOutline(const sweep::RoaResult& r, bool (*selected)(const sweep:
 /// The page of a map; `command` is shown as how it was made.
 Page RoaPage(const sweep::RoaResult& r, const sweep::RoaOptions& o, const std::string& source,
              const std::string& command);
+
+/// The folder of a map, as `twip roa` writes it: roa.csv (sweep::RoaCsv), roa.json
+/// (sweep::RoaJson) and report.html (RoaPage), each replaced atomically. Throws
+/// std::runtime_error naming the file that cannot be written.
+void WriteRoa(const std::filesystem::path& dir, const sweep::RoaResult& r,
+              const sweep::RoaOptions& o, const std::string& source, const std::string& command);
 
 }  // namespace twip::report

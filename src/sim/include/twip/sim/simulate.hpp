@@ -48,6 +48,8 @@ struct Sample {
   std::optional<LoopSample> loop;  ///< closed-loop runs only
 };
 
+struct SimulationResult;
+
 /// A named, unit-carrying column of the output; the one list the CSV writer and reports use.
 struct Signal {
   std::string_view name;
@@ -62,6 +64,13 @@ struct Signal {
 /// `with_loop` appends the closed-loop columns (references, estimates, commands, measurements,
 /// tracking errors; they read 0 on a sample without loop data).
 std::span<const Signal> Signals(bool with_motor = false, bool with_loop = false);
+
+/// The columns of a run's output: Signals() with the motor columns when its samples have motor
+/// outputs and the closed-loop columns for a closed-loop run.
+std::span<const Signal> Signals(const SimulationResult& run);
+/// The unit of signal `s` in `run`: its unit, except for the closed loop's command columns
+/// (unit "N*m|V"), which carry the unit of what the run commands (V with motor outputs).
+std::string_view SignalUnit(const Signal& s, const SimulationResult& run);
 
 /// Builds the sample at time t from the state (derived signals evaluated for `variant`; contact
 /// forces under the external `loads`).

@@ -36,6 +36,9 @@ struct RoaOptions {
   double final_pitch = 0.1;                 ///< recovered: |gamma(end)| at most this [rad]
   int threads = 0;                          ///< 0: every core
   const std::atomic<bool>* stop = nullptr;  ///< set to stop early (the result is then partial)
+  /// When set, counts the closed-loop runs as they start (for progress: the grid has
+  /// n * n * (1 + samples) of them, the zero-rate bisections add a few per edge).
+  std::atomic<std::int64_t>* runs_done = nullptr;
 };
 
 struct RoaCell {
