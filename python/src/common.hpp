@@ -31,9 +31,11 @@ py::array_t<double, py::array::c_style> AsDoubles(const py::handle& obj, const c
 Variant VariantFromName(const std::string& name);
 
 // Runs `work(stop)` on its own thread while this one, with the GIL released, wakes every 0.1 s
-// to call `poll` with the GIL held and to check for signals (Ctrl-C sets `stop`, and the
-// KeyboardInterrupt is raised once `work` has returned). `work`'s exception is rethrown here.
-void RunInterruptibly(const std::function<void(const std::atomic<bool>& stop)>& work,
-                      const std::function<void()>& poll);
+// to call `poll` with the GIL held and to check for signals: Ctrl-C sets `stop`, and once `work`
+// has returned KeyboardInterrupt is raised, or, with raise_interrupt false, true is returned (the
+// caller raises it with the partial result). `work`'s exception is rethrown here, and so is
+// `poll`'s (it stops the work too).
+bool RunInterruptibly(const std::function<void(const std::atomic<bool>& stop)>& work,
+                      const std::function<void()>& poll, bool raise_interrupt = true);
 
 }  // namespace twip::python

@@ -90,8 +90,8 @@ Variant VariantFromName(const std::string& name) {
   return *v;
 }
 
-void RunInterruptibly(const std::function<void(const std::atomic<bool>& stop)>& work,
-                      const std::function<void()>& poll) {
+bool RunInterruptibly(const std::function<void(const std::atomic<bool>& stop)>& work,
+                      const std::function<void()>& poll, bool raise_interrupt) {
   std::atomic<bool> stop{false}, done{false};
   std::exception_ptr failure;
   std::optional<py::error_already_set> poll_error;  // the progress callback raised
@@ -127,10 +127,11 @@ void RunInterruptibly(const std::function<void(const std::atomic<bool>& stop)>& 
   }
   if (poll_error) throw std::move(*poll_error);
   if (failure) std::rethrow_exception(failure);
-  if (interrupted) {
+  if (interrupted && raise_interrupt) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);
     throw py::error_already_set();
   }
+  return interrupted;
 }
 
 }  // namespace twip::python

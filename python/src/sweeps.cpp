@@ -100,15 +100,16 @@ void BindSweeps(py::module_& m) {
         const std::int64_t grid = static_cast<std::int64_t>(o.n) * (o.rate_max > 0 ? o.n : 1) *
                                   (o.uncertainty.empty() ? 1 : 1 + o.samples);
         sweep::RoaResult r;
-        RunInterruptibly(
+        const bool interrupted = RunInterruptibly(
             [&](const std::atomic<bool>& stop) {
               o.stop = &stop;
               r = sweep::ComputeRoa(s.text, s.source, s.base_dir, s.overrides, o);
             },
             [&] {
               if (!progress.is_none()) progress(runs.load(), grid);
-            });
-        return r;
+            },
+            false);
+        return py::make_tuple(r, interrupted);
       },
       py::arg("scenario"), py::arg("options"), py::arg("progress"));
   m.def(

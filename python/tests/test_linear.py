@@ -70,9 +70,10 @@ def test_dlqr_and_place_and_discretize():
     closed = np.linalg.eigvals(Ad - Bd @ r.K)
     np.testing.assert_allclose(np.sort_complex(closed), np.sort_complex(r.closed_loop_poles),
                                atol=1e-12)
-    K = twip.place(A, B, [-2, -3, -4])
-    np.testing.assert_allclose(np.sort(np.linalg.eigvals(A - B @ K).real), [-4, -3, -2],
+    d = twip.place(A, B, [-2, -3, -4])
+    np.testing.assert_allclose(np.sort(np.linalg.eigvals(A - B @ d.K).real), [-4, -3, -2],
                                rtol=1e-9)
+    np.testing.assert_allclose([z.real for z in d.closed_loop_poles], [-4, -3, -2], rtol=1e-9)
 
 
 def test_bode_and_step_of_a_first_order_lag():

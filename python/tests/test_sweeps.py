@@ -66,3 +66,14 @@ def test_bad_sweep_file_is_a_scenario_error(tmp_path):
     f.write_text("[sweep]\nscenario = 'nope.toml'\nmode = 'grid'\n")
     with pytest.raises(twip.ScenarioError):
         twip.sweep(f, tmp_path / "out", progress=False)
+
+
+def test_ctrl_c_stops_a_roa_with_the_finished_cells():
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt) as e:
+        twip.roa(EXAMPLES / "balance_lqr.toml", n=301, progress=False)
+    timer.cancel()
+    m = e.value.partial
+    assert m.interrupted and m.recovered.shape == (301, 301)
+    assert 0 < m.runs < 301 * 301

@@ -26,7 +26,7 @@ from ._twip import (Bode, LqrResult, MotorParams, Params, Reference, ReportError
                     motor_presets, preset, preset_source, presets, write_report)
 from .dynamics import accelerations, contact_forces, energies, rk4, time_derivatives
 from .env import Box, VectorEnv, default_reward
-from .linear import discretize, dlqr, linearize, lqr, place
+from .linear import PlaceResult, discretize, dlqr, linearize, lqr, place
 from .run import Comparison, Result, compare, simulate
 from .scenario import Scenario, scenario
 from .sweeps import RoaMap, SweepResult, roa, sweep
@@ -37,7 +37,7 @@ STATE_NAMES = ("x", "y", "theta", "gamma", "phi1", "phi2", "u", "theta_dot", "ga
 STATE_UNITS = ("m", "m", "rad", "rad", "rad", "rad", "m/s", "rad/s", "rad/s")
 
 __all__ = [
-    "Bode", "Box", "Comparison", "LqrResult", "MotorParams", "Params", "Reference", "ReportError",
+    "Bode", "Box", "Comparison", "LqrResult", "PlaceResult", "MotorParams", "Params", "Reference", "ReportError",
     "Result", "RoaMap", "Scenario", "ScenarioError", "SpecError", "StateSpace", "StepInfo",
     "SweepResult", "TimeResponse", "TransferFunction", "VectorEnv", "accelerations", "compare",
     "contact_forces", "default_reward", "discretize", "dlqr", "eigenvalues", "energies",

@@ -117,15 +117,31 @@ def dlqr(sys_or_Ad, Bd=None, Q=None, R=None, N=None, *, dt: Optional[float] = No
     return _twip._lqr(Ad, Bd, Q, R, N, True)
 
 
-def place(sys_or_A, B=None, poles: Optional[Sequence[complex]] = None) -> np.ndarray:
+class PlaceResult:
+    """A pole-placement design: the gain K (u = -K x) and the closed-loop poles it achieves,
+    eig(A - B K), sorted by real then imaginary part."""
+
+    def __init__(self, K: np.ndarray, closed_loop_poles: list):
+        self.K = K
+        self.closed_loop_poles = closed_loop_poles
+
+    def __repr__(self) -> str:
+        return f"<twip.PlaceResult K {self.K.shape}, poles {self.closed_loop_poles}>"
+
+
+def place(sys_or_A, B=None, poles: Optional[Sequence[complex]] = None) -> PlaceResult:
     """The gain K with eig(A - B K) = poles (complex ones in conjugate pairs), continuous or
-    discrete: ``place(sys, poles)`` or ``place(A, B, poles)``."""
+    discrete: ``place(sys, poles)`` or ``place(A, B, poles)``. Raises ValueError when (A, B) is
+    not controllable or the poles cannot be placed to 1e-6 (relative)."""
     if isinstance(sys_or_A, StateSpace):
         B, poles = None, B
     A, B = _matrices(sys_or_A, B)
     if poles is None:
         raise TypeError("place needs the poles")
-    return _twip._place(A, B, [complex(p) for p in poles])
+    K = _twip._place(A, B, [complex(p) for p in poles])
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    return PlaceResult(K, _twip.eigenvalues(A - B @ K))
 
 
 def discretize(sys_or_A, B=None, *, dt: float) -> tuple[np.ndarray, np.ndarray]:

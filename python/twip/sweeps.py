@@ -120,7 +120,8 @@ def roa(scenario: Any, *, set: Overrides = None, gamma_max: float = 1.5, rate_ma
     grid, it recovers from (ends without a fall and with |gamma| <= final_pitch), and the largest
     recoverable pitch at zero rate by bisection to `tolerance`. uncertainty: {key: std} draws
     `samples` parameter sets (normal about the scenario's values, seeded by `seed`) for every
-    cell. As ``twip roa``."""
+    cell. As ``twip roa``. Ctrl-C stops it: the KeyboardInterrupt's ``partial`` attribute is the
+    map of the cells finished (``interrupted`` true, unfinished cells not recovered)."""
     sc = _as_scenario(scenario, set)
     o = _twip._RoaOptions()
     o.gamma_max, o.rate_max, o.n = float(gamma_max), float(rate_max), int(n)
@@ -129,8 +130,13 @@ def roa(scenario: Any, *, set: Overrides = None, gamma_max: float = 1.5, rate_ma
     o.final_pitch, o.threads = float(final_pitch), int(threads)
     cb, close = _progress.make(progress, "roa")
     try:
-        core = _twip._roa(sc._core, o, cb)
+        core, interrupted = _twip._roa(sc._core, o, cb)
     finally:
         close()
     command = f"twip.roa({sc.source!r}, gamma_max={gamma_max}, rate_max={rate_max}, n={n})"
-    return RoaMap(core, o, sc.source, command)
+    m = RoaMap(core, o, sc.source, command)
+    if interrupted:
+        e = KeyboardInterrupt("roa interrupted; the cells finished are in .partial")
+        e.partial = m
+        raise e
+    return m
