@@ -24,7 +24,8 @@ struct Batch {
   py::array_t<double, py::array::c_style> x, u;
   bool one = false;  // a single state (9,)
   std::size_t n = 0;
-  std::vector<double> u_rows;  // u for every row (a (2,) input repeated)
+  std::vector<double> u_repeated;  // a (2,) input (or none) repeated for every row
+  std::span<const double> u_rows;  // 2 n torques: u's own buffer for (N, 2), else u_repeated
 
   Batch(const py::handle& xs, const py::handle& us, bool need_u) {
     x = AsDoubles(xs, "x");
@@ -37,16 +38,19 @@ struct Batch {
     }
     if (!need_u) return;
     if (us.is_none()) {
-      u_rows.assign(2 * n, 0.0);
+      u_repeated.assign(2 * n, 0.0);
+      u_rows = u_repeated;
       return;
     }
     u = AsDoubles(us, "u");
     if (u.ndim() == 1 && u.shape(0) == 2) {
-      u_rows.resize(2 * n);
-      for (std::size_t i = 0; i < n; ++i) u_rows[2 * i] = u.at(0), u_rows[2 * i + 1] = u.at(1);
+      u_repeated.resize(2 * n);
+      for (std::size_t i = 0; i < n; ++i)
+        u_repeated[2 * i] = u.at(0), u_repeated[2 * i + 1] = u.at(1);
+      u_rows = u_repeated;
     } else if (!one && u.ndim() == 2 && u.shape(1) == 2 &&
                static_cast<std::size_t>(u.shape(0)) == n) {
-      u_rows.assign(u.data(), u.data() + 2 * n);
+      u_rows = {u.data(), 2 * n};
     } else {
       throw py::value_error("u: expected wheel torques of shape (2,)" +
                             std::string(one ? "" : " or (" + std::to_string(n) + ", 2)") +

@@ -5,6 +5,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <atomic>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -30,11 +32,11 @@ py::array_t<double, py::array::c_style> AsDoubles(const py::handle& obj, const c
 // The variant named "modified" or "conventional"; ValueError otherwise.
 Variant VariantFromName(const std::string& name);
 
-// Runs `work(stop)` on its own thread while this one, with the GIL released, wakes every 0.1 s
-// to call `poll` with the GIL held and to check for signals: Ctrl-C sets `stop`, and once `work`
-// has returned KeyboardInterrupt is raised, or, with raise_interrupt false, true is returned (the
-// caller raises it with the partial result). `work`'s exception is rethrown here, and so is
-// `poll`'s (it stops the work too).
+// Runs `work(stop)` on its own thread while this one, with the GIL released, waits for it and
+// wakes every 0.1 s to call `poll` with the GIL held and to check for signals: Ctrl-C sets `stop`,
+// and once `work` has returned KeyboardInterrupt is raised, or, with raise_interrupt false, true is
+// returned (the caller raises it with the partial result). `work`'s exception is rethrown here, and
+// so is `poll`'s (it stops the work too).
 bool RunInterruptibly(const std::function<void(const std::atomic<bool>& stop)>& work,
                       const std::function<void()>& poll, bool raise_interrupt = true);
 

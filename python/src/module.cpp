@@ -4,8 +4,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <exception>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -92,7 +94,10 @@ Variant VariantFromName(const std::string& name) {
 
 bool RunInterruptibly(const std::function<void(const std::atomic<bool>& stop)>& work,
                       const std::function<void()>& poll, bool raise_interrupt) {
-  std::atomic<bool> stop{false}, done{false};
+  std::atomic<bool> stop{false};
+  bool done = false;  // under `m`; the worker signals `finished` when it sets it
+  std::mutex m;
+  std::condition_variable finished;
   std::exception_ptr failure;
   std::optional<py::error_already_set> poll_error;  // the progress callback raised
   bool interrupted = false;
@@ -104,10 +109,17 @@ bool RunInterruptibly(const std::function<void(const std::atomic<bool>& stop)>& 
       } catch (...) {
         failure = std::current_exception();
       }
-      done.store(true);
+      {
+        const std::lock_guard lock(m);
+        done = true;
+      }
+      finished.notify_one();
     });
-    while (!done.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    while (true) {
+      {
+        std::unique_lock lock(m);
+        if (finished.wait_for(lock, std::chrono::milliseconds(100), [&] { return done; })) break;
+      }
       py::gil_scoped_acquire acquire;
       if (stop.load()) continue;
       if (PyErr_CheckSignals() != 0) {
