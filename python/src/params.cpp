@@ -31,6 +31,10 @@ void SetFields(T& value, std::span<const Field> fields, const py::kwargs& kwargs
     for (const Field& g : fields)
       if (g.name == key) f = &g;
     if (f) {
+      if (!PyFloat_Check(item.second.ptr()) && !PyLong_Check(item.second.ptr()) &&
+          !PyNumber_Check(item.second.ptr()))
+        throw py::type_error(std::string(type) + ": " + key + ": expected a number, got " +
+                             py::repr(item.second).template cast<std::string>());
       value.*f->member = item.second.template cast<double>();
       continue;
     }

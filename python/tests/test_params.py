@@ -38,6 +38,8 @@ def test_replace_validates_and_names_the_field():
     assert "m_ch" in str(e.value)
     with pytest.raises(TypeError, match="did you mean 'm_ch'"):
         p.replace(m_chh=1.0)
+    with pytest.raises(TypeError, match="m_ch: expected a number, got 'heavy'"):
+        p.replace(m_ch="heavy")
 
 
 def test_inertia_triangle_inequality_is_checked():
