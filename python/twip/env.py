@@ -87,6 +87,7 @@ class VectorEnv:
     initial: {key: (low, high)}, uniform draws per episode (e.g. {"initial.gamma": (-0.2, 0.2)}).
     Each episode also draws its sensors' noise seed. reward: a callable(state, action, terminated)
     -> (N,) rewards; default ``default_reward``. threads: worker threads (0: every core).
+    Not thread-safe: one Python thread steps an environment (the GIL is released inside step).
     """
 
     metadata = {"autoreset_mode": "SameStep", "render_modes": []}

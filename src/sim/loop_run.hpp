@@ -281,7 +281,6 @@ class LoopRun {
   }
   /// The time of the last controller tick [s] (-inf before the first).
   double LastTick() const { return last_tick_; }
-  const LoopSample& View() const { return loop_; }
 
   /// The result with its figures of merit.
   SimulationResult Finish() {
