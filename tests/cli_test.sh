@@ -73,6 +73,17 @@ check "negative mass error names the key" grep -q "m_ch" "$tmp/err"
 check "negative mass writes nothing" test ! -e "$tmp/run2"
 "$twip" simulate "$tmp/rerun/scenario.toml" -o "$tmp/run" -q
 check "existing output untouched by a failed run" cmp -s "$tmp/run/timeseries.csv" "$tmp/rerun/timeseries.csv"
+# Work beyond the 1e8-step limit is refused before the run (it would never end), by its key.
+"$twip" simulate "$src/examples/balance_lqr.toml" --set controller.rate=1e12 -o "$tmp/fast" \
+  2>"$tmp/err"
+check "a 1e12 Hz controller exits 2" test $? -eq 2
+check "and names the rate and the ticks it needs" \
+  grep -qF -- "--set controller.rate=1e12: controller.rate: gives 1e+13 controller ticks" "$tmp/err"
+check "and writes nothing" test ! -e "$tmp/fast"
+# A run that fails numerically says why on stderr, also with -q, and exits 1.
+"$twip" simulate --set robot.m_ch=1e308 -o "$tmp/huge" -q 2>"$tmp/err"
+check "a failed run exits 1" test $? -eq 1
+check "with the reason on stderr under -q" grep -q "the run failed: non_finite" "$tmp/err"
 "$twip" simulate --set nosuchtable.key=1 -o "$tmp/run3" 2>"$tmp/err"
 check "bad --set exits 2" test $? -eq 2
 "$twip" simulate "$tmp/does-not-exist.toml" 2>"$tmp/err"

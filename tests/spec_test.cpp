@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,52 @@ TEST(RunSpec, RulesBetweenSectionsNameTheirField) {
   const std::vector<std::string> f = Fields(sim::Validate(spec));
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0], "input.quantity");
+}
+
+// The errors of `spec` whose field is `field`.
+std::vector<FieldError> ErrorsOf(const sim::RunSpec& spec, const std::string& field) {
+  std::vector<FieldError> out;
+  for (const FieldError& e : sim::Validate(spec))
+    if (e.field == field) out.push_back(e);
+  return out;
+}
+
+TEST(RunSpec, WorkBeyondTheStepLimitIsRefusedBeforeTheRun) {
+  // 10 s at a 1e12 Hz controller would never end; an RK4 step of 1e-300 would spend the
+  // solver's 1e8 steps and fail; sensors at 1e9 Hz need 1e10 samples. Each names its field and
+  // the count; at the limit itself (1e8 ticks) the run is accepted.
+  sim::RunSpec spec;
+  spec.solver.method = numerics::Method::kRk4;
+  spec.solver.step = 1e-300;
+  auto e = ErrorsOf(spec, "simulation.step");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].message,
+            "gives 1e+301 RK4 steps over the 10 s duration; at most 1e8 are supported");
+  spec.solver.step = 1e-7;  // exactly 1e8 steps
+  EXPECT_TRUE(ErrorsOf(spec, "simulation.step").empty());
+
+  sim::RunSpec loop;
+  loop.loop.emplace().controller.rate = 1e12;
+  e = ErrorsOf(loop, "controller.rate");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].message,
+            "gives 1e+13 controller ticks over the 10 s duration; at most 1e8 are supported");
+  EXPECT_THROW(sim::SimulateClosedLoop(loop), SpecError);
+  loop.loop->controller.rate = 1e7;  // 1e8 ticks
+  EXPECT_TRUE(ErrorsOf(loop, "controller.rate").empty());
+  loop.loop->controller.rate = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(ErrorsOf(loop, "controller.rate").back().message,
+            "gives inf controller ticks over the 10 s duration; at most 1e8 are supported");
+
+  loop.loop->controller.rate = 200;
+  loop.loop->sensors.enabled = true;
+  loop.loop->sensors.imu.rate = 1e9;
+  EXPECT_EQ(ErrorsOf(loop, "sensors.imu_rate").size(), 1u);
+  EXPECT_TRUE(ErrorsOf(loop, "sensors.encoder_rate").empty());
+
+  sim::RunSpec dopri;
+  dopri.solver.max_step = 1e-12;
+  EXPECT_EQ(ErrorsOf(dopri, "simulation.max_step").size(), 1u);
 }
 
 }  // namespace

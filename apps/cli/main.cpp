@@ -69,6 +69,14 @@ std::string FormatComparison(const twip::analysis::RunComparison& c) {
   return os.str();
 }
 
+// A run that failed numerically: its reason on stderr (also with -q), exit code 1.
+int ReportFailure(const Scenario& sc, const twip::sim::SimulationResult& r) {
+  std::cerr << "twip: error: " << sc.name << " (" << twip::VariantName(sc.run.plant.variant)
+            << "): the run failed: " << twip::numerics::OdeStatusName(r.status) << ": " << r.message
+            << "\n";
+  return kExitFailed;
+}
+
 int RunReport(const std::vector<std::string>& dirs, const std::string& out,
               const std::string& title, const std::string& figures, bool quiet) {
   const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
@@ -122,7 +130,8 @@ int RunSimulate(const ScenarioArgs& a, const std::string& out, bool quiet, bool 
     std::cout << "  written to " << dir.string() << "/" << (report ? " (with report.html)" : "")
               << "\n";
   }
-  return r.ok() ? 0 : kExitFailed;
+  if (!r.ok()) return ReportFailure(sc, r);
+  return 0;
 }
 
 int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet, bool report) {
@@ -137,7 +146,9 @@ int RunCompare(const ScenarioArgs& a, const std::string& out, bool quiet, bool r
               << FormatComparison(c.comparison) << "  written to " << dir.string() << "/"
               << (report ? " (with report.html)" : "") << "\n";
   }
-  return c.modified_run.ok() && c.conventional_run.ok() ? 0 : kExitFailed;
+  if (!c.modified_run.ok()) return ReportFailure(c.modified, c.modified_run);
+  if (!c.conventional_run.ok()) return ReportFailure(c.conventional, c.conventional_run);
+  return 0;
 }
 
 int RunPresets(const std::string& name) {

@@ -18,7 +18,7 @@ EXAMPLES = ROOT / "examples"
 
 def cli_path() -> Path:
     p = os.environ.get("TWIP_CLI")
-    return Path(p) if p else ROOT / "build" / "apps" / "cli" / "twip"
+    return Path(p) if p else ROOT / "build" / "twip"
 
 
 @pytest.fixture(scope="session")

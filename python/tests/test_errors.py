@@ -30,6 +30,14 @@ def test_scenario_errors_match_the_cli(cli, tmp_path):
     assert e2.value.file == "--set"
 
 
+def test_work_beyond_the_limit_is_refused_by_key():
+    """A 1e12 Hz controller would never end: refused when the scenario is read, naming the
+    override, the key and the ticks it needs."""
+    with pytest.raises(twip.ScenarioError) as e:
+        twip.Scenario.load(EXAMPLES / "balance_lqr.toml", set={"controller.rate": 1e12})
+    assert e.value.key == "controller.rate" and "1e+13 controller ticks" in str(e.value)
+
+
 def test_missing_file_and_directory():
     with pytest.raises(twip.ScenarioError, match="cannot read"):
         twip.Scenario.load("/nonexistent/x.toml")

@@ -45,6 +45,34 @@ void CheckSolver(const SolverSpec& s, std::vector<FieldError>& e) {
   }
 }
 
+// Steps of `period` [s] over `duration` [s] at most fields::kMaxSteps; else an error on `field`
+// saying how many the run would need.
+void CheckCount(double duration, double period, const char* what, const char* field,
+                std::vector<FieldError>& e) {
+  if (!(duration > 0) || !(period >= 0)) return;  // the bounds have said so
+  const double n = duration / period;             // inf for an infinite rate
+  if (n > fields::kMaxSteps)
+    e.push_back({field, "gives " + common::FormatSignificant(n, 3) + " " + what + " over the " +
+                            FormatShortest(duration) + " s duration; at most 1e8 are supported"});
+}
+
+// The work of a run, before it starts: integrator steps, controller ticks and sensor samples.
+void CheckWork(const RunSpec& spec, std::vector<FieldError>& e) {
+  const SolverSpec& s = spec.solver;
+  if (s.method == numerics::Method::kRk4)
+    CheckCount(s.duration, s.Step(), "RK4 steps", "simulation.step", e);
+  else
+    CheckCount(s.duration, s.MaxStep(), "DOPRI5 steps or more", "simulation.max_step", e);
+  if (!spec.loop) return;
+  const ClosedLoopSpec& l = *spec.loop;
+  CheckCount(s.duration, 1 / l.controller.rate, "controller ticks", "controller.rate", e);
+  if (l.sensors.enabled) {
+    CheckCount(s.duration, 1 / l.sensors.imu.rate, "IMU samples", "sensors.imu_rate", e);
+    CheckCount(s.duration, 1 / l.sensors.encoders.rate, "encoder samples", "sensors.encoder_rate",
+               e);
+  }
+}
+
 void CheckInput(const RunSpec& spec, std::vector<FieldError>& e) {
   const InputSignal& in = spec.input.signal;
   if (spec.input.quantity == InputQuantity::kVoltage && !spec.plant.motor) {
@@ -121,6 +149,7 @@ std::vector<FieldError> Validate(const RunSpec& spec) {
   AppendPrefixed(e, common::ValidateFields(spec.events), "events.");
   AppendPrefixed(e, common::ValidateFields(spec.checks), "checks.");
   if (spec.loop) CheckLoop(spec, e);
+  CheckWork(spec, e);
   return e;
 }
 

@@ -145,6 +145,11 @@ inline constexpr std::string_view kInputTypes[] = {"constant", "step", "series"}
 inline constexpr std::string_view kInterpolations[] = {"linear", "hold"};
 /// The largest number of output samples a run may record (guards against output_step typos).
 inline constexpr double kMaxSamples = 1e8;
+/// The largest number of steps of any kind a run may take: integrator steps (the solver's
+/// OdeOptions::max_steps), controller ticks, sensor samples. Validate refuses a run whose
+/// duration needs more (a 1e12 Hz controller would never end, an RK4 step of 1e-300 would spend
+/// its steps and fail), before it starts.
+inline constexpr double kMaxSteps = 1e8;
 }  // namespace fields
 
 /// [simulation]
