@@ -84,6 +84,9 @@ check "and writes nothing" test ! -e "$tmp/fast"
 "$twip" simulate --set robot.m_ch=1e308 -o "$tmp/huge" -q 2>"$tmp/err"
 check "a failed run exits 1" test $? -eq 1
 check "with the reason on stderr under -q" grep -q "the run failed: non_finite" "$tmp/err"
+"$twip" simulate --set robot.r_w=1e308 -o "$tmp/wide" -q 2>"$tmp/err"
+check "overflowing signals fail the run (exit 1)" test $? -eq 1
+check "naming the signal" grep -q "non_finite: the signal [A-Za-z0-9_]* is \(inf\|NaN\) at t = 0 s" "$tmp/err"
 "$twip" simulate --set nosuchtable.key=1 -o "$tmp/run3" 2>"$tmp/err"
 check "bad --set exits 2" test $? -eq 2
 "$twip" simulate "$tmp/does-not-exist.toml" 2>"$tmp/err"

@@ -107,5 +107,24 @@ TEST(RunSpec, WorkBeyondTheStepLimitIsRefusedBeforeTheRun) {
   EXPECT_EQ(ErrorsOf(dopri, "simulation.max_step").size(), 1u);
 }
 
+TEST(RunSpec, ARunWhoseSignalsOverflowFailsNamingTheSignal) {
+  // A 1e308 m wheel keeps the state finite (at rest), but the contact forces overflow at once:
+  // the run fails at t = 0 naming the first such signal, where it completed before.
+  sim::RunSpec spec;
+  spec.solver.duration = 0.1;
+  spec.plant.robot.r_w = 1e308;
+  const sim::SimulationResult r = sim::Simulate(spec);
+  EXPECT_EQ(r.status, numerics::OdeStatus::kNonFinite);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.message.rfind("the signal N1 is NaN at t = 0 s", 0), 0u) << r.message;
+  // mu is infinite where a wheel leaves the floor by definition: such a run still completes
+  // (the Table 6 case, whose wheel lifts off, is in the scenario tests).
+  const sim::Signal* mu = nullptr;
+  for (const sim::Signal& s : sim::Signals(false, false))
+    if (s.name == "mu1") mu = &s;
+  ASSERT_NE(mu, nullptr);
+  EXPECT_TRUE(mu->may_be_infinite);
+}
+
 }  // namespace
 }  // namespace twip

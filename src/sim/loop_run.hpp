@@ -304,6 +304,7 @@ class LoopRun {
     summary_.energy_drawn = z_[N];
     summary_.tracking = TrackingMetrics(cl_, res_.samples);
     res_.closed_loop = std::move(summary_);
+    CheckFinite(res_);
     res_.wall_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
     return std::move(res_);

@@ -56,4 +56,9 @@ SimulationResult RunValidatedLoop(const RunSpec& spec, control::Controller& cont
 /// Energy change, friction and lift-off figures and warnings over res.samples.
 void CheckSamples(const CheckSpec& checks, SimulationResult& res);
 
+/// A run that has not failed otherwise fails (kNonFinite) at the first recorded signal that is
+/// NaN or infinite (unless the signal may be infinite), with a message naming it and the time.
+/// After the run's samples and summaries are complete (the closed loop's signals included).
+void CheckFinite(SimulationResult& res);
+
 }  // namespace twip::sim::detail

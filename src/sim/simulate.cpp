@@ -56,8 +56,8 @@ const std::array<Signal, 39> kSignals{{
     {"F_x2", "N", "traction along X1, wheel 2", [](const Sample& s) { return s.forces.Fx2; }},
     {"F_y1", "N", "lateral force along Y1, wheel 1", [](const Sample& s) { return s.forces.Fy1; }},
     {"F_y2", "N", "lateral force along Y1, wheel 2", [](const Sample& s) { return s.forces.Fy2; }},
-    {"mu1", "1", "friction needed by wheel 1", [](const Sample& s) { return s.forces.mu1; }},
-    {"mu2", "1", "friction needed by wheel 2", [](const Sample& s) { return s.forces.mu2; }},
+    {"mu1", "1", "friction needed by wheel 1", [](const Sample& s) { return s.forces.mu1; }, true},
+    {"mu2", "1", "friction needed by wheel 2", [](const Sample& s) { return s.forces.mu2; }, true},
     {"gamma_wrapped", "rad", "pitch wrapped to (-pi, pi]",
      [](const Sample& s) { return WrapAngle(s.x.gamma()); }},
     // Voltage-driven runs only, after the mechanical columns.
@@ -203,6 +203,7 @@ SimulationResult Run(const RunSpec& spec, const Plant& plant) {
   }
 
   detail::CheckSamples(spec.checks, res);
+  detail::CheckFinite(res);
   res.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;
@@ -258,6 +259,22 @@ SimulationEvent DescribeEvent(const EventSpec& ev, const std::string& name, doub
                 " rad at t = " + FormatTime(t)};
   }
   return {name, t, "the chassis touched the floor at t = " + FormatTime(t)};
+}
+
+void CheckFinite(SimulationResult& res) {
+  if (!res.ok()) return;  // it has its reason
+  const std::span<const Signal> signals = Signals(res);
+  for (const Sample& sample : res.samples) {
+    for (const Signal& s : signals) {
+      const double v = s.get(sample);
+      if (std::isfinite(v) || (s.may_be_infinite && !std::isnan(v))) continue;
+      res.status = numerics::OdeStatus::kNonFinite;
+      res.message = "the signal " + std::string(s.name) + " is " + (std::isnan(v) ? "NaN" : "inf") +
+                    " at t = " + FormatTime(sample.t) +
+                    " (a value beyond double range: check the magnitudes of the inputs)";
+      return;
+    }
+  }
 }
 
 void CheckSamples(const CheckSpec& checks, SimulationResult& res) {

@@ -56,6 +56,7 @@ struct Signal {
   std::string_view unit;
   std::string_view description;
   double (*get)(const Sample&);
+  bool may_be_infinite = false;  ///< +-inf is a value (mu where a wheel lifts off), not an overflow
 };
 /// The mechanical columns; `with_motor` appends the motor columns of a voltage-driven run: applied
 /// (clamped) voltages V1, V2 [V], currents i1, i2 [A], motor shaft speeds omega_m1, omega_m2
@@ -142,6 +143,8 @@ struct ClosedLoopSummary {
 
 struct SimulationResult {
   std::vector<Sample> samples;  ///< on the output grid, up to the end or the terminal event
+  /// kNonFinite also when a recorded signal is NaN or overflows (an infinite contact force from
+  /// a 1e308 m wheel, say) though the state stayed finite: such a run has not completed.
   numerics::OdeStatus status = numerics::OdeStatus::kCompleted;
   std::string message;                  ///< the solver's message when it failed
   std::vector<SimulationEvent> events;  ///< the terminal event, if the run ended on one
