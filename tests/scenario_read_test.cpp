@@ -171,8 +171,9 @@ TEST(Scenario, PiExpressions) {
   EXPECT_EQ(common::ParsePiExpression(" 3 * pi / 4 "), 3 * M_PI / 4);
   EXPECT_EQ(common::ParsePiExpression("pi/2.5"), M_PI / 2.5);
   EXPECT_EQ(common::ParsePiExpression("1e-1*pi"), 1e-1 * M_PI);
-  for (const char* bad : {"", "p", "pie", "pi/", "pi/0", "2pi", "pi*2", "--pi", "+pi", "3*-pi",
-                          "-3*-pi", "pi/-2", "x*pi", "pi/2/3", "inf*pi", "nan*pi", "1.5"}) {
+  for (const char* bad : {"",       "p",      "pie",   "pi/",    "pi/0",   "2pi",     "pi*2",
+                          "--pi",   "+pi",    "3*-pi", "-3*-pi", "pi/-2",  "x*pi",    "pi/2/3",
+                          "inf*pi", "nan*pi", "1.5",   "pi/inf", "pi/nan", "pi/1e999"}) {
     EXPECT_FALSE(common::ParsePiExpression(bad).has_value()) << bad;
   }
   // In a file: angles, rates and pitch_limit.

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -251,6 +252,11 @@ TEST(SweepFile, ErrorsNameFileLineAndKey) {
   ExpectError(head + "sed = 3\n" + uniform, 5, "sweep.sed", "unknown key 'sed' in [sweep]");
   ExpectError(grid + "[[sweep.parameter]]\nkey = \"initial.gamma\"\nrange = [0, 1]\n", 4,
               "sweep.parameter[1].steps", "missing key 'steps'");
+  // A range of +-1e308 is finite at both ends, but its points would be inf and NaN.
+  ExpectError(grid +
+                  "[[sweep.parameter]]\nkey = \"robot.m_ch\"\nrange = [-1e308, 1e308]\n"
+                  "steps = 3\n",
+              6, "sweep.parameter[1].range", "high - low overflows");
   ExpectError(grid +
                   "[[sweep.parameter]]\nkey = \"initial.gamma\"\n"
                   "values = [1]\ndistribution = \"uniform\"\n",
@@ -367,6 +373,28 @@ RoaEdge ZeroRateEdge(const std::vector<std::string>& extra, double gamma_max) {
   const RoaResult r = ComputeRoa(ReadFile(path), path.string(), path.parent_path(), o, opt);
   EXPECT_NEAR(r.positive.recovered, r.negative.recovered, 2e-3);  // the robot is symmetric
   return r.positive;
+}
+
+TEST(Roa, RefusesUnboundedOrOversizedGridsBeforeRunning) {
+  // An infinite half-width made the zero-rate scan step forever; n = 100000 would allocate 1e10
+  // cells (std::bad_alloc). Both are refused at once, naming the option.
+  const std::filesystem::path path = ExamplesDir() / "balance_lqr.toml";
+  const auto run = [&](const RoaOptions& o) {
+    try {
+      (void)ComputeRoa(ReadFile(path), path.string(), path.parent_path(), {}, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  RoaOptions o;
+  o.gamma_max = std::numeric_limits<double>::infinity();
+  EXPECT_NE(run(o).find("finite --gamma-max"), std::string::npos) << run(o);
+  o = RoaOptions{};
+  o.n = 100000;
+  EXPECT_EQ(run(o),
+            "--n 100000 gives 1e+10 grid cells and 1e+10 runs; at most 1e6 cells and 1e8 runs are "
+            "supported");
 }
 
 TEST(Roa, UnlimitedLqrOnTrueStateRecoversAlmostToHorizontal) {

@@ -169,7 +169,7 @@ std::optional<double> ParsePiExpression(std::string_view text) {
   if (const std::size_t star = s.find('*'); star != std::string_view::npos) {
     const std::string_view ft = Trim(s.substr(0, star));
     const std::optional<double> f = ParseDouble(ft);
-    if (!f || ft.front() == '+' || ft.front() == '-') return std::nullopt;
+    if (!f || !std::isfinite(*f) || ft.front() == '+' || ft.front() == '-') return std::nullopt;
     factor = *f;
     s = Trim(s.substr(star + 1));
   }
@@ -180,7 +180,9 @@ std::optional<double> ParsePiExpression(std::string_view text) {
     if (s.front() != '/') return std::nullopt;
     const std::string_view d = Trim(s.substr(1));
     const std::optional<double> v = ParseDouble(d);
-    if (!v || d.front() == '+' || d.front() == '-' || *v == 0) return std::nullopt;
+    // A finite, nonzero divisor: "pi/inf" is not 0, "pi/0" not infinite.
+    if (!v || !std::isfinite(*v) || d.front() == '+' || d.front() == '-' || *v == 0)
+      return std::nullopt;
     divisor = *v;
   }
   // (k*pi)/d in this order: "pi/5" gives exactly M_PI/5 and "-3*pi/4" exactly -3*M_PI/4.

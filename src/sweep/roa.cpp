@@ -145,12 +145,23 @@ RoaEdge FindEdge(const Runner& run, const std::vector<std::string>& extra, doubl
 RoaResult ComputeRoa(std::string_view text, const std::string& source,
                      const std::filesystem::path& base_dir, std::span<const std::string> overrides,
                      const RoaOptions& o) {
-  if (!(o.gamma_max > 0) || !(o.rate_max >= 0) || o.n < 2 || !(o.tolerance > 0) ||
-      !(o.final_pitch > 0))
+  // Finite bounds: an infinite --gamma-max made the edge's scan from 0 step forever.
+  const auto finite_positive = [](double v) { return v > 0 && std::isfinite(v); };
+  if (!finite_positive(o.gamma_max) || !(o.rate_max >= 0 && std::isfinite(o.rate_max)) || o.n < 2 ||
+      !finite_positive(o.tolerance) || !finite_positive(o.final_pitch))
     throw std::invalid_argument(
-        "need --gamma-max > 0, --rate-max >= 0, --n >= 2, tolerance > 0, --final-pitch > 0");
+        "need finite --gamma-max > 0, --rate-max >= 0, tolerance > 0 and --final-pitch > 0, and "
+        "--n >= 2");
   if (!o.uncertainty.empty() && o.samples < 1)
     throw std::invalid_argument("--samples must be >= 1");
+  // The grid is held in memory (a cell and an outcome per run): refused before it is allocated.
+  const double grid_cells = static_cast<double>(o.n) * (o.rate_max > 0 ? o.n : 1);
+  const double grid_runs = grid_cells * (o.uncertainty.empty() ? 1 : 1 + o.samples);
+  if (grid_cells > kMaxRoaCells || grid_runs > sim::fields::kMaxSteps)
+    throw std::invalid_argument("--n " + std::to_string(o.n) + " gives " +
+                                common::FormatSignificant(grid_cells, 3) + " grid cells and " +
+                                common::FormatSignificant(grid_runs, 3) +
+                                " runs; at most 1e6 cells and 1e8 runs are supported");
   const auto t0 = std::chrono::steady_clock::now();
   const scenario::Scenario base = scenario::Parse(text, source, overrides, base_dir);
   if (!base.run.loop) {

@@ -166,6 +166,9 @@ Parameter ReadParameter(const Parser& ps, const toml::table& t, const std::strin
     if (n < 1 || n > 10'000'000)
       ps.Fail(steps, prefix + ".steps", "must be between 1 and 10000000");
     if (n > 1 && !(hi > lo)) ps.Fail(*range, prefix + ".range", "needs low < high");
+    if (!std::isfinite(hi - lo))  // the points would be inf and NaN
+      ps.Fail(*range, prefix + ".range",
+              "spans more than the largest number (high - low overflows)");
     for (double v : Linspace(lo, hi, static_cast<int>(n))) p.values.push_back(Value::Float(v));
     return p;
   }

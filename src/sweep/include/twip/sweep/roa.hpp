@@ -41,6 +41,10 @@ struct RoaOptions {
   std::atomic<std::int64_t>* runs_done = nullptr;
 };
 
+/// The largest grid a map may have (n * n cells, held in memory); and at most
+/// sim::fields::kMaxSteps (1e8) runs with the uncertainty samples.
+inline constexpr double kMaxRoaCells = 1e6;
+
 struct RoaCell {
   double gamma = 0, gamma_dot = 0;  ///< initial pitch [rad] and pitch rate [rad/s]
   bool recovered = false;           ///< nominal parameters
@@ -65,8 +69,8 @@ struct RoaResult {
 
 /// Computes the map. The base scenario is `text` (named `source`, relative paths against
 /// `base_dir`) with `overrides` applied; throws scenario::ScenarioError when that is invalid or
-/// has no [controller], std::invalid_argument for bad options or uncertainty keys without a
-/// numeric value.
+/// has no [controller], std::invalid_argument for bad options (non-finite bounds, a grid beyond
+/// kMaxRoaCells) or uncertainty keys without a numeric value.
 RoaResult ComputeRoa(std::string_view text, const std::string& source,
                      const std::filesystem::path& base_dir, std::span<const std::string> overrides,
                      const RoaOptions& options);
