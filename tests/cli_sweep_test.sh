@@ -168,6 +168,28 @@ n = min(len(ref), len(body) + 1)
 assert text.splitlines()[:n] == ref[:n]
 EOF
 
+# ---- SIGTERM and SIGHUP (kill, timeout, a closed terminal): the same clean stop ------------------
+for sig in TERM HUP; do
+  "$twip" sweep "$sweep" --runs 100000 --threads 2 -o "$tmp/$sig" -q &
+  pid=$!
+  for _ in $(seq 100); do
+    [ -f "$tmp/$sig/runs.csv.partial" ] && [ "$(wc -l <"$tmp/$sig/runs.csv.partial")" -gt 50 ] &&
+      break
+    sleep 0.1
+  done
+  kill -"$sig" "$pid"
+  wait "$pid"
+  code=$?
+  check "SIG$sig: exit 128 + the signal" test "$code" -eq $((128 + $(kill -l "$sig")))
+  check "SIG$sig: runs.csv whole, summary marked interrupted" $py - "$tmp/$sig" <<'EOF'
+import csv, json, sys
+d = sys.argv[1]
+rows = list(csv.reader(open(d + "/runs.csv").read().splitlines()))
+assert [int(r[0]) for r in rows[1:]] == list(range(len(rows) - 1))
+assert json.load(open(d + "/summary.json"))["interrupted"] is True
+EOF
+done
+
 # ---- MPI: the same bytes -------------------------------------------------------------------------
 if [ -n "$mpi_sweep" ] && command -v mpirun >/dev/null; then
   root=()

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -395,6 +396,25 @@ TEST(Roa, RefusesUnboundedOrOversizedGridsBeforeRunning) {
   EXPECT_EQ(run(o),
             "--n 100000 gives 1e+10 grid cells and 1e+10 runs; at most 1e6 cells and 1e8 runs are "
             "supported");
+}
+
+TEST(Roa, AnInterruptedMapRecordsOnlyTheCellsRun) {
+  // Stopped before the first run: no cell was run, so roa.csv has no rows (it wrote every cell
+  // as "not recovered"), and the edges are null (they said 0 rad).
+  const std::filesystem::path path = ExamplesDir() / "balance_lqr.toml";
+  const std::atomic<bool> stop{true};
+  RoaOptions o;
+  o.n = 3;
+  o.stop = &stop;
+  const RoaResult r = ComputeRoa(ReadFile(path), path.string(), path.parent_path(), {}, o);
+  ASSERT_TRUE(r.interrupted);
+  ASSERT_EQ(r.cells.size(), 9u);
+  for (const RoaCell& c : r.cells) EXPECT_FALSE(c.run);
+  EXPECT_EQ(RoaCsv(r, false), "gamma[rad],gamma_dot[rad/s],recovered\n");
+  const nlohmann::json j = RoaJson(r, o, path.string());
+  EXPECT_EQ(j["cells"], 0);
+  EXPECT_EQ(j["cells_planned"], 9);
+  EXPECT_TRUE(j["largest_recoverable_pitch_at_zero_rate"].is_null());
 }
 
 TEST(Roa, UnlimitedLqrOnTrueStateRecoversAlmostToHorizontal) {

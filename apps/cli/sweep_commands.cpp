@@ -39,29 +39,44 @@ namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
-constexpr int kExitInterrupted = 130;
-
 std::atomic<bool> g_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
+std::atomic<int> g_signal{0};  // the signal that set g_stop
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
 
-extern "C" void OnSigint(int) { g_stop.store(true); }
+extern "C" void OnStopSignal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
 
-// SIGINT sets g_stop while it is installed; a second Ctrl-C gets the default action (SA_RESETHAND).
-class SigintGuard {
+// SIGINT (Ctrl-C), SIGTERM (kill, timeout, batch schedulers) and SIGHUP (a closed terminal) set
+// g_stop while it is installed, so that long work ends cleanly with its finished rows; a second
+// signal gets the default action (SA_RESETHAND).
+class StopSignalGuard {
  public:
-  SigintGuard() {
+  static constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
+  StopSignalGuard() {
     g_stop.store(false);
+    g_signal.store(0);
     struct sigaction sa {};
-    sa.sa_handler = OnSigint;
+    sa.sa_handler = OnStopSignal;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &sa, &old_);
+    for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &sa, &old_[k]);
   }
-  ~SigintGuard() { sigaction(SIGINT, &old_, nullptr); }
+  ~StopSignalGuard() {
+    for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &old_[k], nullptr);
+  }
 
  private:
-  struct sigaction old_ {};
+  struct sigaction old_[3]{};
 };
+
+// The exit code of work stopped by a signal: 128 + its number, as the shell reports a process
+// the signal ended (130 for Ctrl-C).
+int InterruptedExitCode() {
+  const int sig = g_signal.load();
+  return 128 + (sig != 0 ? sig : SIGINT);
+}
 
 std::string Duration(double s) {
   char buf[32];
@@ -95,7 +110,7 @@ int RunSweepCommand(const SweepCommands& c) {
           ? std::filesystem::path("results") / std::filesystem::path(c.sweep_file).stem()
           : std::filesystem::path(c.sweep_out);
   const bool tty = !c.quiet && isatty(STDERR_FILENO);
-  SigintGuard guard;
+  StopSignalGuard guard;
   sweep::SweepRunOptions opt;
   opt.threads = c.threads;
   opt.stop = &g_stop;
@@ -119,7 +134,7 @@ int RunSweepCommand(const SweepCommands& c) {
     }
     std::printf("  written to %s/\n", dir.string().c_str());
   }
-  return interrupted ? kExitInterrupted : 0;
+  return interrupted ? InterruptedExitCode() : 0;
 }
 
 int RunRoaCommand(const SweepCommands& c) {
@@ -145,7 +160,7 @@ int RunRoaCommand(const SweepCommands& c) {
   const std::filesystem::path dir = c.roa_out.empty()
                                         ? std::filesystem::path("results") / (base.name + "-roa")
                                         : std::filesystem::path(c.roa_out);
-  SigintGuard guard;
+  StopSignalGuard guard;
   o.stop = &g_stop;
   const sweep::RoaResult r =
       sweep::ComputeRoa(text.str(), path.string(), path.parent_path(), c.roa_sets, o);
@@ -173,9 +188,12 @@ int RunRoaCommand(const SweepCommands& c) {
         base.name.c_str(), o.n, o.n, o.gamma_max, o.rate_max);
     std::printf("  recovered cells: %lld of %lld\n", j["cells_recovered"].get<long long>(),
                 j["cells"].get<long long>());
-    std::printf("  largest recoverable initial pitch at zero rate: +%s, -%s\n",
-                edge(r.positive).c_str(), edge(r.negative).c_str());
-    if (unc) {
+    if (r.interrupted)
+      std::printf("  largest recoverable initial pitch at zero rate: not searched (interrupted)\n");
+    else
+      std::printf("  largest recoverable initial pitch at zero rate: +%s, -%s\n",
+                  edge(r.positive).c_str(), edge(r.negative).c_str());
+    if (unc && !r.interrupted) {
       const auto& q = j["sample_largest_recoverable_pitch"];
       std::printf(
           "  with uncertainty (%d samples): mean recovery fraction %.3f (nominal %.3f); "
@@ -192,7 +210,7 @@ int RunRoaCommand(const SweepCommands& c) {
         static_cast<long long>(r.runs), r.wall_time, r.interrupted ? ", interrupted" : "",
         dir.string().c_str(), dir.string().c_str());
   }
-  return r.interrupted ? kExitInterrupted : 0;
+  return r.interrupted ? InterruptedExitCode() : 0;
 }
 
 }  // namespace

@@ -68,6 +68,7 @@ void BindSweeps(py::module_& m) {
       .def_property_readonly("recovered", CellField(&sweep::RoaCell::recovered))
       .def_property_readonly("fraction", CellField(&sweep::RoaCell::fraction))
       .def_property_readonly("errors", CellField(&sweep::RoaCell::errors))
+      .def_property_readonly("run", CellField(&sweep::RoaCell::run))
       .def_property_readonly("positive_edge",
                              [](const sweep::RoaResult& r) {
                                return py::make_tuple(r.positive.recovered, r.positive.failed);

@@ -77,3 +77,5 @@ def test_ctrl_c_stops_a_roa_with_the_finished_cells():
     m = e.value.partial
     assert m.interrupted and m.recovered.shape == (301, 301)
     assert 0 < m.runs < 301 * 301
+    assert 0 < m.run.sum() < 301 * 301 and not m.recovered[~m.run].any()
+    assert m.summary["largest_recoverable_pitch_at_zero_rate"] is None

@@ -87,6 +87,8 @@ class RoaMap:
         self.fraction = np.array(core.fraction).reshape(shape)
         """with uncertainty: the fraction of parameter samples that recover"""
         self.errors = np.array(core.errors).reshape(shape)
+        self.run = np.array(core.run, dtype=bool).reshape(shape)
+        """run[i, j]: the cell was run (false only where an interrupted map stopped first)"""
         self.positive_edge = core.positive_edge
         """(largest pitch verified to recover, smallest found to fail) at zero rate, > 0 side [rad]"""
         self.negative_edge = core.negative_edge

@@ -221,6 +221,8 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source,
     cell.gamma = gammas[static_cast<std::size_t>(c) / rates.size()];
     cell.gamma_dot = rates[static_cast<std::size_t>(c) % rates.size()];
     cell.recovered = outcome[static_cast<std::size_t>(c * per_cell)] == 1;
+    for (std::int64_t m = 0; m < per_cell; ++m)
+      cell.run &= outcome[static_cast<std::size_t>(c * per_cell + m)] != -2;
     int rec = 0;
     for (std::int64_t m = 1; m < per_cell; ++m) {
       const signed char v = outcome[static_cast<std::size_t>(c * per_cell + m)];
@@ -256,6 +258,7 @@ std::string RoaCsv(const RoaResult& r, bool with_uncertainty) {
   std::string out = "gamma[rad],gamma_dot[rad/s],recovered";
   out += with_uncertainty ? ",fraction,errors\n" : "\n";
   for (const RoaCell& c : r.cells) {
+    if (!c.run) continue;
     common::AppendShortest(out, c.gamma);
     out += ',';
     common::AppendShortest(out, c.gamma_dot);
@@ -286,22 +289,29 @@ nlohmann::json RoaJson(const RoaResult& r, const RoaOptions& o, const std::strin
   std::int64_t rec = 0;
   double frac = 0;
   std::int64_t robust = 0, errors = 0;
+  std::int64_t cells_run = 0;
   for (const RoaCell& c : r.cells) {
+    if (!c.run) continue;
+    ++cells_run;
     rec += c.recovered;
     frac += c.fraction;
     robust += c.fraction >= 1.0;
     errors += c.errors;
   }
-  const double n = static_cast<double>(std::max<std::size_t>(r.cells.size(), 1));
-  j["cells"] = r.cells.size();
+  const double n = static_cast<double>(std::max<std::int64_t>(cells_run, 1));
+  j["cells"] = cells_run;
+  if (r.interrupted) j["cells_planned"] = r.cells.size();
   j["cells_recovered"] = rec;
   j["recovered_fraction"] = static_cast<double>(rec) / n;
-  j["largest_recoverable_pitch_at_zero_rate"] = {
-      {"positive", edge(r.positive)},
-      {"negative", edge(r.negative)},
-      {"tolerance", o.tolerance},
-      {"note",
-       "edge of the recoverable segment containing 0; failed = null: recovers up to gamma_max"}};
+  j["largest_recoverable_pitch_at_zero_rate"] =
+      r.interrupted
+          ? nlohmann::json(nullptr)  // not searched to the end
+          : nlohmann::json{{"positive", edge(r.positive)},
+                           {"negative", edge(r.negative)},
+                           {"tolerance", o.tolerance},
+                           {"note",
+                            "edge of the recoverable segment containing 0; failed = null: "
+                            "recovers up to gamma_max"}};
   if (!o.uncertainty.empty()) {
     nlohmann::json u = nlohmann::json::array();
     for (std::size_t k = 0; k < o.uncertainty.size(); ++k)

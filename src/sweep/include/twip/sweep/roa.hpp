@@ -50,6 +50,7 @@ struct RoaCell {
   bool recovered = false;           ///< nominal parameters
   double fraction = 0;              ///< with uncertainty: fraction of samples that recovered
   int errors = 0;                   ///< runs that could not be run (invalid sampled parameters)
+  bool run = true;  ///< false: not run, the map was interrupted first (its values are not results)
 };
 
 struct RoaEdge {
@@ -76,10 +77,12 @@ RoaResult ComputeRoa(std::string_view text, const std::string& source,
                      const RoaOptions& options);
 
 /// roa.csv: "gamma[rad],gamma_dot[rad/s],recovered" (+ ",fraction,errors" with uncertainty),
-/// one row per cell, numbers in shortest round-trip form.
+/// one row per cell that was run (all of them unless interrupted), numbers in shortest
+/// round-trip form.
 std::string RoaCsv(const RoaResult& r, bool with_uncertainty);
-/// roa.json: the grid, the zero-rate edges, the cell counts, with uncertainty its statistics,
-/// the runs and the wall time [s]. `source` names the scenario.
+/// roa.json: the grid, the zero-rate edges (null when interrupted: not found), the counts of the
+/// cells run and planned, with uncertainty its statistics, the runs and the wall time [s].
+/// `source` names the scenario.
 nlohmann::json RoaJson(const RoaResult& r, const RoaOptions& o, const std::string& source);
 
 }  // namespace twip::sweep
