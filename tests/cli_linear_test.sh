@@ -54,5 +54,8 @@ check "not an equilibrium is said" grep -qi "equilibri\|residual\|not" "$tmp/err
 check "voltage without motor exits 2" test $? -eq 2
 "$twip" tf --preset appendix-a --outputs nosuch 2>"$tmp/err"
 check "unknown output exits 2" test $? -eq 2
+"$twip" tf --preset appendix-a --outputs , >"$tmp/out" 2>"$tmp/err"
+check "an empty --outputs list exits 2 (printed nothing, exit 0)" test $? -eq 2
+check "and says the list is empty" grep -q "^twip: error: --outputs: no name given" "$tmp/err"
 
 finish

@@ -257,4 +257,13 @@ if $py -c "import matplotlib" 2>/dev/null; then
   $py "$src/tools/plot_roa.py" "$tmp/roa_u" >/dev/null
   check "plot_roa.py writes roa.png" test -s "$tmp/roa_u/roa.png"
 fi
+# Counts: a clear message, not CLI11's range up to the largest double.
+"$twip" sweep "$sweep" --runs 0 -o "$tmp/zero" 2>"$tmp/err"
+check "--runs 0 exits 2" test $? -eq 2
+check "--runs 0 says what a count is" grep -q "^--runs: expected a whole number >= 1, got '0'" \
+  "$tmp/err"
+"$twip" sweep "$sweep" --threads many -o "$tmp/many" 2>"$tmp/err"
+check "--threads many says so" grep -q "^--threads: expected a whole number >= 0, got 'many'" \
+  "$tmp/err"
+
 finish

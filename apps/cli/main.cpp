@@ -329,6 +329,9 @@ std::vector<twip::io::Channel> Channels(const twip::linear::StateSpace& sys, con
   } catch (const std::invalid_argument& e) {
     throw BadInput(e.what());
   }
+  if (outs.empty() || ins.empty())
+    throw BadInput(std::string(outs.empty() ? "--outputs" : "--inputs") +
+                   ": no name given (a comma-separated list, e.g. --outputs gamma,theta)");
   std::vector<twip::io::Channel> ch;
   for (int o : outs)
     for (int i : ins) ch.push_back({i, o});

@@ -17,6 +17,7 @@
 #include "keep_freed_memory.hpp"
 #include "twip/scenario/scenario.hpp"
 #include "twip/sweep/sweep.hpp"
+#include "validators.hpp"
 
 namespace {
 
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
   app.add_option("sweep_file", file, "sweep file (TOML)")->required();
   app.add_option("-o,--output", out, "output folder (default: results/SWEEP_STEM)");
   app.add_option("--runs", runs, "run only N runs (as twip sweep --runs)")
-      ->check(CLI::PositiveNumber);
+      ->check(twip::cli::WholeNumberAtLeast(1));
   app.add_flag("-q,--quiet", quiet, "print nothing on success");
   app.add_flag("--no-lanes", no_lanes, "simulate every run on its own (as twip sweep --no-lanes)");
   try {

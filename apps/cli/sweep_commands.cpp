@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli/keep_freed_memory.hpp"
+#include "cli/validators.hpp"
 #include "twip/io/output.hpp"
 #include "twip/report/roa_page.hpp"
 #include "twip/scenario/scenario.hpp"
@@ -222,11 +223,11 @@ std::shared_ptr<SweepCommands> AddSweepCommands(CLI::App& app) {
   c->sweep->add_option("sweep_file", c->sweep_file, "sweep file (TOML)")->required();
   c->sweep->add_option("-o,--output", c->sweep_out, "output folder (default: results/SWEEP_STEM)");
   c->sweep->add_option("--threads", c->threads, "worker threads (default 0: every core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(twip::cli::WholeNumberAtLeast(0));
   c->sweep
       ->add_option("--runs", c->runs,
                    "run only N runs: Monte Carlo samples 0..N-1, or the grid's first N points")
-      ->check(CLI::PositiveNumber);
+      ->check(twip::cli::WholeNumberAtLeast(1));
   c->sweep->add_flag("-q,--quiet", c->quiet, "print nothing on success (and no progress line)");
   c->sweep->add_flag("--no-lanes", c->no_lanes,
                      "simulate every run on its own instead of 8 at a time in SIMD lanes "
@@ -263,7 +264,7 @@ std::shared_ptr<SweepCommands> AddSweepCommands(CLI::App& app) {
                    "recovered: |pitch| at the end at most this [rad]")
       ->capture_default_str();
   c->roa->add_option("--threads", c->roa_opt.threads, "worker threads (default 0: every core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(twip::cli::WholeNumberAtLeast(0));
   c->roa->add_flag("-q,--quiet", c->quiet, "print nothing on success");
   return c;
 }
