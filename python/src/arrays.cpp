@@ -13,12 +13,6 @@ namespace twip::python {
 
 namespace {
 
-std::string Shape(const py::array& a) {
-  std::string s = "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
-  return s + (a.ndim() == 1 ? ",)" : ")");
-}
-
 // States and inputs checked: x (9,) or (N, 9); u (2,) or (N, 2) with the same N, or (2,) for all.
 struct Batch {
   py::array_t<double, py::array::c_style> x, u;
@@ -34,7 +28,7 @@ struct Batch {
     } else if (x.ndim() == 2 && x.shape(1) == kStateSize) {
       n = static_cast<std::size_t>(x.shape(0));
     } else {
-      throw py::value_error("x: expected states of shape (9,) or (N, 9), got " + Shape(x));
+      throw py::value_error("x: expected states of shape (9,) or (N, 9), got " + ShapeText(x));
     }
     if (!need_u) return;
     if (us.is_none()) {
@@ -54,7 +48,7 @@ struct Batch {
     } else {
       throw py::value_error("u: expected wheel torques of shape (2,)" +
                             std::string(one ? "" : " or (" + std::to_string(n) + ", 2)") +
-                            " for x of shape " + Shape(x) + ", got " + Shape(u));
+                            " for x of shape " + ShapeText(x) + ", got " + ShapeText(u));
     }
   }
   std::span<const double> xs() const { return {x.data(), n * kStateSize}; }

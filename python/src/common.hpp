@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 
@@ -28,6 +29,12 @@ void BindEnv(py::module_& m);
 // A C-contiguous float64 copy (or view) of `obj`, of dtype kind bool, int, unsigned or float;
 // anything else raises TypeError naming the argument and its dtype.
 py::array_t<double, py::array::c_style> AsDoubles(const py::handle& obj, const char* what);
+
+// "(4, 9)", "(9,)": an array's shape as numpy prints it, for errors.
+std::string ShapeText(const py::array& a);
+
+// A JSON value of the library (summary.json, comparison.json, ...) as Python dicts and lists.
+py::object JsonToPython(const nlohmann::json& j);
 
 // The variant named "modified" or "conventional"; ValueError otherwise.
 Variant VariantFromName(const std::string& name);

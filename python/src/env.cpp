@@ -111,11 +111,6 @@ class VecEnvCore {
   int size() const { return static_cast<int>(steppers_.size()); }
 
  private:
-  static std::string ShapeText(const py::array& a) {
-    std::string s = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
-    return s + (a.ndim() == 1 ? ",)" : ")");
-  }
   std::optional<sim::TickStepper>& At(int i) {
     if (i < 0 || static_cast<std::size_t>(i) >= steppers_.size())
       throw py::index_error("env index " + std::to_string(i) + " out of range");

@@ -85,6 +85,16 @@ py::array_t<double, py::array::c_style> AsDoubles(const py::handle& obj, const c
   return py::array_t<double, py::array::c_style>::ensure(a);
 }
 
+std::string ShapeText(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+py::object JsonToPython(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
 Variant VariantFromName(const std::string& name) {
   const std::optional<Variant> v = ParseVariant(name);
   if (!v)

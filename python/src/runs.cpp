@@ -63,10 +63,6 @@ py::array_t<double> SignalMatrix(const PyRun& r) {
   return a;
 }
 
-py::object JsonToPython(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
-
 // A controller written in Python: `compute(t, x_hat, ref)` at every tick, and `applied(commanded,
 // applied)` after the limits when the object has one. Called with the GIL held (the run holds it
 // throughout); a Python exception in either ends the run and propagates.

@@ -16,10 +16,6 @@ namespace twip::python {
 
 namespace {
 
-py::object JsonToPython(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
-
 py::object Sweep(const std::string& file, const std::string& text, const std::filesystem::path& dir,
                  int threads, long long runs, bool lanes, const py::object& progress) {
   sweep::SweepSpec spec = text.empty() ? sweep::LoadSweep(file) : sweep::ParseSweep(text, file);

@@ -27,13 +27,12 @@ class PyLqr:
         return -u1, -u2
 
 
-@pytest.mark.parametrize("name", ["balance_lqr.toml", "balance_lqr_voltage.toml", "balance_dlqr.toml"])
+@pytest.mark.parametrize("name", ["balance_lqr.toml", "balance_lqr_voltage.toml", "balance_place.toml"])
 def test_python_lqr_reproduces_the_builtin_run(name):
     sc = twip.Scenario.load(EXAMPLES / name)
     builtin = twip.simulate(sc)
     K = builtin.summary["closed_loop"]["gain"]
-    if len(K[0]) != 6:
-        pytest.skip("integral action")
+    assert len(K[0]) == 6  # no integral action: the law is u = -K z alone
     ctl = PyLqr(K, sc.robot.r_w)
     mine = twip.simulate(sc, controller=ctl)
     assert ctl.ticks == builtin.summary["closed_loop"]["ticks"]

@@ -124,7 +124,6 @@ def test_energy_is_conserved_without_friction():
     """The Table 6 run is unforced with b_axle = 0: its mechanical energy is constant; the
     recorded drift is the integrator's, far below 1e-8 at DOPRI5's rtol 1e-10."""
     r = twip.simulate()
-    e = r["E_total"] if "E_total" in r else None
+    e = r["E_total"]
     assert r.summary["energy"]["max_relative_drift"] < 1e-8
-    if e is not None:
-        assert np.max(np.abs(e - e[0])) <= 1e-8 * abs(e[0])
+    assert np.max(np.abs(e - e[0])) <= 1e-8 * abs(e[0])

@@ -136,13 +136,10 @@ class Scenario:
         return cls(_twip._Scenario.parse(_twip._Scenario.default_text(), "<built-in>",
                                          override_strings(set), Path()))
 
-    def override(self, set: Overrides = None, **fields: Any) -> "Scenario":
+    def override(self, set: Overrides = None) -> "Scenario":
         """A copy with more overrides, applied after this scenario's own:
         ``sc.override({"initial.gamma": 0.3})``."""
-        more = override_strings(set)
-        if fields:
-            raise TypeError("override: give the keys in a dict, e.g. override({'initial.gamma': 0.3})")
-        return Scenario(self._core.with_overrides(more))
+        return Scenario(self._core.with_overrides(override_strings(set)))
 
     # ---- contents --------------------------------------------------------------------------
     @property

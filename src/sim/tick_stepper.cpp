@@ -132,12 +132,15 @@ SimulationResult TickStepper::Finish() { return impl_->Finish(); }
 void StepTogether(std::span<TickStepper* const> steppers, std::span<const InputValues> commands) {
   if (steppers.size() != commands.size())
     throw std::invalid_argument("StepTogether: one command per stepper");
-  // By time, so that runs at the same tick are next to each other.
+  // By time, so that runs at the same tick are next to each other (usually all are: then the
+  // order is kept as it is, without a sort).
+  std::vector<double> t(steppers.size());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = steppers[i]->t();
   std::vector<std::size_t> order(steppers.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return steppers[a]->t() < steppers[b]->t();
-  });
+  if (!std::is_sorted(t.begin(), t.end()))
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return t[a] < t[b]; });
   std::vector<TickStepper::Impl*> group;
   std::vector<InputValues> group_commands;
   std::size_t k = 0;
@@ -149,7 +152,7 @@ void StepTogether(std::span<TickStepper* const> steppers, std::span<const InputV
     if (lead->lanes && !lead->Done()) {
       for (; next < order.size() && group.size() < static_cast<std::size_t>(kLaneCount); ++next) {
         TickStepper::Impl* c = steppers[order[next]]->impl_.get();
-        if (c->Done() || c->t() != lead->t() || !SameTimeLine(lead->spec, c->spec)) break;
+        if (c->Done() || t[order[next]] != t[order[k]] || !SameTimeLine(lead->spec, c->spec)) break;
         group.push_back(c);
         group_commands.push_back(commands[order[next]]);
       }
